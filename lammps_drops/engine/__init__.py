@@ -1,0 +1,1 @@
+"""The LAMMPS path: plugin, data file, deck, runner.  The only subpackage that imports ``lammps``."""

@@ -1,0 +1,709 @@
+/* lammps-drops: pair style sph/tabeos (see pair_sph_tabeos.h, docs/equations.md)
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include "pair_sph_tabeos.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+using namespace LAMMPS_NS;
+
+namespace {
+enum { COMM_SETUP = 0, COMM_RHO = 1 };
+constexpr double PI = 3.14159265358979323846;
+constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
+{
+  if ((atom->esph_flag != 1) || (atom->rho_flag != 1) || (atom->vest_flag != 1))
+    error->all(FLERR,
+               "Pair sph/tabeos requires atom attributes energy, density and velocity "
+               "estimates, as in atom_style sph");
+  if (domain->dimension != 3) error->all(FLERR, "Pair sph/tabeos supports 3d only");
+
+  restartinfo = 0;    // the deck re-issues pair_style and pair_coeff after read_restart
+  single_enable = 0;
+  comm_forward = 5;
+  comm_reverse = 1;
+
+  kernel = KERNEL_CUBIC;
+  alpha = beta = 0.0;
+  mu_visc = 0.0;
+  csound_local = 1;
+  csound_const = 0.0;
+  astress_eps = 0.0;
+  astress_n = 4.0;
+  astress_dp = 0.0;
+  delta_coeff = 0.0;
+  reinit_every = 0;
+
+  cut = nullptr;
+  ntab = 0;
+  rho_lo = rho_hi = drho_tab = inv_drho_tab = 0.0;
+  rho_ref = c_ref = 0.0;
+
+  nmax = 0;
+  p_over_rho2 = csound = astress = pressure = rho_sum = nullptr;
+  comm_mode = COMM_SETUP;
+  reinit_done_this_step = false;
+}
+
+PairSPHTabEOS::~PairSPHTabEOS()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(cut);
+  }
+  memory->destroy(p_over_rho2);
+  memory->destroy(csound);
+  memory->destroy(astress);
+  memory->destroy(pressure);
+  memory->destroy(rho_sum);
+}
+
+/* ----------------------------------------------------------------------
+   kernels; H is the support radius (the LAMMPS cutoff), s = r/H.
+   kernel_wfd returns (dW/dr)/r, finite at r = 0 for all three kernels.
+------------------------------------------------------------------------- */
+
+double PairSPHTabEOS::smoothing_length(double H) const
+{
+  // cubic B-spline and Wendland C2 have support 2h; LAMMPS's SPH package
+  // calls the Lucy kernel's support itself h, and so do we.
+  return (kernel == KERNEL_LUCY) ? H : 0.5 * H;
+}
+
+double PairSPHTabEOS::kernel_w(double r, double H) const
+{
+  const double s = r / H;
+  if (s >= 1.0) return 0.0;
+  const double iH3 = 1.0 / (H * H * H);
+  const double t = 1.0 - s;
+  switch (kernel) {
+    case KERNEL_LUCY:
+      return 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t * t * t;
+    case KERNEL_WENDLAND:
+      return 21.0 / (2.0 * PI) * iH3 * t * t * t * t * (1.0 + 4.0 * s);
+    default: {
+      const double q = 2.0 * s;
+      const double sigma = 8.0 / PI * iH3;
+      if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+      const double u = 2.0 - q;
+      return sigma * 0.25 * u * u * u;
+    }
+  }
+}
+
+double PairSPHTabEOS::kernel_wfd(double r, double H) const
+{
+  const double s = r / H;
+  if (s >= 1.0) return 0.0;
+  const double iH2 = 1.0 / (H * H);
+  const double iH5 = iH2 * iH2 / H;
+  const double t = 1.0 - s;
+  switch (kernel) {
+    case KERNEL_LUCY:
+      return -315.0 / (4.0 * PI) * iH5 * t * t;
+    case KERNEL_WENDLAND:
+      return -210.0 / PI * iH5 * t * t * t;
+    default: {
+      const double q = 2.0 * s;
+      const double sigma = 8.0 / PI / (H * H * H);
+      if (q < 1.0) return sigma * 4.0 * iH2 * (-3.0 + 2.25 * q);
+      const double u = 2.0 - q;
+      return -sigma * 3.0 * iH2 * u * u / q;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHTabEOS::grow_peratom()
+{
+  if (atom->nmax <= nmax) return;
+  nmax = atom->nmax;
+  memory->destroy(p_over_rho2);
+  memory->destroy(csound);
+  memory->destroy(astress);
+  memory->destroy(pressure);
+  memory->destroy(rho_sum);
+  memory->create(p_over_rho2, nmax, "sph/tabeos:p_over_rho2");
+  memory->create(csound, nmax, "sph/tabeos:csound");
+  memory->create(astress, nmax, "sph/tabeos:astress");
+  memory->create(pressure, nmax, "sph/tabeos:pressure");
+  memory->create(rho_sum, nmax, "sph/tabeos:rho_sum");
+}
+
+/* ----------------------------------------------------------------------
+   EOS for owned and ghost atoms: P_i, c_i, P_i/rho_i^2 and the artificial
+   stress R_i, once per atom per step (hoisted out of the pair loop).
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::eos_peratom(int nall)
+{
+  const double *rho = atom->rho;
+  const double *esph = atom->esph;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int use_rmass = atom->rmass_flag;
+  const double *cf = coef.data();
+
+  for (int i = 0; i < nall; i++) {
+    const double rh = rho[i];
+    if (!(rh >= rho_lo && rh <= rho_hi))
+      error->one(FLERR,
+                 "sph/tabeos: atom {} has density {} (pg/um^3) outside the EOS table range "
+                 "[{}, {}] of {}; the run is unstable or the table too narrow",
+                 tag[i], rh, rho_lo, rho_hi, table_file);
+    int k = static_cast<int>((rh - rho_lo) * inv_drho_tab);
+    if (k > ntab - 2) k = ntab - 2;
+    const double t = (rh - rho_lo) * inv_drho_tab - k;
+    const double *a = cf + NCOEF * k;
+    const double pref = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
+    const double dpref = (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3])) * inv_drho_tab;
+    const double gam = a[4] + t * (a[5] + t * (a[6] + t * a[7]));
+    const double dgam = (a[5] + t * (2.0 * a[6] + 3.0 * t * a[7])) * inv_drho_tab;
+    const double eref = a[8] + t * (a[9] + t * (a[10] + t * a[11]));
+    const double deref = (a[9] + t * (2.0 * a[10] + 3.0 * t * a[11])) * inv_drho_tab;
+
+    const double m = use_rmass ? rmass[i] : mass[type[i]];
+    const double e = esph[i] / m;    // specific internal energy (um^2/us^2)
+    const double de = e - eref;
+    const double p = pref + gam * rh * de;
+    // c^2 = dP/drho at constant entropy = (dP/drho)_e + (P/rho^2) (dP/de)_rho
+    const double c2 = dpref + (gam + rh * dgam) * de - gam * rh * deref + p * gam / rh;
+    if (!(c2 > 0.0))
+      error->one(FLERR,
+                 "sph/tabeos: atom {} has c^2 = {} <= 0 (rho = {} pg/um^3, e = {} um^2/us^2); "
+                 "the EOS is not stable there",
+                 tag[i], c2, rh, e);
+    pressure[i] = p;
+    p_over_rho2[i] = p / (rh * rh);
+    csound[i] = csound_local ? std::sqrt(c2) : csound_const;
+    astress[i] = (p < 0.0) ? -astress_eps * p / (rh * rh) : 0.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   density re-initialisation by summation, rho_i = sum_j m_j W_ij (incl. j = i)
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::reinit_density()
+{
+  double **x = atom->x;
+  double *rho = atom->rho;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int use_rmass = atom->rmass_flag;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+
+  for (int i = 0; i < nall; i++) rho_sum[i] = 0.0;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double mi = use_rmass ? rmass[i] : mass[itype];
+    rho_sum[i] += mi * kernel_w(0.0, cut[itype][itype]);
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0];
+      const double dy = x[i][1] - x[j][1];
+      const double dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const double w = kernel_w(std::sqrt(rsq), cut[itype][jtype]);
+      const double mj = use_rmass ? rmass[j] : mass[jtype];
+      rho_sum[i] += mj * w;
+      if (newton_pair || j < nlocal) rho_sum[j] += mi * w;
+    }
+  }
+  if (newton_pair) comm->reverse_comm(this, 1);
+  for (int i = 0; i < nlocal; i++) rho[i] = rho_sum[i];
+  comm_mode = COMM_RHO;
+  comm->forward_comm(this, 1);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHTabEOS::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  grow_peratom();
+
+  // fix sph copies v into vest for owned atoms at setup, after the ghosts were
+  // sent: refresh ghost rho, esph and vest so ranks see the same state.
+  if (update->setupflag) {
+    comm_mode = COMM_SETUP;
+    comm->forward_comm(this, 5);
+  }
+  if (reinit_every > 0 && !update->setupflag && update->ntimestep % reinit_every == 0)
+    reinit_density();
+
+  double **x = atom->x;
+  double **f = atom->f;
+  double **vest = atom->vest;
+  const double *rho = atom->rho;
+  double *drho = atom->drho;
+  double *desph = atom->desph;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int use_rmass = atom->rmass_flag;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+
+  eos_peratom(nall);
+
+  const bool do_av = (alpha != 0.0 || beta != 0.0);
+  const bool do_morris = (mu_visc != 0.0);
+  const bool do_astress = (astress_eps != 0.0);
+  const bool do_delta = (delta_coeff != 0.0);
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double vxi = vest[i][0], vyi = vest[i][1], vzi = vest[i][2];
+    const int itype = type[i];
+    const double mi = use_rmass ? rmass[i] : mass[itype];
+    const double rhoi = rho[i];
+    const double pri = p_over_rho2[i];
+    const double ci = csound[i];
+    const double Ri = astress[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = xi - x[j][0];
+      const double dy = yi - x[j][1];
+      const double dz = zi - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const int jtype = type[j];
+      if (rsq >= cutsq[itype][jtype]) continue;
+
+      const double H = cut[itype][jtype];
+      const double r = std::sqrt(rsq);
+      const double wfd = kernel_wfd(r, H);
+      const double mj = use_rmass ? rmass[j] : mass[jtype];
+      const double rhoj = rho[j];
+
+      const double dvx = vxi - vest[j][0];
+      const double dvy = vyi - vest[j][1];
+      const double dvz = vzi - vest[j][2];
+      const double dvdr = dx * dvx + dy * dvy + dz * dvz;
+
+      double pterm = pri + p_over_rho2[j];
+
+      // Monaghan (1992) artificial viscosity, approaching pairs only
+      if (do_av && dvdr < 0.0) {
+        const double hs = smoothing_length(H);
+        const double muij = hs * dvdr / (rsq + 0.01 * hs * hs);
+        const double cbar = 0.5 * (ci + csound[j]);
+        const double rhobar = 0.5 * (rhoi + rhoj);
+        pterm += (-alpha * cbar * muij + beta * muij * muij) / rhobar;
+      }
+
+      // Monaghan (2000) artificial stress: (R_i + R_j) (W(r)/W(dp))^n
+      if (do_astress) {
+        const double Rij = Ri + astress[j];
+        if (Rij != 0.0) {
+          const double fw = kernel_w(r, H) / kernel_w(astress_dp, H);
+          pterm += Rij * std::pow(fw, astress_n);
+        }
+      }
+
+      const double fpair = -mi * mj * pterm * wfd;
+      double fvisc = 0.0;
+      if (do_morris) fvisc = 2.0 * mu_visc * mi * mj * wfd / (rhoi * rhoj);
+
+      const double dv2 = dvx * dvx + dvy * dvy + dvz * dvz;
+      const double deltaE = -0.5 * (fpair * dvdr + fvisc * dv2);
+
+      const double fx = dx * fpair + dvx * fvisc;
+      const double fy = dy * fpair + dvy * fvisc;
+      const double fz = dz * fpair + dvz * fvisc;
+      fxi += fx;
+      fyi += fy;
+      fzi += fz;
+      drhoi += mj * dvdr * wfd;
+      desphi += deltaE;
+
+      double ddi = 0.0, ddj = 0.0;
+      if (do_delta) {
+        // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
+        const double hs = smoothing_length(H);
+        const double k = 2.0 * delta_coeff * hs * c_ref * wfd * (rhoi - rhoj);
+        ddi = k * mj / rhoj;
+        ddj = -k * mi / rhoi;
+        drhoi += ddi;
+      }
+
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+        drho[j] += mi * dvdr * wfd + ddj;
+        desph[j] += deltaE;
+      }
+
+      if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    drho[i] += drhoi;
+    desph[i] += desphi;
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
+     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [reinit N]
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::settings(int narg, char **arg)
+{
+  if (narg < 1) error->all(FLERR, "Illegal pair_style sph/tabeos command: missing EOS table file");
+  table_file = arg[0];
+  int iarg = 1;
+  auto need = [&](int n, const char *kw) {
+    if (iarg + n >= narg)
+      error->all(FLERR, "Illegal pair_style sph/tabeos command: {} needs {} value(s)", kw, n);
+  };
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (kw == "kernel") {
+      need(1, "kernel");
+      const std::string k = arg[iarg + 1];
+      if (k == "cubic") kernel = KERNEL_CUBIC;
+      else if (k == "lucy") kernel = KERNEL_LUCY;
+      else if (k == "wendland") kernel = KERNEL_WENDLAND;
+      else error->all(FLERR, "pair_style sph/tabeos: unknown kernel {}; allowed: cubic, lucy, wendland", k);
+      iarg += 2;
+    } else if (kw == "artificial") {
+      need(2, "artificial");
+      alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      beta = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (alpha < 0.0 || beta < 0.0) error->all(FLERR, "pair_style sph/tabeos: artificial alpha and beta must be >= 0");
+      iarg += 3;
+    } else if (kw == "morris") {
+      need(1, "morris");
+      mu_visc = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (mu_visc < 0.0) error->all(FLERR, "pair_style sph/tabeos: morris viscosity must be >= 0");
+      iarg += 2;
+    } else if (kw == "csound") {
+      need(1, "csound");
+      if (strcmp(arg[iarg + 1], "local") == 0) {
+        csound_local = 1;
+      } else {
+        csound_local = 0;
+        csound_const = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (csound_const <= 0.0) error->all(FLERR, "pair_style sph/tabeos: csound must be 'local' or > 0");
+      }
+      iarg += 2;
+    } else if (kw == "astress") {
+      need(3, "astress");
+      astress_eps = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      astress_n = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      astress_dp = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+      if (astress_eps < 0.0 || astress_n <= 0.0 || astress_dp <= 0.0)
+        error->all(FLERR, "pair_style sph/tabeos: astress needs EPS >= 0, N > 0, DP > 0");
+      iarg += 4;
+    } else if (kw == "delta") {
+      need(1, "delta");
+      delta_coeff = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (delta_coeff < 0.0) error->all(FLERR, "pair_style sph/tabeos: delta must be >= 0");
+      iarg += 2;
+    } else if (kw == "reinit") {
+      need(1, "reinit");
+      reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (reinit_every < 0) error->all(FLERR, "pair_style sph/tabeos: reinit must be >= 0 steps");
+      iarg += 2;
+    } else {
+      error->all(FLERR,
+                 "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
+                 "csound, astress, delta, reinit",
+                 kw);
+    }
+  }
+  read_table(table_file);
+}
+
+/* ----------------------------------------------------------------------
+   table file (written by lammps_drops.eos.table): '#' comments, then
+     TABEOS 1
+     N <n>
+     RANGE <rho_lo> <rho_hi>
+     RHO0 <rho_ref>
+   and n rows: rho P_ref dP_ref/drho Gamma dGamma/drho e_ref de_ref/drho
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::read_table(const std::string &file)
+{
+  std::vector<double> rows;
+  double hdr[4] = {0.0, 0.0, 0.0, 0.0};    // n, lo, hi, rho0
+  int ok = 1;
+  std::string why;
+  if (comm->me == 0) {
+    std::ifstream in(file);
+    if (!in) {
+      ok = 0;
+      why = "cannot open file";
+    }
+    std::string line;
+    int n = -1, version = -1;
+    while (ok && std::getline(in, line)) {
+      const auto pos = line.find('#');
+      if (pos != std::string::npos) line.erase(pos);
+      std::istringstream ls(line);
+      std::string key;
+      if (!(ls >> key)) continue;
+      if (key == "TABEOS") {
+        ls >> version;
+      } else if (key == "N") {
+        ls >> n;
+      } else if (key == "RANGE") {
+        ls >> hdr[1] >> hdr[2];
+      } else if (key == "RHO0") {
+        ls >> hdr[3];
+      } else {
+        std::istringstream rs(line);
+        double v;
+        int cnt = 0;
+        while (rs >> v) {
+          rows.push_back(v);
+          cnt++;
+        }
+        if (cnt != 7) {
+          ok = 0;
+          why = "a data row does not have 7 columns";
+        }
+      }
+    }
+    if (ok && version != 1) { ok = 0; why = "missing or unsupported 'TABEOS 1' header"; }
+    if (ok && n < 2) { ok = 0; why = "N must be >= 2"; }
+    if (ok && (int) rows.size() != 7 * n) { ok = 0; why = "row count differs from N"; }
+    if (ok && !(hdr[2] > hdr[1])) { ok = 0; why = "RANGE must have rho_hi > rho_lo"; }
+    if (ok && !(hdr[3] > 0.0)) { ok = 0; why = "RHO0 must be > 0"; }
+    hdr[0] = n;
+    if (ok) {
+      const double d = (hdr[2] - hdr[1]) / (n - 1);
+      for (int k = 0; k < n; k++)
+        if (std::fabs(rows[7 * k] - (hdr[1] + k * d)) > 1e-9 * d) {
+          ok = 0;
+          why = "the rho column is not the uniform grid given by RANGE and N";
+          break;
+        }
+    }
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok) {
+    if (comm->me == 0) error->one(FLERR, "pair_style sph/tabeos: bad EOS table {}: {}", file, why);
+    error->all(FLERR, "pair_style sph/tabeos: bad EOS table {}", file);
+  }
+  MPI_Bcast(hdr, 4, MPI_DOUBLE, 0, world);
+  ntab = static_cast<int>(hdr[0]);
+  rows.resize(7 * ntab);
+  MPI_Bcast(rows.data(), 7 * ntab, MPI_DOUBLE, 0, world);
+
+  rho_lo = hdr[1];
+  rho_hi = hdr[2];
+  rho_ref = hdr[3];
+  drho_tab = (rho_hi - rho_lo) / (ntab - 1);
+  inv_drho_tab = 1.0 / drho_tab;
+
+  // cubic Hermite coefficients in t = (rho - rho_k)/drho for each interval
+  coef.assign(static_cast<size_t>(NCOEF) * (ntab - 1), 0.0);
+  for (int k = 0; k < ntab - 1; k++) {
+    const double *r0 = &rows[7 * k];
+    const double *r1 = &rows[7 * (k + 1)];
+    for (int fn = 0; fn < 3; fn++) {
+      const double f0 = r0[1 + 2 * fn], d0 = r0[2 + 2 * fn] * drho_tab;
+      const double f1 = r1[1 + 2 * fn], d1 = r1[2 + 2 * fn] * drho_tab;
+      double *a = &coef[NCOEF * k + 4 * fn];
+      a[0] = f0;
+      a[1] = d0;
+      a[2] = 3.0 * (f1 - f0) - 2.0 * d0 - d1;
+      a[3] = 2.0 * (f0 - f1) + d0 + d1;
+    }
+  }
+  if (!(rho_ref >= rho_lo && rho_ref <= rho_hi))
+    error->all(FLERR, "pair_style sph/tabeos: RHO0 {} outside the table range", rho_ref);
+  // reference sound speed at rho_ref and e = e_ref(rho_ref), for delta-SPH
+  {
+    int k = static_cast<int>((rho_ref - rho_lo) * inv_drho_tab);
+    if (k > ntab - 2) k = ntab - 2;
+    const double t = (rho_ref - rho_lo) * inv_drho_tab - k;
+    const double *a = &coef[NCOEF * k];
+    const double pref = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
+    const double dpref = (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3])) * inv_drho_tab;
+    const double gam = a[4] + t * (a[5] + t * (a[6] + t * a[7]));
+    const double deref = (a[9] + t * (2.0 * a[10] + 3.0 * t * a[11])) * inv_drho_tab;
+    const double c2 = dpref - gam * rho_ref * deref + pref * gam / rho_ref;
+    if (!(c2 > 0.0)) error->all(FLERR, "pair_style sph/tabeos: c^2 <= 0 at RHO0 in {}", file);
+    c_ref = csound_local ? std::sqrt(c2) : csound_const;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHTabEOS::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(cut, n + 1, n + 1, "pair:cut");
+}
+
+/* pair_coeff I J H   (H = kernel support radius, um) */
+
+void PairSPHTabEOS::coeff(int narg, char **arg)
+{
+  if (narg != 3)
+    error->all(FLERR, "Incorrect args for pair_coeff of sph/tabeos: expected I J H (support radius)");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double cut_one = utils::numeric(FLERR, arg[2], false, lmp);
+  if (cut_one <= 0.0) error->all(FLERR, "pair_coeff sph/tabeos: support radius must be > 0");
+  if (astress_eps > 0.0 && astress_dp >= cut_one)
+    error->all(FLERR, "pair_coeff sph/tabeos: astress spacing DP must be < the support radius");
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      cut[i][j] = cut_one;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+void PairSPHTabEOS::init_style()
+{
+  if (ntab < 2) error->all(FLERR, "pair_style sph/tabeos: no EOS table loaded");
+  neighbor->add_request(this);
+}
+
+double PairSPHTabEOS::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0)
+    error->all(FLERR, "pair sph/tabeos: pair_coeff not set for types {} {}", i, j);
+  cut[j][i] = cut[i][j];
+  return cut[i][j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  int m = 0;
+  const double *rho = atom->rho;
+  if (comm_mode == COMM_RHO) {
+    for (int ii = 0; ii < n; ii++) buf[m++] = rho[list_[ii]];
+  } else {
+    const double *esph = atom->esph;
+    double **vest = atom->vest;
+    for (int ii = 0; ii < n; ii++) {
+      const int j = list_[ii];
+      buf[m++] = rho[j];
+      buf[m++] = esph[j];
+      buf[m++] = vest[j][0];
+      buf[m++] = vest[j][1];
+      buf[m++] = vest[j][2];
+    }
+  }
+  return m;
+}
+
+void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  double *rho = atom->rho;
+  if (comm_mode == COMM_RHO) {
+    for (int i = first; i < last; i++) rho[i] = buf[m++];
+  } else {
+    double *esph = atom->esph;
+    double **vest = atom->vest;
+    for (int i = first; i < last; i++) {
+      rho[i] = buf[m++];
+      esph[i] = buf[m++];
+      vest[i][0] = buf[m++];
+      vest[i][1] = buf[m++];
+      vest[i][2] = buf[m++];
+    }
+  }
+}
+
+int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) buf[m++] = rho_sum[i];
+  return m;
+}
+
+void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  for (int ii = 0; ii < n; ii++) rho_sum[list_[ii]] += buf[ii];
+}
+
+/* per-atom pressure (kPa) for fix pair: fix ID all pair N sph/tabeos pressure 0 */
+
+void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
+{
+  if (strcmp(name, "pressure") == 0) {
+    ncol = 0;
+    return (void *) pressure;
+  }
+  return nullptr;
+}
+
+double PairSPHTabEOS::memory_usage()
+{
+  return 5.0 * nmax * sizeof(double) + coef.size() * sizeof(double);
+}

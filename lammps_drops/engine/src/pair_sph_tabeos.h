@@ -1,0 +1,85 @@
+/* lammps-drops: pair style sph/tabeos
+ *
+ * SPH for atom_style sph with fix sph: continuity density, momentum and
+ * internal-energy equations with a tabulated Mie-Grueneisen-form equation of
+ * state P = P_ref(rho) + Gamma(rho) rho (e - e_ref(rho)).  The discrete
+ * equations are written down in docs/equations.md; this file follows them.
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef LAMMPS_DROPS_PAIR_SPH_TABEOS_H
+#define LAMMPS_DROPS_PAIR_SPH_TABEOS_H
+
+#include "pair.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairSPHTabEOS : public Pair {
+ public:
+  PairSPHTabEOS(class LAMMPS *);
+  ~PairSPHTabEOS() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void *extract_peratom(const char *, int &) override;
+  double memory_usage() override;
+
+  enum { KERNEL_CUBIC = 0, KERNEL_LUCY = 1, KERNEL_WENDLAND = 2 };
+
+ protected:
+  // --- settings -----------------------------------------------------------
+  std::string table_file;
+  int kernel;              // one of KERNEL_*
+  double alpha, beta;      // Monaghan artificial viscosity (dimensionless)
+  double mu_visc;          // Newtonian dynamic viscosity (pg/(um us)), Morris form
+  int csound_local;        // 1: c from the EOS per atom; 0: constant csound_const
+  double csound_const;     // sound speed used in viscosity and delta-SPH (um/us)
+  double astress_eps;      // Monaghan (2000) artificial stress: epsilon
+  double astress_n;        // exponent n
+  double astress_dp;       // initial particle spacing (um) for W(dp)
+  double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
+  int reinit_every;        // summation re-initialisation interval in steps (0 = off)
+
+  // --- per type-pair ------------------------------------------------------
+  double **cut;    // kernel support radius H (um) = LAMMPS cutoff
+
+  // --- EOS table: uniform grid in rho, cubic Hermite per interval ----------
+  int ntab;
+  double rho_lo, rho_hi, drho_tab, inv_drho_tab;
+  double rho_ref;          // reference density from the table header
+  double c_ref;            // sound speed at rho_ref, e = e_ref (um/us)
+  // per interval k, for f in {P_ref, Gamma, e_ref}: f(t) = a0 + t (a1 + t (a2 + t a3))
+  std::vector<double> coef;    // ntab-1 intervals x 12 coefficients
+
+  // --- per-atom work arrays (owned + ghost) --------------------------------
+  int nmax;
+  double *p_over_rho2;    // P_i / rho_i^2
+  double *csound;         // c_i (um/us)
+  double *astress;        // R_i of the artificial stress
+  double *pressure;       // P_i (kPa), exposed to fix pair / dumps
+  double *rho_sum;        // summation density accumulator
+  int comm_mode;
+  bool reinit_done_this_step;
+
+  void allocate();
+  void read_table(const std::string &file);
+  void grow_peratom();
+  void eos_peratom(int nall);
+  void reinit_density();
+  double kernel_w(double r, double h) const;
+  double kernel_wfd(double r, double h) const;
+  double smoothing_length(double H) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
