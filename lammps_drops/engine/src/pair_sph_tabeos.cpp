@@ -40,7 +40,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   restartinfo = 0;    // the deck re-issues pair_style and pair_coeff after read_restart
   single_enable = 0;
   comm_forward = 5;
-  comm_reverse = 1;
+  comm_reverse = 2;
 
   kernel = KERNEL_CUBIC;
   alpha = beta = 0.0;
@@ -52,6 +52,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   astress_dp = 0.0;
   delta_coeff = 0.0;
   reinit_every = 0;
+  reinit_shepard = 0;
 
   cut = nullptr;
   ntab = 0;
@@ -59,9 +60,8 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  p_over_rho2 = csound = astress = pressure = rho_sum = nullptr;
+  p_over_rho2 = csound = astress = pressure = rho_sum = vol_sum = nullptr;
   comm_mode = COMM_SETUP;
-  reinit_done_this_step = false;
 }
 
 PairSPHTabEOS::~PairSPHTabEOS()
@@ -76,6 +76,7 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(astress);
   memory->destroy(pressure);
   memory->destroy(rho_sum);
+  memory->destroy(vol_sum);
 }
 
 /* ----------------------------------------------------------------------
@@ -144,11 +145,13 @@ void PairSPHTabEOS::grow_peratom()
   memory->destroy(astress);
   memory->destroy(pressure);
   memory->destroy(rho_sum);
+  memory->destroy(vol_sum);
   memory->create(p_over_rho2, nmax, "sph/tabeos:p_over_rho2");
   memory->create(csound, nmax, "sph/tabeos:csound");
   memory->create(astress, nmax, "sph/tabeos:astress");
   memory->create(pressure, nmax, "sph/tabeos:pressure");
   memory->create(rho_sum, nmax, "sph/tabeos:rho_sum");
+  memory->create(vol_sum, nmax, "sph/tabeos:vol_sum");
 }
 
 /* ----------------------------------------------------------------------
@@ -204,7 +207,9 @@ void PairSPHTabEOS::eos_peratom(int nall)
 }
 
 /* ----------------------------------------------------------------------
-   density re-initialisation by summation, rho_i = sum_j m_j W_ij (incl. j = i)
+   density re-initialisation by summation (including j = i):
+     sum:     rho_i = sum_j m_j W_ij                                (paper Eq. 5)
+     shepard: rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij       (zeroth-order MLS)
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::reinit_density()
@@ -219,7 +224,7 @@ void PairSPHTabEOS::reinit_density()
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
 
-  for (int i = 0; i < nall; i++) rho_sum[i] = 0.0;
+  for (int i = 0; i < nall; i++) rho_sum[i] = vol_sum[i] = 0.0;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -230,7 +235,9 @@ void PairSPHTabEOS::reinit_density()
     const int i = ilist[ii];
     const int itype = type[i];
     const double mi = use_rmass ? rmass[i] : mass[itype];
-    rho_sum[i] += mi * kernel_w(0.0, cut[itype][itype]);
+    const double w0 = kernel_w(0.0, cut[itype][itype]);
+    rho_sum[i] += mi * w0;
+    vol_sum[i] += mi / rho[i] * w0;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
@@ -244,11 +251,18 @@ void PairSPHTabEOS::reinit_density()
       const double w = kernel_w(std::sqrt(rsq), cut[itype][jtype]);
       const double mj = use_rmass ? rmass[j] : mass[jtype];
       rho_sum[i] += mj * w;
-      if (newton_pair || j < nlocal) rho_sum[j] += mi * w;
+      vol_sum[i] += mj / rho[j] * w;
+      if (newton_pair || j < nlocal) {
+        rho_sum[j] += mi * w;
+        vol_sum[j] += mi / rho[i] * w;
+      }
     }
   }
-  if (newton_pair) comm->reverse_comm(this, 1);
-  for (int i = 0; i < nlocal; i++) rho[i] = rho_sum[i];
+  if (newton_pair) comm->reverse_comm(this, 2);
+  if (reinit_shepard)
+    for (int i = 0; i < nlocal; i++) rho[i] = rho_sum[i] / vol_sum[i];
+  else
+    for (int i = 0; i < nlocal; i++) rho[i] = rho_sum[i];
   comm_mode = COMM_RHO;
   comm->forward_comm(this, 1);
 }
@@ -398,7 +412,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [reinit N]
+     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [reinit N sum|shepard]
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -455,10 +469,13 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       if (delta_coeff < 0.0) error->all(FLERR, "pair_style sph/tabeos: delta must be >= 0");
       iarg += 2;
     } else if (kw == "reinit") {
-      need(1, "reinit");
+      need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (reinit_every < 0) error->all(FLERR, "pair_style sph/tabeos: reinit must be >= 0 steps");
-      iarg += 2;
+      if (strcmp(arg[iarg + 2], "sum") == 0) reinit_shepard = 0;
+      else if (strcmp(arg[iarg + 2], "shepard") == 0) reinit_shepard = 1;
+      else error->all(FLERR, "pair_style sph/tabeos: reinit N sum|shepard, not {}", arg[iarg + 2]);
+      iarg += 3;
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
@@ -683,13 +700,20 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   const int last = first + n;
-  for (int i = first; i < last; i++) buf[m++] = rho_sum[i];
+  for (int i = first; i < last; i++) {
+    buf[m++] = rho_sum[i];
+    buf[m++] = vol_sum[i];
+  }
   return m;
 }
 
 void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  for (int ii = 0; ii < n; ii++) rho_sum[list_[ii]] += buf[ii];
+  int m = 0;
+  for (int ii = 0; ii < n; ii++) {
+    rho_sum[list_[ii]] += buf[m++];
+    vol_sum[list_[ii]] += buf[m++];
+  }
 }
 
 /* per-atom pressure (kPa) for fix pair: fix ID all pair N sph/tabeos pressure 0 */
@@ -705,5 +729,5 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 
 double PairSPHTabEOS::memory_usage()
 {
-  return 5.0 * nmax * sizeof(double) + coef.size() * sizeof(double);
+  return 6.0 * nmax * sizeof(double) + coef.size() * sizeof(double);
 }

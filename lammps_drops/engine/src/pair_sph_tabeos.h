@@ -48,6 +48,7 @@ class PairSPHTabEOS : public Pair {
   double astress_dp;       // initial particle spacing (um) for W(dp)
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
+  int reinit_shepard;      // 0: rho = sum m W (paper Eq. 5); 1: Shepard-normalised
 
   // --- per type-pair ------------------------------------------------------
   double **cut;    // kernel support radius H (um) = LAMMPS cutoff
@@ -67,8 +68,8 @@ class PairSPHTabEOS : public Pair {
   double *astress;        // R_i of the artificial stress
   double *pressure;       // P_i (kPa), exposed to fix pair / dumps
   double *rho_sum;        // summation density accumulator
+  double *vol_sum;        // Shepard denominator sum_j (m_j/rho_j) W_ij
   int comm_mode;
-  bool reinit_done_this_step;
 
   void allocate();
   void read_table(const std::string &file);

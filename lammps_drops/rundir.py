@@ -1,0 +1,110 @@
+"""A run folder: everything LAMMPS needs, written before anything runs.
+
+    in.lammps       the deck (runs unchanged with lmp -in in.lammps, or under mpirun)
+    particles.data  the particles (atom_style sph, drop index as molecule id)
+    eos.table       the EOS table read by pair style sph/tabeos
+    scenario.toml   the resolved scenario it all came from
+    manifest.json   status (generated, running, finished, failed), versions, hash, wall times
+"""
+from __future__ import annotations
+
+import json
+import logging
+import platform
+import time
+from pathlib import Path
+
+from . import __version__
+from .eos import TableGrid, write_table
+from .errors import ScenarioError
+from .geometry import ParticleSet, build_particles
+from .io import atomic_write_text
+from .scenario import Scenario
+
+log = logging.getLogger(__name__)
+
+FILES = ("in.lammps", "particles.data", "eos.table", "scenario.toml", "manifest.json")
+
+
+def make_particles(scenario: Scenario) -> ParticleSet:
+    num = scenario.numerics
+    drops = [(d.centre_um, d.diameter_um) for d in scenario.drops]
+    return build_particles(drops, num.lattice, num.spacing_um, scenario.eos().rho0,
+                           [d.velocities for d in scenario.drops])
+
+
+def read_manifest(run_dir: str | Path) -> dict:
+    p = Path(run_dir) / "manifest.json"
+    return json.loads(p.read_text()) if p.is_file() else {}
+
+
+def update_manifest(run_dir: str | Path, **fields) -> dict:
+    m = read_manifest(run_dir)
+    m.update(fields)
+    atomic_write_text(Path(run_dir) / "manifest.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
+    return m
+
+
+def generate(scenario: Scenario, out_dir: str | Path | None = None, force: bool = False) -> Path:
+    """Write the run folder for ``scenario``; refuses to overwrite a finished run unless ``force``."""
+    from .engine.datafile import write_data_file
+    from .engine.deck import render_deck
+
+    t0 = time.perf_counter()
+    out = Path(out_dir if out_dir is not None else scenario.run.output_dir)
+    old = read_manifest(out)
+    if old.get("status") in ("finished", "running") and not force:
+        raise ScenarioError(f"{out} holds a {old['status']} run; choose another folder or pass --force")
+    out.mkdir(parents=True, exist_ok=True)
+    particles = make_particles(scenario)
+    eos = scenario.eos()
+    num = scenario.numerics
+    write_table(eos, out / "eos.table", TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n))
+    write_data_file(out / "particles.data", particles, margin_um=2 * num.support_um,
+                    title=f"lammps-drops {scenario.name} {scenario.content_hash()}")
+    atomic_write_text(out / "in.lammps", render_deck(scenario, particles))
+    atomic_write_text(out / "scenario.toml", scenario.to_toml())
+    for stale in ("traj.lammpstrj", "log.lammps", "thermo.csv", "final.restart"):
+        (out / stale).unlink(missing_ok=True)
+    ts = scenario.timestep()
+    manifest = {
+        "status": "generated",
+        "scenario": scenario.name,
+        "scenario_hash": scenario.content_hash(),
+        "particles": len(particles),
+        "particles_per_drop": particles.counts().tolist(),
+        "mass_pg": particles.mass_pg,
+        "spacing_um": num.spacing_um,
+        "dt_us": ts.dt_us,
+        "dt_reason": ts.reason,
+        "steps": scenario.steps(),
+        "versions": _versions(),
+        "generate_wall_s": round(time.perf_counter() - t0, 3),
+    }
+    atomic_write_text(out / "manifest.json", json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    log.info("wrote %s: %d particles, %d steps of %.4g us", out, len(particles), manifest["steps"]["total"], ts.dt_us)
+    return out
+
+
+def _versions() -> dict:
+    import importlib.metadata as md
+
+    v = {"lammps_drops": __version__, "python": platform.python_version()}
+    for pkg in ("lammps", "numpy", "MDAnalysis", "h5py"):
+        try:
+            v[pkg] = md.version(pkg)
+        except md.PackageNotFoundError:
+            v[pkg] = None
+    v["git_commit"] = _git_commit()
+    return v
+
+
+def _git_commit() -> str | None:
+    import subprocess
+
+    try:
+        r = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
+                           cwd=Path(__file__).resolve().parent)
+        return r.stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        return None

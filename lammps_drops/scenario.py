@@ -1,0 +1,542 @@
+"""Scenarios: drops, material, numerics and run control, validated at construction.
+
+A :class:`Scenario` is immutable; every default is resolved when it is made
+(the particle spacing from a target count, drop velocities from "towards a
+point at a speed", the time step from the CFL and viscous limits).  It loads
+from and writes to TOML, and has a stable content hash.  Every error is a
+:class:`~lammps_drops.errors.ScenarioError` naming the field, the value and what
+is allowed, raised before any expensive work.
+
+Units (micro, see :mod:`lammps_drops.units`) are in every field name.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from .errors import EOSError, ScenarioError
+from .eos import EOS_NAMES, make_eos
+from .eos.models import EOS
+from .geometry import LATTICES, spacing_for_count
+
+KERNELS = ("cubic", "lucy", "wendland")
+#: "sum": rho_i = sum_j m_j W_ij (paper Eq. 5); "shepard": divided by sum_j (m_j/rho_j) W_ij,
+#: which keeps rho0 at a free surface where the plain sum misses the kernel's outer part
+REINIT_MODES = ("shepard", "sum")
+PAIR_STYLES = ("tabeos", "sph/taitwater", "sph/taitwater/morris", "sdpd/taitwater/isothermal")
+#: the built-in styles hard-code Tait with gamma = 7 and the Lucy kernel
+BUILTIN_STYLES = PAIR_STYLES[1:]
+MIN_PARTICLES_PER_DROP = 100
+#: about 2 KB a particle in LAMMPS and the dumps' buffers: refuse what cannot fit in memory
+MAX_PARTICLES = 5_000_000
+
+
+# --------------------------------------------------------------------------- helpers
+
+def _fail(path: str, value, allowed: str):
+    raise ScenarioError(f"{path} = {value!r}: {allowed}")
+
+
+def _num(path, value, *, gt=None, ge=None, le=None, integer=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        _fail(path, value, "must be a number" if not integer else "must be an integer")
+    if integer and not float(value).is_integer():
+        _fail(path, value, "must be an integer")
+    if not math.isfinite(value):
+        _fail(path, value, "must be finite")
+    if gt is not None and not value > gt:
+        _fail(path, value, f"must be > {gt}")
+    if ge is not None and not value >= ge:
+        _fail(path, value, f"must be >= {ge}")
+    if le is not None and not value <= le:
+        _fail(path, value, f"must be <= {le}")
+    return int(value) if integer else float(value)
+
+
+def _vec3(path, value):
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        _fail(path, value, "must be a list of 3 numbers")
+    return tuple(_num(f"{path}[{i}]", v) for i, v in enumerate(value))
+
+
+def _choice(path, value, allowed):
+    if value not in allowed:
+        _fail(path, value, f"must be one of {', '.join(map(str, allowed))}")
+    return value
+
+
+def _known_keys(path, data: dict, cls):
+    names = {f.name for f in dataclasses.fields(cls) if f.init}
+    unknown = set(data) - names
+    if unknown:
+        where = f"{path}." if path else ""
+        raise ScenarioError(f"unknown key(s) {', '.join(where + k for k in sorted(unknown))}; "
+                            f"allowed in {path or 'the top level'}: {', '.join(sorted(names))}")
+
+
+# --------------------------------------------------------------------------- parts
+
+@dataclass(frozen=True)
+class Drop:
+    """One drop: centre (um), diameter (um), and its initial velocity.
+
+    The velocity is either ``velocity_mps`` (a vector) or ``speed_mps`` towards the
+    point ``towards_um``; ``angular_velocity_rad_per_us`` adds a rigid rotation about
+    the centre, and ``velocity_field`` (Python only: a callable of the positions
+    relative to the centre, in um, returning m/s, or an (n,3) array) adds any field.
+    """
+
+    centre_um: tuple
+    diameter_um: float
+    velocity_mps: tuple | None = None
+    towards_um: tuple | None = None
+    speed_mps: float | None = None
+    angular_velocity_rad_per_us: tuple = (0.0, 0.0, 0.0)
+    velocity_field: Callable | np.ndarray | None = field(default=None, compare=False, repr=False)
+
+    def _validate(self, path: str) -> "Drop":
+        centre = _vec3(f"{path}.centre_um", self.centre_um)
+        diameter = _num(f"{path}.diameter_um", self.diameter_um, gt=0)
+        omega = _vec3(f"{path}.angular_velocity_rad_per_us", self.angular_velocity_rad_per_us)
+        towards, speed = self.towards_um, self.speed_mps
+        if towards is not None or speed is not None:
+            if self.velocity_mps is not None and towards is not None:
+                raise ScenarioError(f"{path}: give either velocity_mps or towards_um with speed_mps, not both")
+            if towards is None or speed is None:
+                raise ScenarioError(f"{path}: towards_um and speed_mps must be given together")
+            towards = _vec3(f"{path}.towards_um", towards)
+            speed = _num(f"{path}.speed_mps", speed, ge=0)
+            d = np.subtract(towards, centre)
+            n = np.linalg.norm(d)
+            if n == 0:
+                _fail(f"{path}.towards_um", list(towards), "must differ from the drop's centre")
+            velocity = tuple(float(v) for v in d / n * speed)
+        elif self.velocity_mps is not None:
+            velocity = _vec3(f"{path}.velocity_mps", self.velocity_mps)
+        else:
+            velocity = (0.0, 0.0, 0.0)
+        vf = self.velocity_field
+        if vf is not None and not callable(vf):
+            vf = np.asarray(vf, dtype=float)
+            if vf.ndim != 2 or vf.shape[1] != 3 or not np.all(np.isfinite(vf)):
+                _fail(f"{path}.velocity_field", f"array of shape {vf.shape}", "must be a finite (n, 3) array")
+        return Drop(centre, diameter, velocity, towards, speed, omega, vf)
+
+    @property
+    def radius_um(self) -> float:
+        return 0.5 * self.diameter_um
+
+    def velocities(self, x_um: np.ndarray) -> np.ndarray:
+        """Initial velocities (m/s) of particles at absolute positions x_um (n,3)."""
+        rel = x_um - np.asarray(self.centre_um)
+        v = np.tile(np.asarray(self.velocity_mps, dtype=float), (len(x_um), 1))
+        v += np.cross(np.asarray(self.angular_velocity_rad_per_us), rel)  # rad/us * um = m/s
+        if self.velocity_field is not None:
+            extra = self.velocity_field(rel) if callable(self.velocity_field) else self.velocity_field
+            extra = np.asarray(extra, dtype=float)
+            if extra.shape != v.shape:
+                raise ScenarioError(f"velocity_field gives shape {extra.shape}; the drop has {len(v)} particles")
+            v += extra
+        return v
+
+    def max_speed_mps(self) -> float:
+        s = float(np.linalg.norm(self.velocity_mps)) + float(np.linalg.norm(self.angular_velocity_rad_per_us)) * self.radius_um
+        if self.velocity_field is not None and not callable(self.velocity_field):
+            s += float(np.max(np.linalg.norm(self.velocity_field, axis=1)))
+        return s
+
+
+@dataclass(frozen=True)
+class Material:
+    """Fluid: EOS by name with optional parameter overrides, and Newtonian viscosity.
+
+    ``eos`` is one of lammps_drops.eos.EOS_NAMES ("paper" = the paper's polynomial
+    EOS with its water constants); ``eos_params`` overrides its parameters
+    (kPa, pg/um^3, um/us); ``viscosity_mpas`` is the dynamic viscosity in mPa s
+    (the micro unit; water about 1.0) used by the Morris viscous term (0 = off).
+    """
+
+    eos: str = "paper"
+    eos_params: dict = field(default_factory=dict)
+    viscosity_mpas: float = 0.0
+
+    def _validate(self, path: str) -> "Material":
+        _choice(f"{path}.eos", self.eos, EOS_NAMES)
+        if not isinstance(self.eos_params, dict):
+            _fail(f"{path}.eos_params", self.eos_params, "must be a table of numbers")
+        params = {k: _num(f"{path}.eos_params.{k}", v) for k, v in sorted(self.eos_params.items())}
+        try:
+            make_eos(self.eos, **params)
+        except EOSError as exc:
+            raise ScenarioError(f"{path}.eos_params: {exc}") from None
+        visc = _num(f"{path}.viscosity_mpas", self.viscosity_mpas, ge=0)
+        return Material(self.eos, params, visc)
+
+    def make_eos(self) -> EOS:
+        return make_eos(self.eos, **self.eos_params)
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Discretisation and the pair style's options.
+
+    ``spacing_um`` (particle spacing, cube root of the volume per particle) or
+    ``particles`` (a target total count; the spacing is solved for it).
+    ``support_spacings``: the kernel support radius H (= the LAMMPS cutoff) in
+    spacings.  ``cfl``: the acoustic time step factor, dt = cfl * spacing / (c_max + v_max).
+    ``alpha``, ``beta``: Monaghan artificial viscosity.  ``reinit_every``: density
+    re-initialisation by summation every this many steps (0 = never), ``reinit_mode``
+    "shepard" (default; normalised, exact for a uniform density up to a free surface) or
+    "sum" (the paper's Eq. 5, which lowers the density of surface particles by up to half).
+    ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
+    ``delta``: delta-SPH density diffusion coefficient (0 = off).
+    ``dt_us``: an explicit time step; refused when above the stability limit.
+    """
+
+    lattice: str = "sc"
+    spacing_um: float | None = None
+    particles: int | None = None
+    kernel: str = "cubic"
+    support_spacings: float = 2.6
+    cfl: float = 0.25
+    alpha: float = 0.1
+    beta: float = 0.0
+    reinit_every: int = 30
+    reinit_mode: str = "shepard"
+    astress_eps: float = 0.2
+    astress_n: float = 4.0
+    delta: float = 0.0
+    pair_style: str = "tabeos"
+    skin_spacings: float = 0.3
+    dt_us: float | None = None
+    table_rho_min: float = 0.5
+    table_rho_max: float = 1.5
+    table_n: int = 2001
+
+    def _validate(self, path: str, diameters) -> "Numerics":
+        d = {}
+        d["lattice"] = _choice(f"{path}.lattice", self.lattice, LATTICES)
+        d["kernel"] = _choice(f"{path}.kernel", self.kernel, KERNELS)
+        d["pair_style"] = _choice(f"{path}.pair_style", self.pair_style, PAIR_STYLES)
+        d["support_spacings"] = _num(f"{path}.support_spacings", self.support_spacings, gt=1.0, le=6.0)
+        d["cfl"] = _num(f"{path}.cfl", self.cfl, gt=0, le=1.0)
+        d["alpha"] = _num(f"{path}.alpha", self.alpha, ge=0)
+        d["beta"] = _num(f"{path}.beta", self.beta, ge=0)
+        d["reinit_every"] = _num(f"{path}.reinit_every", self.reinit_every, ge=0, integer=True)
+        d["reinit_mode"] = _choice(f"{path}.reinit_mode", self.reinit_mode, REINIT_MODES)
+        d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
+        d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
+        d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
+        d["skin_spacings"] = _num(f"{path}.skin_spacings", self.skin_spacings, gt=0, le=2.0)
+        d["table_rho_min"] = _num(f"{path}.table_rho_min", self.table_rho_min, gt=0)
+        d["table_rho_max"] = _num(f"{path}.table_rho_max", self.table_rho_max, gt=d["table_rho_min"])
+        d["table_n"] = _num(f"{path}.table_n", self.table_n, ge=2, integer=True)
+        d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0)
+        if d["pair_style"] in BUILTIN_STYLES and d["kernel"] != "lucy":
+            _fail(f"{path}.kernel", self.kernel, f"must be lucy with pair_style {d['pair_style']} (its fixed kernel)")
+        particles = None if self.particles is None else _num(f"{path}.particles", self.particles, ge=1, integer=True)
+        if self.spacing_um is not None:
+            spacing = _num(f"{path}.spacing_um", self.spacing_um, gt=0)
+        elif particles is not None:
+            if particles > MAX_PARTICLES:
+                _fail(f"{path}.particles", particles, f"must be <= {MAX_PARTICLES} (memory of this machine)")
+            spacing = spacing_for_count(d["lattice"], diameters, particles)
+        else:
+            raise ScenarioError(f"{path}: give spacing_um or particles")
+        d["spacing_um"] = spacing
+        d["particles"] = particles
+        return Numerics(**d)
+
+    @property
+    def support_um(self) -> float:
+        """Kernel support radius H (um), the LAMMPS cutoff."""
+        return self.support_spacings * self.spacing_um
+
+
+@dataclass(frozen=True)
+class RunControl:
+    """End time (us), dump and thermo intervals (us), output folder, MPI ranks."""
+
+    end_time_us: float = 0.1
+    dump_interval_us: float | None = None
+    thermo_interval_us: float | None = None
+    output_dir: str | None = None
+    ranks: int = 1
+
+    def _validate(self, path: str, name: str) -> "RunControl":
+        end = _num(f"{path}.end_time_us", self.end_time_us, gt=0)
+        dump = end / 20 if self.dump_interval_us is None else _num(f"{path}.dump_interval_us", self.dump_interval_us, gt=0)
+        thermo = end / 100 if self.thermo_interval_us is None else _num(f"{path}.thermo_interval_us", self.thermo_interval_us, gt=0)
+        if dump > end:
+            _fail(f"{path}.dump_interval_us", dump, f"must be <= end_time_us = {end}")
+        ranks = _num(f"{path}.ranks", self.ranks, ge=1, le=1024, integer=True)
+        out = self.output_dir if self.output_dir is not None else f"runs/{name}"
+        if not isinstance(out, str) or not out:
+            _fail(f"{path}.output_dir", out, "must be a non-empty path")
+        return RunControl(end, dump, thermo, out, ranks)
+
+
+@dataclass(frozen=True)
+class TimeStep:
+    """The time step and the limits it came from (us)."""
+
+    dt_us: float
+    acoustic_us: float
+    viscous_us: float
+    c_max_mps: float
+    v_max_mps: float
+    reason: str
+
+
+# --------------------------------------------------------------------------- scenario
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    drops: tuple
+    material: Material = field(default_factory=Material)
+    numerics: Numerics = field(default_factory=Numerics)
+    run: RunControl = field(default_factory=RunControl)
+    description: str = ""
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name.strip() or any(c in self.name for c in "/\\ \t\n"):
+            _fail("name", self.name, "must be a non-empty word without spaces or slashes")
+        drops = self.drops
+        if isinstance(drops, Drop):
+            drops = (drops,)
+        if not isinstance(drops, (list, tuple)) or not drops:
+            _fail("drops", drops, "must be a non-empty list of drops")
+        resolved = []
+        for i, d in enumerate(drops):
+            if isinstance(d, dict):
+                _known_keys(f"drops[{i}]", d, Drop)
+                d = Drop(**d)
+            if not isinstance(d, Drop):
+                _fail(f"drops[{i}]", d, "must be a Drop or a table")
+            resolved.append(d._validate(f"drops[{i}]"))
+        for i in range(len(resolved)):
+            for j in range(i + 1, len(resolved)):
+                a, b = resolved[i], resolved[j]
+                dist = float(np.linalg.norm(np.subtract(a.centre_um, b.centre_um)))
+                if dist < a.radius_um + b.radius_um:
+                    raise ScenarioError(
+                        f"drops[{i}] and drops[{j}] overlap: centres {dist:.4g} um apart, radii sum "
+                        f"{a.radius_um + b.radius_um:.4g} um; move them apart")
+        mat = self.material if isinstance(self.material, Material) else self._part("material", self.material, Material)
+        num = self.numerics if isinstance(self.numerics, Numerics) else self._part("numerics", self.numerics, Numerics)
+        run = self.run if isinstance(self.run, RunControl) else self._part("run", self.run, RunControl)
+        mat = mat._validate("material")
+        num = num._validate("numerics", [d.diameter_um for d in resolved])
+        run = run._validate("run", self.name)
+        if num.pair_style in BUILTIN_STYLES and mat.eos != "tait":
+            _fail("material.eos", mat.eos, f"must be tait with numerics.pair_style = {num.pair_style} (it hard-codes Tait)")
+        if num.pair_style == "sph/taitwater" and mat.viscosity_mpas:
+            _fail("material.viscosity_mpas", mat.viscosity_mpas, "must be 0 with sph/taitwater (use sph/taitwater/morris)")
+        for i, d in enumerate(resolved):
+            est = math.pi / 6 * d.diameter_um**3 / num.spacing_um**3
+            if est < MIN_PARTICLES_PER_DROP:
+                raise ScenarioError(
+                    f"drops[{i}].diameter_um = {d.diameter_um}: about {est:.0f} particles at spacing "
+                    f"{num.spacing_um:.4g} um; need >= {MIN_PARTICLES_PER_DROP} per drop: lower "
+                    f"numerics.spacing_um or raise numerics.particles")
+        total = sum(math.pi / 6 * d.diameter_um**3 for d in resolved) / num.spacing_um**3
+        if total > MAX_PARTICLES:
+            raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
+        try:
+            from .eos.table import TableGrid
+            TableGrid(num.table_rho_min * mat.make_eos().rho0, num.table_rho_max * mat.make_eos().rho0,
+                      num.table_n).check(mat.make_eos())
+        except EOSError as exc:
+            raise ScenarioError(f"numerics.table_*: {exc}") from None
+        object.__setattr__(self, "drops", tuple(resolved))
+        object.__setattr__(self, "material", mat)
+        object.__setattr__(self, "numerics", num)
+        object.__setattr__(self, "run", run)
+        if not isinstance(self.description, str):
+            _fail("description", self.description, "must be a string")
+        ts = self.timestep()
+        if num.dt_us is not None and num.dt_us > ts.dt_us * (1 + 1e-12):
+            _fail("numerics.dt_us", num.dt_us, f"must be <= the stability limit {ts.dt_us:.4g} us ({ts.reason})")
+
+    @staticmethod
+    def _part(name, data, cls):
+        if not isinstance(data, dict):
+            _fail(name, data, "must be a table")
+        _known_keys(name, data, cls)
+        return cls(**data)
+
+    # ------------------------------------------------------------------ derived
+    def eos(self) -> EOS:
+        return self.material.make_eos()
+
+    def timestep(self) -> TimeStep:
+        """dt = min(cfl * spacing / (c_max + v_max), 0.125 spacing^2 rho0 / mu).
+
+        c_max is the largest sound speed on the reference curve for 0.98..1.02 rho0
+        (the water-hammer compression rho c v of a 30 m/s impact is about 2 %);
+        v_max the largest initial particle speed.  The viscous limit applies only with
+        a physical viscosity.  An explicit numerics.dt_us is used if below the limit.
+        """
+        eos = self.eos()
+        rho = eos.rho0 * np.linspace(0.98, 1.02, 41)
+        c_max = float(np.sqrt(np.max(eos.sound_speed_sq(rho))))
+        v_max = max(d.max_speed_mps() for d in self.drops)
+        s = self.numerics.spacing_um
+        acoustic = self.numerics.cfl * s / (c_max + v_max)
+        mu = self.material.viscosity_mpas
+        viscous = 0.125 * s * s * eos.rho0 / mu if mu > 0 else math.inf
+        limit = min(acoustic, viscous)
+        reason = (f"acoustic: {self.numerics.cfl} x spacing {s:.4g} um / (c_max {c_max:.5g} + v_max {v_max:.4g} m/s)"
+                  if acoustic <= viscous else f"viscous: 0.125 spacing^2 rho0/mu, mu = {mu} mPa s")
+        dt = limit if self.numerics.dt_us is None else min(self.numerics.dt_us, limit)
+        if self.numerics.dt_us is not None and self.numerics.dt_us <= limit:
+            reason = f"numerics.dt_us given, below the limit {limit:.4g} us ({reason})"
+        return TimeStep(dt, acoustic, viscous, c_max, v_max, reason)
+
+    def steps(self) -> dict:
+        """Step counts: total, dump and thermo intervals (at least 1)."""
+        dt = self.timestep().dt_us
+        total = max(1, math.ceil(self.run.end_time_us / dt - 1e-9))
+        return {"total": total,
+                "dump": max(1, round(self.run.dump_interval_us / dt)),
+                "thermo": max(1, round(self.run.thermo_interval_us / dt))}
+
+    # ------------------------------------------------------------------ (de)serialise
+    def to_dict(self) -> dict:
+        def clean(obj):
+            if isinstance(obj, tuple):
+                return [clean(v) for v in obj]
+            if isinstance(obj, dict):
+                return {k: clean(v) for k, v in obj.items() if v is not None}
+            return obj
+
+        drops = []
+        for i, d in enumerate(self.drops):
+            if d.velocity_field is not None:
+                raise ScenarioError(f"drops[{i}].velocity_field is a Python object and cannot be written to TOML")
+            dd = {f.name: getattr(d, f.name) for f in dataclasses.fields(Drop) if f.name != "velocity_field"}
+            if d.towards_um is not None:
+                dd.pop("velocity_mps")  # derived from towards_um and speed_mps
+            drops.append(clean(dd))
+        out = {"name": self.name, "description": self.description}
+        for part in ("material", "numerics", "run"):
+            out[part] = clean(dataclasses.asdict(getattr(self, part)))
+        out["drops"] = drops
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Scenario":
+        if not isinstance(data, dict):
+            raise ScenarioError("a scenario must be a table")
+        _known_keys("", data, cls)
+        for key in ("name", "drops"):
+            if key not in data:
+                raise ScenarioError(f"missing required key {key!r}")
+        data = copy.deepcopy(data)
+        return cls(**data)
+
+    def to_toml(self) -> str:
+        import tomli_w
+
+        return tomli_w.dumps(self.to_dict())
+
+    @classmethod
+    def from_toml(cls, text: str) -> "Scenario":
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ScenarioError(f"malformed TOML: {exc}") from None
+        return cls.from_dict(data)
+
+    @classmethod
+    def load(cls, path: str | Path) -> "Scenario":
+        p = Path(path)
+        if not p.is_file():
+            raise ScenarioError(f"scenario file {p} does not exist")
+        return cls.from_toml(p.read_text())
+
+    def content_hash(self) -> str:
+        """SHA-256 (first 16 hex digits) of the canonical JSON of the resolved scenario.
+
+        The output folder and the rank count do not change the physics and are left out.
+        """
+        d = self.to_dict_for_hash()
+        blob = json.dumps(d, sort_keys=True, separators=(",", ":"), default=repr).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+    def to_dict_for_hash(self) -> dict:
+        try:
+            d = self.to_dict()
+        except ScenarioError:  # a Python velocity field: hash its description instead
+            d = dataclasses.replace(self, drops=tuple(dataclasses.replace(x, velocity_field=None) for x in self.drops)).to_dict()
+            d["velocity_fields"] = [_describe_field(x.velocity_field) for x in self.drops]
+        d["run"].pop("output_dir", None)
+        d["run"].pop("ranks", None)
+        d.pop("description", None)
+        return d
+
+    def with_overrides(self, overrides: dict[str, Any]) -> "Scenario":
+        """A new scenario with dotted-key overrides applied, e.g. {"numerics.particles": 3000}."""
+        d = self.to_dict()
+        for key, value in overrides.items():
+            parts = key.split(".")
+            target = d
+            for i, p in enumerate(parts[:-1]):
+                if p.startswith("drops[") and p.endswith("]"):
+                    idx = int(p[6:-1])
+                    if idx >= len(d["drops"]):
+                        raise ScenarioError(f"--set {key}: there are {len(d['drops'])} drops")
+                    target = d["drops"][idx]
+                elif p in target and isinstance(target[p], dict):
+                    target = target[p]
+                else:
+                    raise ScenarioError(f"--set {key}: {'.'.join(parts[:i + 1])} is not a section of the scenario")
+            leaf = parts[-1]
+            target[leaf] = value
+            if parts[:-1] == ["numerics"] and leaf == "particles":
+                target.pop("spacing_um", None)
+            if parts[:-1] == ["numerics"] and leaf == "spacing_um":
+                target.pop("particles", None)
+            if leaf == "velocity_mps":
+                target.pop("towards_um", None)
+                target.pop("speed_mps", None)
+            if leaf in ("towards_um", "speed_mps"):
+                target.pop("velocity_mps", None)
+            if parts == ["run", "end_time_us"]:
+                d["run"].pop("dump_interval_us", None) if "run.dump_interval_us" not in overrides else None
+                d["run"].pop("thermo_interval_us", None) if "run.thermo_interval_us" not in overrides else None
+        return Scenario.from_dict(d)
+
+
+def _describe_field(vf):
+    if vf is None:
+        return None
+    if callable(vf):
+        return f"callable:{getattr(vf, '__module__', '')}.{getattr(vf, '__qualname__', repr(vf))}"
+    return "array:" + hashlib.sha256(np.ascontiguousarray(vf, dtype=float).tobytes()).hexdigest()[:16]
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """'numerics.particles=3000' -> ('numerics.particles', 3000); values are TOML literals
+    (numbers, true/false, "strings", [lists]); a bare word is taken as a string."""
+    if "=" not in text:
+        raise ScenarioError(f"--set {text!r}: expected KEY=VALUE")
+    key, raw = text.split("=", 1)
+    key, raw = key.strip(), raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
