@@ -1,0 +1,137 @@
+"""The ``lammps-drops`` command line.
+
+Exit codes: 0 success, 2 bad input (scenario, arguments), 3 LAMMPS or plugin failure.
+"""
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+
+from . import __version__
+from .errors import LammpsDropsError, ScenarioError
+from .presets import PAPER_CASES, preset, preset_names
+from .scenario import Scenario, parse_override
+
+log = logging.getLogger("lammps_drops")
+
+EXIT_INPUT, EXIT_RUN = 2, 3
+
+
+def load_scenario(spec: str, overrides: list[str] | None = None) -> Scenario:
+    """A preset name or a TOML file, with --set KEY=VALUE overrides applied."""
+    p = Path(spec)
+    if p.suffix == ".toml" or p.is_file():
+        scenario = Scenario.load(p)
+    elif spec in preset_names():
+        scenario = preset(spec)
+    else:
+        raise ScenarioError(f"{spec!r} is neither a TOML file nor a preset; presets: {', '.join(preset_names())}")
+    if overrides:
+        scenario = scenario.with_overrides(dict(parse_override(o) for o in overrides))
+    return scenario
+
+
+def _is_run_dir(spec: str) -> bool:
+    p = Path(spec)
+    return p.is_dir() and (p / "in.lammps").is_file() and (p / "scenario.toml").is_file()
+
+
+def cmd_presets(args) -> int:
+    for name, (_, _, text) in PAPER_CASES.items():
+        sys.stdout.write(f"{name:14s} {text}\n")
+    return 0
+
+
+def cmd_new(args) -> int:
+    sys.stdout.write(preset(args.preset).to_toml())
+    return 0
+
+
+def _generate(args) -> Path:
+    from .rundir import generate
+
+    overrides = list(args.set or [])
+    if getattr(args, "np", None):
+        overrides.append(f"run.ranks={args.np}")
+    if args.output:
+        overrides.append(f'run.output_dir="{args.output}"')
+    scenario = load_scenario(args.scenario, overrides)
+    return generate(scenario, force=args.force)
+
+
+def cmd_generate(args) -> int:
+    out = _generate(args)
+    sys.stdout.write(f"{out}\n")
+    return 0
+
+
+def cmd_run(args) -> int:
+    if args.engine != "lammps":
+        raise ScenarioError(f"--engine {args.engine}: only 'lammps' is available in this version")
+    from .engine.runner import run_folder
+
+    if _is_run_dir(args.scenario):
+        if args.set:
+            raise ScenarioError("--set applies to a scenario, not to an existing run folder; edit scenario.toml "
+                                "and run `lammps-drops generate` again")
+        run_dir = Path(args.scenario)
+    else:
+        run_dir = _generate(args)
+    record = run_folder(run_dir, ranks=args.np, progress=not args.no_progress)
+    log.info("finished %s: %d steps in %.1f s on %d rank(s)", record.run_dir, record.steps, record.wall_s, record.ranks)
+    sys.stdout.write(f"{record.run_dir}\n")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="lammps-drops", description="Colliding liquid drops with LAMMPS's SPH package.")
+    p.add_argument("--version", action="version", version=f"lammps-drops {__version__}")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="more log output (-vv for debug)")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser("presets", help="list the preset scenarios")
+    s.set_defaults(func=cmd_presets)
+
+    s = sub.add_parser("new", help="print an editable scenario TOML of a preset")
+    s.add_argument("preset", choices=preset_names())
+    s.set_defaults(func=cmd_new)
+
+    def scenario_args(s):
+        s.add_argument("scenario", help="preset name or scenario TOML file")
+        s.add_argument("-o", "--output", help="run folder (default: the scenario's run.output_dir)")
+        s.add_argument("--set", action="append", metavar="KEY=VALUE",
+                       help="override a scenario field by dotted key, e.g. numerics.particles=3000")
+        s.add_argument("--force", action="store_true", help="overwrite a finished run folder")
+
+    s = sub.add_parser("generate", help="write the run folder (deck, particles, EOS table) without running")
+    scenario_args(s)
+    s.set_defaults(func=cmd_generate)
+
+    s = sub.add_parser("run", help="generate and run a scenario, or run an existing run folder")
+    scenario_args(s)
+    s.add_argument("--np", type=int, default=None, help="MPI ranks (default: the scenario's run.ranks)")
+    s.add_argument("--engine", default="lammps", choices=["lammps"], help="simulation engine")
+    s.add_argument("--no-progress", action="store_true", help="no progress bar")
+    s.set_defaults(func=cmd_run)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    level = logging.WARNING - 10 * min(args.verbose + 1, 2)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return args.func(args)
+    except ScenarioError as exc:
+        log.error("%s", exc)
+        return EXIT_INPUT
+    except LammpsDropsError as exc:
+        log.error("%s", exc)
+        return EXIT_RUN
+
+
+if __name__ == "__main__":
+    sys.exit(main())
