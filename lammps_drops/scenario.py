@@ -200,7 +200,10 @@ class Numerics:
     "shepard" (default; normalised, exact for a uniform density up to a free surface) or
     "sum" (the paper's Eq. 5, which lowers the density of surface particles by up to half).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
-    ``delta``: delta-SPH density diffusion coefficient (0 = off).
+    ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
+    artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
+    delta-SPH a perturbed drop leaves the EOS table within a few thousand steps
+    (tests/test_stability.py).
     ``dt_us``: an explicit time step; refused when above the stability limit.
     """
 
@@ -216,7 +219,7 @@ class Numerics:
     reinit_mode: str = "shepard"
     astress_eps: float = 0.2
     astress_n: float = 4.0
-    delta: float = 0.0
+    delta: float = 0.1
     pair_style: str = "tabeos"
     skin_spacings: float = 0.3
     dt_us: float | None = None
