@@ -360,7 +360,14 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
         const double Rij = Ri + astress[j];
         if (Rij != 0.0) {
           const double fw = kernel_w(r, H) / kernel_w(astress_dp, H);
-          pterm += Rij * std::pow(fw, astress_n);
+          double fwn;
+          if (astress_n == 4.0) {
+            const double fw2 = fw * fw;
+            fwn = fw2 * fw2;    // the usual n = 4 without pow()
+          } else {
+            fwn = std::pow(fw, astress_n);
+          }
+          pterm += Rij * fwn;
         }
       }
 
