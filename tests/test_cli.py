@@ -64,6 +64,21 @@ def test_run_two_ranks(tmp_path):
     deck = (out / "in.lammps").read_text()
     assert "comm_style      tiled" in deck and "balance" in deck
     assert (out / "traj.lammpstrj").stat().st_size > 0
+    # the same folder with the mpich wheel's mpirun and the wheel's lmp
+    from lammps_drops.engine.plugin import mpi_bin
+    from lammps_drops.engine.runner import mpi_env
+
+    env = mpi_env()
+    env.pop("LAMMPS_PLUGIN_PATH", None)
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    r = subprocess.run([str(mpi_bin("mpirun")), "-np", "2", "lmp", "-in", "in.lammps", "-log", "lmp.log"], cwd=out,
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    a, b = parse_thermo((out / "log.lammps").read_text()), parse_thermo((out / "lmp.log").read_text())
+    assert len(a) == len(b) > 1
+    for ra, rb in zip(a, b):  # thermo prints 10 digits; the runs differ in summation order only
+        for k in ra:
+            assert rb[k] == pytest.approx(ra[k], rel=1e-9, abs=1e-9), k
 
 
 def test_lammps_error_is_reported_with_its_text(tmp_path, caplog):
