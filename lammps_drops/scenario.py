@@ -26,6 +26,7 @@ import numpy as np
 from .errors import EOSError, ScenarioError
 from .eos import EOS_NAMES, make_eos
 from .eos.models import EOS
+from .eos.table import TableGrid
 from .geometry import LATTICES, spacing_for_count
 
 KERNELS = ("cubic", "lucy", "wendland")
@@ -358,9 +359,8 @@ class Scenario:
         if total > MAX_PARTICLES:
             raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
         try:
-            from .eos.table import TableGrid
-            TableGrid(num.table_rho_min * mat.make_eos().rho0, num.table_rho_max * mat.make_eos().rho0,
-                      num.table_n).check(mat.make_eos())
+            eos = mat.make_eos()
+            TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n).check(eos)
         except EOSError as exc:
             raise ScenarioError(f"numerics.table_*: {exc}") from None
         object.__setattr__(self, "drops", tuple(resolved))
