@@ -12,7 +12,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import io
-import json
 import logging
 import os
 import re
@@ -95,17 +94,14 @@ def write_thermo_csv(path: Path, rows: list[dict]) -> None:
 
 
 class _Progress:
-    """Progress reporting from the fix external callback (every thermo interval)."""
+    """fix external callback: adds no force, reports the step every thermo interval."""
 
-    def __init__(self, total: int, dt_us: float, sink):
-        self.total, self.dt_us, self.sink = total, dt_us, sink
+    def __init__(self, sink):
+        self.sink = sink
         self.t0 = time.perf_counter()
-        self.start_step = None
 
     def __call__(self, caller, ntimestep, nlocal, tag, x, fext):
         fext[:] = 0.0
-        if self.start_step is None:
-            self.start_step = ntimestep
         self.sink(int(ntimestep), time.perf_counter() - self.t0)
 
 
@@ -123,7 +119,7 @@ def run_in_process(run_dir: Path, on_progress=None) -> tuple[int, float]:
             run_commands(lmp, before)
             if on_progress is not None:
                 run_commands(lmp, f"fix lammps_drops_progress all external pf/callback {every} {every}")
-                lmp.set_fix_external_callback("lammps_drops_progress", _Progress(steps, 0.0, on_progress), None)
+                lmp.set_fix_external_callback("lammps_drops_progress", _Progress(on_progress), None)
             run_commands(lmp, run_line)
             if on_progress is not None:
                 run_commands(lmp, "unfix lammps_drops_progress")
@@ -231,8 +227,3 @@ def main_worker(argv=None) -> int:
         print(f"ERROR: {exc}", flush=True)
         return 1
     return 0
-
-
-def describe(record: RunRecord) -> str:
-    return json.dumps({"run_dir": str(record.run_dir), "steps": record.steps, "wall_s": round(record.wall_s, 2),
-                       "ranks": record.ranks})
