@@ -54,7 +54,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   reinit_every = 0;
   reinit_shepard = 0;
 
-  cut = nullptr;
+  cut = hsmooth = inv_wdp = nullptr;
   ntab = 0;
   rho_lo = rho_hi = drho_tab = inv_drho_tab = 0.0;
   rho_ref = c_ref = 0.0;
@@ -70,6 +70,8 @@ PairSPHTabEOS::~PairSPHTabEOS()
     memory->destroy(setflag);
     memory->destroy(cutsq);
     memory->destroy(cut);
+    memory->destroy(hsmooth);
+    memory->destroy(inv_wdp);
   }
   memory->destroy(p_over_rho2);
   memory->destroy(csound);
@@ -155,6 +157,33 @@ void PairSPHTabEOS::grow_peratom()
 }
 
 /* ----------------------------------------------------------------------
+   table values at rho (caller checks the range): direct index, cubic Hermite
+------------------------------------------------------------------------- */
+
+PairSPHTabEOS::TableValues PairSPHTabEOS::lookup(double rho) const
+{
+  int k = static_cast<int>((rho - rho_lo) * inv_drho_tab);
+  if (k > ntab - 2) k = ntab - 2;
+  const double t = (rho - rho_lo) * inv_drho_tab - k;
+  const double *a = coef.data() + NCOEF * k;
+  TableValues v;
+  v.pref = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
+  v.dpref = (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3])) * inv_drho_tab;
+  v.gam = a[4] + t * (a[5] + t * (a[6] + t * a[7]));
+  v.dgam = (a[5] + t * (2.0 * a[6] + 3.0 * t * a[7])) * inv_drho_tab;
+  v.eref = a[8] + t * (a[9] + t * (a[10] + t * a[11]));
+  v.deref = (a[9] + t * (2.0 * a[10] + 3.0 * t * a[11])) * inv_drho_tab;
+  return v;
+}
+
+// c^2 = dP/drho at constant entropy = (dP/drho)_e + (P/rho^2) (dP/de)_rho
+double PairSPHTabEOS::sound_speed_sq(const TableValues &v, double rho, double e, double p)
+{
+  const double de = e - v.eref;
+  return v.dpref + (v.gam + rho * v.dgam) * de - v.gam * rho * v.deref + p * v.gam / rho;
+}
+
+/* ----------------------------------------------------------------------
    EOS for owned and ghost atoms: P_i, c_i, P_i/rho_i^2 and the artificial
    stress R_i, once per atom per step (hoisted out of the pair loop).
 ------------------------------------------------------------------------- */
@@ -168,8 +197,6 @@ void PairSPHTabEOS::eos_peratom(int nall)
   const int *type = atom->type;
   const tagint *tag = atom->tag;
   const int use_rmass = atom->rmass_flag;
-  const double *cf = coef.data();
-
   for (int i = 0; i < nall; i++) {
     const double rh = rho[i];
     if (!(rh >= rho_lo && rh <= rho_hi))
@@ -177,23 +204,11 @@ void PairSPHTabEOS::eos_peratom(int nall)
                  "sph/tabeos: atom {} has density {} (pg/um^3) outside the EOS table range "
                  "[{}, {}] of {}; the run is unstable or the table too narrow",
                  tag[i], rh, rho_lo, rho_hi, table_file);
-    int k = static_cast<int>((rh - rho_lo) * inv_drho_tab);
-    if (k > ntab - 2) k = ntab - 2;
-    const double t = (rh - rho_lo) * inv_drho_tab - k;
-    const double *a = cf + NCOEF * k;
-    const double pref = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
-    const double dpref = (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3])) * inv_drho_tab;
-    const double gam = a[4] + t * (a[5] + t * (a[6] + t * a[7]));
-    const double dgam = (a[5] + t * (2.0 * a[6] + 3.0 * t * a[7])) * inv_drho_tab;
-    const double eref = a[8] + t * (a[9] + t * (a[10] + t * a[11]));
-    const double deref = (a[9] + t * (2.0 * a[10] + 3.0 * t * a[11])) * inv_drho_tab;
-
+    const TableValues v = lookup(rh);
     const double m = use_rmass ? rmass[i] : mass[type[i]];
     const double e = esph[i] / m;    // specific internal energy (um^2/us^2)
-    const double de = e - eref;
-    const double p = pref + gam * rh * de;
-    // c^2 = dP/drho at constant entropy = (dP/drho)_e + (P/rho^2) (dP/de)_rho
-    const double c2 = dpref + (gam + rh * dgam) * de - gam * rh * deref + p * gam / rh;
+    const double p = v.pref + v.gam * rh * (e - v.eref);
+    const double c2 = sound_speed_sq(v, rh, e, p);
     if (!(c2 > 0.0))
       error->one(FLERR,
                  "sph/tabeos: atom {} has c^2 = {} <= 0 (rho = {} pg/um^3, e = {} um^2/us^2); "
@@ -348,7 +363,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 
       // Monaghan (1992) artificial viscosity, approaching pairs only
       if (do_av && dvdr < 0.0) {
-        const double hs = smoothing_length(H);
+        const double hs = hsmooth[itype][jtype];
         const double muij = hs * dvdr / (rsq + 0.01 * hs * hs);
         const double cbar = 0.5 * (ci + csound[j]);
         const double rhobar = 0.5 * (rhoi + rhoj);
@@ -359,7 +374,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
       if (do_astress) {
         const double Rij = Ri + astress[j];
         if (Rij != 0.0) {
-          const double fw = kernel_w(r, H) / kernel_w(astress_dp, H);
+          const double fw = kernel_w(r, H) * inv_wdp[itype][jtype];
           double fwn;
           if (astress_n == 4.0) {
             const double fw2 = fw * fw;
@@ -390,7 +405,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
       double ddi = 0.0, ddj = 0.0;
       if (do_delta) {
         // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
-        const double hs = smoothing_length(H);
+        const double hs = hsmooth[itype][jtype];
         const double k = 2.0 * delta_coeff * hs * c_ref * wfd * (rhoi - rhoj);
         ddi = k * mj / rhoj;
         ddj = -k * mi / rhoi;
@@ -595,15 +610,8 @@ void PairSPHTabEOS::read_table(const std::string &file)
     error->all(FLERR, "pair_style sph/tabeos: RHO0 {} outside the table range", rho_ref);
   // reference sound speed at rho_ref and e = e_ref(rho_ref), for delta-SPH
   {
-    int k = static_cast<int>((rho_ref - rho_lo) * inv_drho_tab);
-    if (k > ntab - 2) k = ntab - 2;
-    const double t = (rho_ref - rho_lo) * inv_drho_tab - k;
-    const double *a = &coef[NCOEF * k];
-    const double pref = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
-    const double dpref = (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3])) * inv_drho_tab;
-    const double gam = a[4] + t * (a[5] + t * (a[6] + t * a[7]));
-    const double deref = (a[9] + t * (2.0 * a[10] + 3.0 * t * a[11])) * inv_drho_tab;
-    const double c2 = dpref - gam * rho_ref * deref + pref * gam / rho_ref;
+    const TableValues v = lookup(rho_ref);
+    const double c2 = sound_speed_sq(v, rho_ref, v.eref, v.pref);
     if (!(c2 > 0.0)) error->all(FLERR, "pair_style sph/tabeos: c^2 <= 0 at RHO0 in {}", file);
     c_ref = csound_local ? std::sqrt(c2) : csound_const;
   }
@@ -620,6 +628,8 @@ void PairSPHTabEOS::allocate()
     for (int j = i; j <= n; j++) setflag[i][j] = 0;
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
   memory->create(cut, n + 1, n + 1, "pair:cut");
+  memory->create(hsmooth, n + 1, n + 1, "pair:hsmooth");
+  memory->create(inv_wdp, n + 1, n + 1, "pair:inv_wdp");
 }
 
 /* pair_coeff I J H   (H = kernel support radius, um) */
@@ -657,6 +667,10 @@ double PairSPHTabEOS::init_one(int i, int j)
   if (setflag[i][j] == 0)
     error->all(FLERR, "pair sph/tabeos: pair_coeff not set for types {} {}", i, j);
   cut[j][i] = cut[i][j];
+  // per type-pair constants of the pair loop
+  hsmooth[i][j] = hsmooth[j][i] = smoothing_length(cut[i][j]);
+  const double wdp = (astress_eps > 0.0) ? kernel_w(astress_dp, cut[i][j]) : 0.0;
+  inv_wdp[i][j] = inv_wdp[j][i] = (wdp > 0.0) ? 1.0 / wdp : 0.0;
   return cut[i][j];
 }
 

@@ -51,7 +51,9 @@ class PairSPHTabEOS : public Pair {
   int reinit_shepard;      // 0: rho = sum m W (paper Eq. 5); 1: Shepard-normalised
 
   // --- per type-pair ------------------------------------------------------
-  double **cut;    // kernel support radius H (um) = LAMMPS cutoff
+  double **cut;        // kernel support radius H (um) = LAMMPS cutoff
+  double **hsmooth;    // smoothing length h of the kernel with support cut (um)
+  double **inv_wdp;    // 1 / W(astress_dp) for the artificial stress
 
   // --- EOS table: uniform grid in rho, cubic Hermite per interval ----------
   int ntab;
@@ -70,6 +72,12 @@ class PairSPHTabEOS : public Pair {
   double *rho_sum;        // summation density accumulator
   double *vol_sum;        // Shepard denominator sum_j (m_j/rho_j) W_ij
   int comm_mode;
+
+  struct TableValues {
+    double pref, dpref, gam, dgam, eref, deref;    // P_ref, Gamma, e_ref and their d/drho
+  };
+  TableValues lookup(double rho) const;
+  static double sound_speed_sq(const TableValues &v, double rho, double e, double p);
 
   void allocate();
   void read_table(const std::string &file);
