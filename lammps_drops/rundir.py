@@ -51,6 +51,7 @@ def generate(scenario: Scenario, out_dir: str | Path | None = None, force: bool 
     from .engine.deck import render_deck
 
     t0 = time.perf_counter()
+    digest = scenario.content_hash()
     out = Path(out_dir if out_dir is not None else scenario.run.output_dir)
     old = read_manifest(out)
     if old.get("status") in ("finished", "running") and not force:
@@ -61,7 +62,7 @@ def generate(scenario: Scenario, out_dir: str | Path | None = None, force: bool 
     num = scenario.numerics
     write_table(eos, out / "eos.table", TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n))
     write_data_file(out / "particles.data", particles, margin_um=2 * num.support_um,
-                    title=f"lammps-drops {scenario.name} {scenario.content_hash()}")
+                    title=f"lammps-drops {scenario.name} {digest}")
     atomic_write_text(out / "in.lammps", render_deck(scenario, particles))
     atomic_write_text(out / "scenario.toml", scenario.to_toml())
     for stale in ("traj.lammpstrj", "log.lammps", "thermo.csv", "final.restart"):
@@ -70,7 +71,7 @@ def generate(scenario: Scenario, out_dir: str | Path | None = None, force: bool 
     manifest = {
         "status": "generated",
         "scenario": scenario.name,
-        "scenario_hash": scenario.content_hash(),
+        "scenario_hash": digest,
         "particles": len(particles),
         "particles_per_drop": particles.counts().tolist(),
         "mass_pg": particles.mass_pg,

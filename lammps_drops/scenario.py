@@ -369,7 +369,8 @@ class Scenario:
         object.__setattr__(self, "run", run)
         if not isinstance(self.description, str):
             _fail("description", self.description, "must be a string")
-        ts = self.timestep()
+        ts = self._compute_timestep()
+        object.__setattr__(self, "_timestep", ts)  # immutable scenario: computed once
         if num.dt_us is not None and num.dt_us > ts.dt_us * (1 + 1e-12):
             _fail("numerics.dt_us", num.dt_us, f"must be <= the stability limit {ts.dt_us:.4g} us ({ts.reason})")
 
@@ -385,6 +386,10 @@ class Scenario:
         return self.material.make_eos()
 
     def timestep(self) -> TimeStep:
+        """The time step and its reasons (see _compute_timestep)."""
+        return self._timestep
+
+    def _compute_timestep(self) -> TimeStep:
         """dt = min(cfl * spacing / (c_max + v_max), 0.125 spacing^2 rho0 / mu).
 
         c_max is the largest sound speed on the reference curve for 0.98..1.02 rho0
@@ -518,8 +523,10 @@ class Scenario:
             if leaf in ("towards_um", "speed_mps"):
                 target.pop("velocity_mps", None)
             if parts == ["run", "end_time_us"]:
-                d["run"].pop("dump_interval_us", None) if "run.dump_interval_us" not in overrides else None
-                d["run"].pop("thermo_interval_us", None) if "run.thermo_interval_us" not in overrides else None
+                # intervals follow the new end time unless they are overridden too
+                for interval in ("dump_interval_us", "thermo_interval_us"):
+                    if f"run.{interval}" not in overrides:
+                        d["run"].pop(interval, None)
         return Scenario.from_dict(d)
 
 

@@ -48,7 +48,7 @@ def tait_table(path, c0=1483.2, rho0=1.0):
     return write_table(make_eos("tait", c0_ref=c0, rho0=rho0), path, TableGrid.around(rho0))
 
 
-def per_atom(lmp, name, ncol=None):
+def per_atom(lmp, name):
     """A per-atom array sorted by atom id (serial runs)."""
     ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
     arr = np.array(lmp.numpy.extract_atom(name), dtype=float)

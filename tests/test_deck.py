@@ -11,7 +11,7 @@ from pathlib import Path
 import jinja2
 import pytest
 
-from lammps_drops.engine.deck import render_deck, template_dir
+from lammps_drops.engine.deck import DECK_TEMPLATE, _env, deck_variables, render_deck
 from lammps_drops.presets import preset
 from lammps_drops.rundir import make_particles
 
@@ -34,10 +34,13 @@ def test_rendered_deck_matches_stored_one():
     assert _strip_version(deck) == _strip_version(GOLDEN.read_text())
 
 
-def test_template_undefined_variable_is_an_error(tmp_path):
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(template_dir())), undefined=jinja2.StrictUndefined)
-    with pytest.raises(jinja2.UndefinedError):
-        env.get_template("drops.lmp.j2").render(name="x")
+def test_template_undefined_variable_is_an_error():
+    """The environment the deck is rendered with refuses a missing variable (StrictUndefined)."""
+    s = _scenario()
+    variables = deck_variables(s, make_particles(s))
+    del variables["alpha"]
+    with pytest.raises(jinja2.UndefinedError, match="alpha"):
+        _env().get_template(DECK_TEMPLATE).render(**variables)
 
 
 def test_builtin_pair_style_deck():

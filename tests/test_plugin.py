@@ -13,7 +13,7 @@ import pytest
 from lammps_drops.engine.datafile import write_data_file
 from lammps_drops.engine.session import open_lammps, run_commands
 from lammps_drops.errors import LammpsRunError
-from lammps_drops.eos import TableGrid, make_eos, write_table
+from lammps_drops.eos import make_eos, write_table
 from lammps_drops.geometry import ParticleSet
 
 from conftest import per_atom, random_cloud, system_commands, tait_table

@@ -8,7 +8,7 @@ import pytest
 
 from lammps_drops.errors import ScenarioError
 from lammps_drops.geometry import LATTICES, carve_drop, three_drop_layout
-from lammps_drops.presets import PAPER_PARTICLES, preset, preset_names
+from lammps_drops.presets import PAPER_PARTICLES, preset
 from lammps_drops.rundir import make_particles
 from lammps_drops.scenario import Drop, Numerics, Scenario
 
@@ -101,8 +101,8 @@ def test_presets_match_the_paper(name):
     assert abs(len(p) - PAPER_PARTICLES) <= 0.005 * PAPER_PARTICLES
     assert sorted(d.diameter_um for d in s.drops) == [10.0, 16.0, 30.0]
     speed = {"flocculation": 0.5, "coalescence": 15.0, "fragmentation": 30.0}[name]
-    for d, centre in zip(s.drops, [d.centre_um for d in s.drops]):
-        v = np.asarray(d.velocity_mps)
+    for d in s.drops:
+        centre, v = d.centre_um, np.asarray(d.velocity_mps)
         assert np.linalg.norm(v) == pytest.approx(speed, rel=1e-12)
         assert np.dot(v, centre) < 0 and np.allclose(np.cross(v, centre), 0, atol=1e-9)  # towards the origin
     # end times at least the paper's (ms -> us: x 1000)

@@ -23,7 +23,9 @@ def _rest(tmp_path, control: str):
     p = build_particles([((0, 0, 0), 10.0)], "sc", SPACING, 1.0, [lambda x: rng.normal(0, 0.5, x.shape)])
     write_table(make_eos("paper"), tmp_path / "paper.table")
     write_data_file(tmp_path / "r.data", p, margin_um=3.0)
-    dt = 0.25 * SPACING / 1612.0  # the scenario's acoustic limit for this spacing
+    eos = make_eos("paper")
+    c_max = float(np.sqrt(eos.sound_speed_sq(np.array([1.02 * eos.rho0]))[0]))
+    dt = 0.25 * SPACING / c_max  # the scenario's acoustic limit (CFL 0.25, c at 1.02 rho0)
     lmp = open_lammps()
     try:
         run_commands(lmp, system_commands(str(tmp_path / "r.data")) + f"""

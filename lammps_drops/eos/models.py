@@ -9,7 +9,7 @@ branch of the side it belongs to.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, asdict
+from dataclasses import dataclass, asdict
 from typing import ClassVar
 
 import numpy as np
