@@ -10,15 +10,8 @@ import io
 
 import numpy as np
 
-from ..geometry import ParticleSet
+from ..geometry import ParticleSet, box_bounds
 from ..io import atomic_write_text
-
-
-def box_bounds(x_um: np.ndarray, margin_um: float) -> np.ndarray:
-    """(3, 2) box enclosing the particles with a margin (um); boundary m m m grows it if needed."""
-    lo = x_um.min(axis=0) - margin_um
-    hi = x_um.max(axis=0) + margin_um
-    return np.column_stack([lo, hi])
 
 
 def write_data_file(path, particles: ParticleSet, margin_um: float, title: str = "lammps-drops") -> None:

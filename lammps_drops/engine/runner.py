@@ -10,8 +10,6 @@ its standard output and the parent draws the bar.
 from __future__ import annotations
 
 import contextlib
-import csv
-import io
 import logging
 import os
 import re
@@ -22,7 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import LammpsRunError, ScenarioError
-from ..io import atomic_write_text
+from ..io import write_thermo_csv
+from ..progress import progress_bar
 from ..rundir import read_manifest, update_manifest
 from .plugin import mpi_bin, mpi_library
 
@@ -83,16 +82,6 @@ def parse_thermo(log_text: str) -> list[dict]:
     return rows
 
 
-def write_thermo_csv(path: Path, rows: list[dict]) -> None:
-    if not rows:
-        return
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=list(rows[0]))
-    w.writeheader()
-    w.writerows(rows)
-    atomic_write_text(path, buf.getvalue())
-
-
 class _Progress:
     """fix external callback: adds no force, reports the step every thermo interval."""
 
@@ -129,20 +118,6 @@ def run_in_process(run_dir: Path, on_progress=None) -> tuple[int, float]:
     return steps, time.perf_counter() - t0
 
 
-def _bar(total: int, desc: str, dt_us: float, enabled: bool):
-    from tqdm import tqdm
-
-    bar = tqdm(total=total, desc=desc, unit="step", disable=not enabled, dynamic_ncols=True, leave=True)
-    state = {"last": 0}
-
-    def update(step: int, wall: float):
-        bar.update(step - state["last"])
-        state["last"] = step
-        bar.set_postfix_str(f"t={step * dt_us:.4g} us")
-
-    return bar, update
-
-
 def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = True) -> RunRecord:
     """Run the LAMMPS deck of a generated run folder; the manifest records status and wall time."""
     run_dir = Path(run_dir).resolve()
@@ -152,8 +127,8 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
     ranks = int(ranks or manifest.get("ranks") or 1)
     dt_us = float(manifest.get("dt_us", 0.0))
     steps = int(manifest.get("steps", {}).get("total", 0)) or split_deck((run_dir / "in.lammps").read_text())[3]
-    update_manifest(run_dir, status="running", ranks=ranks, started=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
-    bar, update = _bar(steps, run_dir.name, dt_us, progress)
+    update_manifest(run_dir, status="running", engine="lammps", ranks=ranks, started=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
+    bar, update = progress_bar(steps, run_dir.name, dt_us, progress)
     t0 = time.perf_counter()
     try:
         if ranks == 1:

@@ -38,6 +38,13 @@ class ParticleSet:
         return np.bincount(self.drop)
 
 
+def box_bounds(x_um: np.ndarray, margin_um: float) -> np.ndarray:
+    """(3, 2) box enclosing the particles with a margin (um); boundary m m m grows it if needed."""
+    lo = x_um.min(axis=0) - margin_um
+    hi = x_um.max(axis=0) + margin_um
+    return np.column_stack([lo, hi])
+
+
 def carve_drop(lattice: str, spacing_um: float, centre_um, diameter_um: float) -> np.ndarray:
     r = 0.5 * diameter_um
     pts = lattice_points(lattice, spacing_um, r + spacing_um)
