@@ -270,13 +270,15 @@ class Numerics:
 
 @dataclass(frozen=True)
 class RunControl:
-    """End time (us), dump and thermo intervals (us), output folder, MPI ranks."""
+    """End time (us), dump and thermo intervals (us), output folder, MPI ranks, and the significant
+    digits of floats in the trajectory dump (10: compact; 17: every bit of a double)."""
 
     end_time_us: float = 0.1
     dump_interval_us: float | None = None
     thermo_interval_us: float | None = None
     output_dir: str | None = None
     ranks: int = 1
+    dump_digits: int = 10
 
     def _validate(self, path: str, name: str) -> "RunControl":
         end = _num(f"{path}.end_time_us", self.end_time_us, gt=0)
@@ -288,7 +290,8 @@ class RunControl:
         out = self.output_dir if self.output_dir is not None else f"runs/{name}"
         if not isinstance(out, str) or not out:
             _fail(f"{path}.output_dir", out, "must be a non-empty path")
-        return RunControl(end, dump, thermo, out, ranks)
+        digits = _num(f"{path}.dump_digits", self.dump_digits, ge=6, le=17, integer=True)
+        return RunControl(end, dump, thermo, out, ranks, digits)
 
 
 @dataclass(frozen=True)
@@ -492,6 +495,7 @@ class Scenario:
             d["velocity_fields"] = [_describe_field(x.velocity_field) for x in self.drops]
         d["run"].pop("output_dir", None)
         d["run"].pop("ranks", None)
+        d["run"].pop("dump_digits", None)  # output precision, not physics
         d.pop("description", None)
         return d
 

@@ -70,6 +70,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet) -> dict:
         "rho0": repr(eos.rho0),
         "c0": repr(getattr(eos, "c0_ref", eos.c0)),
         "seed": 12345,
+        "dump_digits": scenario.run.dump_digits,
         "skin_um": repr(num.skin_spacings * num.spacing_um),
     }
 
