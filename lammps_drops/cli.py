@@ -68,10 +68,8 @@ def cmd_generate(args) -> int:
 
 
 def cmd_run(args) -> int:
-    if args.engine != "lammps":
-        raise ScenarioError(f"--engine {args.engine}: only 'lammps' is available in this version")
-    from .engine.runner import run_folder
-
+    if args.engine == "reference" and args.np not in (None, 1):
+        raise ScenarioError(f"--np {args.np}: the reference engine runs on one process; drop --np")
     if _is_run_dir(args.scenario):
         if args.set:
             raise ScenarioError("--set applies to a scenario, not to an existing run folder; edit scenario.toml "
@@ -79,8 +77,17 @@ def cmd_run(args) -> int:
         run_dir = Path(args.scenario)
     else:
         run_dir = _generate(args)
-    record = run_folder(run_dir, ranks=args.np, progress=not args.no_progress)
-    log.info("finished %s: %d steps in %.1f s on %d rank(s)", record.run_dir, record.steps, record.wall_s, record.ranks)
+    if args.engine == "reference":
+        from .reference.run import run_reference
+
+        record = run_reference(run_dir, progress=not args.no_progress)
+        log.info("finished %s: %d reference steps in %.1f s", record.run_dir, record.steps, record.wall_s)
+    else:
+        from .engine.runner import run_folder
+
+        record = run_folder(run_dir, ranks=args.np, progress=not args.no_progress)
+        log.info("finished %s: %d steps in %.1f s on %d rank(s)", record.run_dir, record.steps, record.wall_s,
+                 record.ranks)
     sys.stdout.write(f"{record.run_dir}\n")
     return 0
 
@@ -112,7 +119,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("run", help="generate and run a scenario, or run an existing run folder")
     scenario_args(s)
     s.add_argument("--np", type=int, default=None, help="MPI ranks (default: the scenario's run.ranks)")
-    s.add_argument("--engine", default="lammps", choices=["lammps"], help="simulation engine")
+    s.add_argument("--engine", default="lammps", choices=["lammps", "reference"],
+                   help="lammps (the deck, serial or MPI) or reference (the NumPy solver, serial)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
     s.set_defaults(func=cmd_run)
     return p

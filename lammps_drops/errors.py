@@ -27,3 +27,11 @@ class PluginError(LammpsDropsError):
 
 class LammpsRunError(LammpsDropsError):
     """LAMMPS stopped with an error; the message carries LAMMPS's own text."""
+
+
+class ReferenceRunError(LammpsDropsError):
+    """The reference solver stopped: a density left the EOS range, c^2 <= 0, or a value is not finite."""
+
+
+class TrajectoryError(LammpsDropsError):
+    """A run folder's trajectory or results are missing or unreadable."""

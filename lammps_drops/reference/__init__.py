@@ -1,0 +1,12 @@
+"""An independent NumPy implementation of the equations of docs/equations.md.
+
+It shares nothing with the LAMMPS path but the scenario, the particles and the
+EOS formulas: it never imports the deck, the runner, the plugin or ``lammps``.
+"""
+from .kernels import KERNELS, make_kernel
+from .neighbours import PairList
+from .options import PairOptions
+from .rates import PerAtomEOS, Rates
+from .solver import Solver, State
+
+__all__ = ["KERNELS", "make_kernel", "PairList", "PairOptions", "PerAtomEOS", "Rates", "Solver", "State"]

@@ -1,0 +1,76 @@
+"""The reference solver's options: one field for each keyword of ``pair_style sph/tabeos``."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import ScenarioError
+from .kernels import KERNELS
+
+
+@dataclass(frozen=True)
+class PairOptions:
+    """Every option of the pair style (docs/equations.md), micro units.
+
+    support_um       H, the kernel support radius (pair_coeff cutoff), um
+    kernel           cubic | lucy | wendland
+    alpha, beta      Monaghan artificial viscosity (``artificial``)
+    mu               Morris physical viscosity (``morris``), pg/(um us) = mPa s
+    csound_mps       None: local EOS sound speed; a number: that constant (m/s)
+    astress_eps, astress_n, astress_dp_um   artificial stress (``astress``)
+    delta            delta-SPH coefficient (``delta``)
+    reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard
+    rho_min, rho_max the EOS table range (pg/um^3); a density outside stops the run, as in LAMMPS
+    """
+
+    support_um: float
+    kernel: str = "cubic"
+    alpha: float = 0.0
+    beta: float = 0.0
+    mu: float = 0.0
+    csound_mps: float | None = None
+    astress_eps: float = 0.0
+    astress_n: float = 4.0
+    astress_dp_um: float = 0.0
+    delta: float = 0.0
+    reinit_every: int = 0
+    reinit_mode: str = "shepard"
+    rho_min: float = 0.0
+    rho_max: float = float("inf")
+
+    def __post_init__(self):
+        def bad(field, value, allowed):
+            raise ScenarioError(f"reference options: {field} = {value!r}: {allowed}")
+
+        if not self.support_um > 0:
+            bad("support_um", self.support_um, "must be > 0")
+        if self.kernel not in KERNELS:
+            bad("kernel", self.kernel, f"allowed: {', '.join(KERNELS)}")
+        for name in ("alpha", "beta", "mu", "astress_eps", "delta"):
+            if not getattr(self, name) >= 0:
+                bad(name, getattr(self, name), "must be >= 0")
+        if self.csound_mps is not None and not self.csound_mps > 0:
+            bad("csound_mps", self.csound_mps, "must be None (local) or > 0")
+        if self.astress_eps > 0 and not (self.astress_n > 0 and 0 < self.astress_dp_um < self.support_um):
+            bad("astress", (self.astress_n, self.astress_dp_um), "needs N > 0 and 0 < DP < support_um")
+        if self.reinit_every < 0:
+            bad("reinit_every", self.reinit_every, "must be >= 0 steps")
+        if self.reinit_mode not in ("sum", "shepard"):
+            bad("reinit_mode", self.reinit_mode, "allowed: sum, shepard")
+
+    @classmethod
+    def from_scenario(cls, scenario) -> "PairOptions":
+        """The options the deck gives sph/tabeos for this scenario (sph/taitwater mapped onto them)."""
+        num, mat = scenario.numerics, scenario.material
+        eos = scenario.eos()
+        table = dict(rho_min=num.table_rho_min * eos.rho0, rho_max=num.table_rho_max * eos.rho0)
+        if num.pair_style == "tabeos":
+            return cls(support_um=num.support_um, kernel=num.kernel, alpha=num.alpha, beta=num.beta,
+                       mu=mat.viscosity_mpas, astress_eps=num.astress_eps, astress_n=num.astress_n,
+                       astress_dp_um=num.spacing_um, delta=num.delta, reinit_every=num.reinit_every,
+                       reinit_mode=num.reinit_mode, **table)
+        if num.pair_style == "sph/taitwater":
+            # LAMMPS's style: Lucy kernel, Tait EOS, artificial viscosity with the constant c0, nothing else
+            return cls(support_um=num.support_um, kernel="lucy", alpha=num.alpha,
+                       csound_mps=float(getattr(eos, "c0_ref", eos.c0)))
+        raise ScenarioError(f"numerics.pair_style = {num.pair_style!r}: the reference engine implements "
+                            "'tabeos' and 'sph/taitwater'")

@@ -1,0 +1,138 @@
+"""The rates of docs/equations.md: forces, density rate and energy rate, over a pair list.
+
+Every pair is visited once (i < j) and its contribution added to both particles
+with Newton's third law, as in the plugin; the only difference from the plugin is
+the order of the floating-point sums.  The EOS is evaluated from its formula
+(:mod:`lammps_drops.eos.models`), not from the table file.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ReferenceRunError
+from .kernels import make_kernel
+from .neighbours import PairList
+from .options import PairOptions
+
+
+@dataclass
+class PerAtomEOS:
+    """P (kPa), c (m/s), P/rho^2 and the artificial-stress factor R of every atom."""
+
+    pressure: np.ndarray
+    csound: np.ndarray
+    p_over_rho2: np.ndarray
+    astress: np.ndarray
+
+
+class Rates:
+    """Evaluates f (pg um/us^2), drho (pg/um^3/us) and desph (pg um^2/us^3) for one state."""
+
+    def __init__(self, options: PairOptions, eos):
+        self.opt = options
+        self.eos = eos
+        self.kernel = make_kernel(options.kernel)
+        H = options.support_um
+        self.H = H
+        self.h = self.kernel.smoothing_length(H)
+        self.inv_wdp = 1.0 / float(self.kernel.w(options.astress_dp_um, H)) if options.astress_eps > 0 else 0.0
+        self.w0 = float(self.kernel.w(0.0, H))
+        # delta-SPH's reference sound speed: c at rho0 on the reference curve, or the constant
+        self.c_ref = options.csound_mps if options.csound_mps is not None else eos.c0
+
+    # ------------------------------------------------------------------ per atom
+    def per_atom_eos(self, rho, esph, mass, ids=None) -> PerAtomEOS:
+        opt = self.opt
+        outside = ~((rho >= opt.rho_min) & (rho <= opt.rho_max))
+        if outside.any():
+            k = int(np.flatnonzero(outside)[0])
+            raise ReferenceRunError(
+                f"reference: atom {self._id(ids, k)} has density {float(rho[k])!r} (pg/um^3) outside the EOS range "
+                f"[{opt.rho_min}, {opt.rho_max}]; the run is unstable or the range too narrow")
+        e = esph / mass
+        p = self.eos.pressure(rho, e)
+        c2 = self.eos.sound_speed_sq(rho, e)
+        if not np.all(c2 > 0):
+            k = int(np.flatnonzero(~(c2 > 0))[0])
+            raise ReferenceRunError(f"reference: atom {self._id(ids, k)} has c^2 = {float(c2[k])!r} <= 0 "
+                                    f"(rho = {float(rho[k])!r} pg/um^3, e = {float(e[k])!r} um^2/us^2)")
+        pr = p / (rho * rho)
+        c = np.sqrt(c2) if opt.csound_mps is None else np.full_like(rho, opt.csound_mps)
+        R = np.where(p < 0.0, -opt.astress_eps * pr, 0.0)
+        return PerAtomEOS(p, c, pr, R)
+
+    @staticmethod
+    def _id(ids, k):
+        return int(ids[k]) if ids is not None else k + 1
+
+    # ------------------------------------------------------------------ density summation
+    def summed_density(self, x, rho, mass, pairs: PairList) -> np.ndarray:
+        """rho_i by summation over the kernel including j = i: plain (Eq. 5) or Shepard-normalised."""
+        i, j = pairs.i, pairs.j
+        d = x[i] - x[j]
+        w = self.kernel.w(np.sqrt(np.einsum("ij,ij->i", d, d)), self.H)
+        vol = mass / rho
+        buf, on_i, on_j = pairs.buffer(2)
+        np.multiply(mass[j], w, out=on_i[:, 0])
+        np.multiply(vol[j], w, out=on_i[:, 1])
+        np.multiply(mass[i], w, out=on_j[:, 0])
+        np.multiply(vol[i], w, out=on_j[:, 1])
+        sums = pairs.scatter(buf)
+        rho_sum = sums[:, 0] + mass * self.w0
+        if self.opt.reinit_mode == "sum":
+            return rho_sum
+        return rho_sum / (sums[:, 1] + vol * self.w0)
+
+    # ------------------------------------------------------------------ the rates
+    def evaluate(self, x, vest, rho, esph, mass, pairs: PairList, ids=None):
+        """(f (n,3), drho (n,), desph (n,), PerAtomEOS) for positions x, velocity estimates vest."""
+        opt = self.opt
+        at = self.per_atom_eos(rho, esph, mass, ids)
+        i, j = pairs.i, pairs.j
+        d = x[i] - x[j]
+        rsq = np.einsum("ij,ij->i", d, d)
+        r = np.sqrt(rsq)
+        F = self.kernel.f(r, self.H)
+        mi, mj = mass[i], mass[j]
+        rhoi, rhoj = rho[i], rho[j]
+        dv = vest[i] - vest[j]
+        dvdr = np.einsum("ij,ij->i", d, dv)
+
+        pterm = at.p_over_rho2[i] + at.p_over_rho2[j]
+        if opt.alpha or opt.beta:
+            # approaching pairs only: mu_ij = 0 where v_ij . r_ij >= 0
+            muij = self.h * np.minimum(dvdr, 0.0) / (rsq + 0.01 * self.h * self.h)
+            cbar = 0.5 * (at.csound[i] + at.csound[j])
+            rhobar = 0.5 * (rhoi + rhoj)
+            pterm += (-opt.alpha * cbar * muij + opt.beta * muij * muij) / rhobar
+        if opt.astress_eps:
+            fw = self.kernel.w(r, self.H) * self.inv_wdp
+            fwn = (fw * fw) ** 2 if opt.astress_n == 4.0 else fw**opt.astress_n
+            pterm += (at.astress[i] + at.astress[j]) * fwn
+
+        # columns of the scatter buffer: f (3), drho, desph; the j half gets -f (Newton's third law)
+        buf, on_i, on_j = pairs.buffer(5)
+        fvec, dE = on_i[:, :3], on_i[:, 4]
+        fpair = -mi * mj * pterm * F
+        np.multiply(d, fpair[:, None], out=fvec)
+        np.multiply(fpair, dvdr, out=dE)
+        if opt.mu:
+            fvisc = 2.0 * opt.mu * mi * mj * F / (rhoi * rhoj)
+            fvec += dv * fvisc[:, None]
+            dE += fvisc * np.einsum("ij,ij->i", dv, dv)
+        dE *= -0.5
+        np.negative(fvec, out=on_j[:, :3])
+        on_j[:, 4] = dE
+
+        vF = dvdr * F
+        np.multiply(mj, vF, out=on_i[:, 3])
+        np.multiply(mi, vF, out=on_j[:, 3])
+        if opt.delta:
+            k = 2.0 * opt.delta * self.h * self.c_ref * F * (rhoi - rhoj)
+            on_i[:, 3] += k * mj / rhoj
+            on_j[:, 3] -= k * mi / rhoi
+
+        sums = pairs.scatter(buf)
+        return sums[:, :3], sums[:, 3], sums[:, 4], at

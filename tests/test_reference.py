@@ -1,0 +1,195 @@
+"""The NumPy reference solver: its independence, its kernels, and agreement with the LAMMPS path."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lammps_drops import crossval as cv
+from lammps_drops.errors import ReferenceRunError
+from lammps_drops.eos import make_eos
+from lammps_drops.reference import KERNELS, PairList, PairOptions, Rates, Solver, State, make_kernel
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_reference_imports_neither_lammps_nor_the_lammps_path():
+    code = r"""
+import sys, importlib.abc
+class Block(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name == "lammps" or name.startswith("lammps.") or name.startswith("lammps_drops.engine"):
+            raise ImportError(f"blocked: {name}")
+sys.meta_path.insert(0, Block())
+from lammps_drops.presets import preset
+from lammps_drops.reference.run import make_solver
+s = make_solver(preset("coalescence").with_overrides({"numerics.particles": 4000}))
+s.run(2)
+bad = [m for m in sys.modules if m == "lammps" or m.startswith("lammps_drops.engine") or m.startswith("lammps_drops.crossval")]
+assert not bad, bad
+print("ok", len(s.state))
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("ok")
+
+
+# ----------------------------------------------------------------------------- kernels
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_kernel_normalised_and_gradient_consistent(name):
+    k, H = make_kernel(name), 2.0
+    r = np.linspace(0.0, H, 200_001)
+    integral = np.trapezoid(4 * np.pi * r**2 * k.w(r, H), r)
+    # trapezoid rule on 2e5 intervals: error ~ (H/2e5)^2, far below 1e-8
+    assert abs(integral - 1.0) < 1e-8
+    rr = np.linspace(0.05, 0.95 * H, 50)
+    eps = 1e-6
+    dwdr = (k.w(rr + eps, H) - k.w(rr - eps, H)) / (2 * eps)
+    # central difference: O(eps^2) truncation plus 1e-16/eps round-off, relative to |dW/dr|
+    assert np.allclose(k.f(rr, H) * rr, dwdr, rtol=1e-7, atol=1e-9)
+    assert np.all(k.w(np.array([H, 1.5 * H]), H) == 0) and np.all(k.f(np.array([H, 1.5 * H]), H) == 0)
+    assert np.isfinite(k.f(np.array([0.0]), H)).all()
+
+
+# ----------------------------------------------------------------------------- one evaluation
+
+@pytest.fixture(scope="module")
+def drops_state():
+    return cv.perturbed_drops(600, seed=11)
+
+
+@pytest.mark.parametrize("case", cv.evaluation_cases(), ids=lambda c: f"{c.kernel}-{c.viscosity}-{c.eos}")
+def test_one_evaluation_matches_lammps(tmp_path, drops_state, case):
+    err = cv.compare_one_evaluation(case, drops_state, tmp_path)
+    # table interpolation (<= 4e-13 of A1) and summation order are the only differences
+    for key in ("f", "drho", "desph"):
+        assert err[key] < 1e-9, (key, err)
+    assert err["rms_f"] > 0 and 0.2 < err["tension_fraction"] < 0.8  # forces are not zero; both branches
+
+
+def test_reference_matches_builtin_sph_taitwater(tmp_path, drops_state):
+    """Against LAMMPS's own style, not ours: Lucy kernel, Tait EOS, constant c0, alpha only."""
+    from lammps_drops.engine.datafile import write_data_file
+    from lammps_drops.engine.session import open_lammps, run_commands
+
+    c0, alpha, H = 1483.2, 0.3, 2.6
+    eos = make_eos("tait", c0_ref=c0)
+    opt = PairOptions(support_um=H, kernel="lucy", alpha=alpha, csound_mps=c0)
+    ref = cv.reference_evaluation(drops_state, opt, eos)
+    write_data_file(tmp_path / "p.data", drops_state, margin_um=2 * H)
+    lmp = open_lammps()
+    try:
+        run_commands(lmp, cv._system(tmp_path / "p.data") + f"pair_style sph/taitwater\npair_coeff 1 1 1.0 {c0} {alpha} {H}\n"
+                     "fix integrate all sph\nrun 0\n")
+        lam = {k: cv._sorted(lmp, k) for k in ("f", "drho", "desph")}
+    finally:
+        lmp.close()
+    for key in ("f", "drho", "desph"):
+        assert cv.rel_error(lam[key], ref[key]) < 1e-9, key  # summation order only (exact Tait on both sides)
+
+
+# ----------------------------------------------------------------------------- trajectories
+
+def test_head_on_collision_matches_lammps(tmp_path):
+    sc = cv.head_on_scenario(600, steps=90, dump_every=30, reinit_every=20)
+    lam, ref = cv.run_both(sc, tmp_path)
+    rows = cv.compare_dumps(lam, ref)
+    assert [r["step"] for r in rows] == [0, 30, 60, 90]
+    for r in rows:
+        # the issue's bounds for 500 steps; 90 steps with 4 re-initialisations stay at round-off
+        assert r["dx_spacing"] < 1e-7 and r["drho_rel"] < 1e-8, r
+    assert rows[-1]["moved_spacing"] > 0.1  # the drops did move (0.24 spacings)
+    assert json.loads((ref / "manifest.json").read_text())["engine"] == "reference"
+
+
+@pytest.mark.parametrize("mode", ["shepard", "sum"])
+def test_density_reinitialisation_matches_lammps(tmp_path, mode):
+    # re-initialised every step; the plain sum (Eq. 5) lowers surface densities (docs/equations.md),
+    # so a wider table, and few steps: at this resolution it collapses the surface within 40 steps
+    # in both engines
+    sc = cv.head_on_scenario(600, steps=6, dump_every=3, reinit_every=1, reinit_mode=mode, table_rho_min=0.25)
+    lam, ref = cv.run_both(sc, tmp_path)
+    rows = cv.compare_dumps(lam, ref)
+    for r in rows:
+        assert r["dx_spacing"] < 1e-10 and r["drho_rel"] < 1e-10, r  # 6 steps: round-off, with margin
+    from lammps_drops.analysis import frames
+
+    rho = list(frames(ref))[-1].rho
+    # the two modes did act, differently: the plain sum lacks the kernel's outer part at the surface
+    if mode == "sum":
+        assert rho.min() < 0.9
+    else:
+        assert np.max(np.abs(rho - 1.0)) < 0.01  # compression at the contact only (2e-3)
+
+
+def _small_solver(**opt):
+    s = cv.perturbed_drops(300, seed=5, speed_mps=3.0, e_scale=0.0)
+    state = State.from_particles(s)
+    options = PairOptions(support_um=2.6, kernel="cubic", rho_min=0.5, rho_max=1.5, **opt)
+    return Solver(state, options, make_eos("paper"), dt_us=2e-5, skin_um=0.3)
+
+
+def test_reference_conserves_momentum_and_energy():
+    solver = _small_solver(alpha=0.1, beta=0.1, mu=1.0, astress_eps=0.2, astress_dp_um=1.0)
+    s = solver.state
+    p0 = (s.mass[:, None] * s.v).sum(axis=0)
+    e0 = s.kinetic_energy() + s.internal_energy()
+    solver.run(200)
+    p1 = (s.mass[:, None] * s.v).sum(axis=0)
+    scale = np.sum(s.mass * np.linalg.norm(s.v, axis=1))
+    assert np.max(np.abs(p1 - p0)) / scale < 1e-12  # pairwise antisymmetric forces: round-off
+    # fix sph's energy error is O(dt^3) per unit time (docs/equations.md); at dt 2e-5 us about 1e-7
+    assert abs(s.kinetic_energy() + s.internal_energy() - e0) / e0 < 1e-5
+    assert solver.pairs.builds >= 1
+
+
+def test_reference_stops_when_density_leaves_the_range():
+    solver = _small_solver()
+    solver.state.rho[7] = 1.7
+    with pytest.raises(ReferenceRunError, match="atom 8 has density 1.7"):
+        solver.setup()
+
+
+def test_pair_list_rebuilds_only_beyond_half_the_skin():
+    x = np.random.default_rng(0).uniform(0, 5, (200, 3))
+    pl = PairList(1.0, 0.4)
+    assert pl.update(x) and pl.builds == 1
+    assert not pl.update(x + 0.11)  # everyone moved 0.11 sqrt(3) = 0.19 < skin/2 = 0.2: list still valid
+    y = x.copy()
+    y[3, 0] += 0.21  # one particle beyond skin/2
+    assert pl.update(y) is True and pl.builds == 2
+
+
+# ----------------------------------------------------------------------------- the CLI
+
+def test_cli_runs_the_reference_engine(tmp_path):
+    from lammps_drops.analysis import frames
+    from lammps_drops.cli import main
+
+    out = tmp_path / "run"
+    rc = main(["run", "coalescence", "--engine", "reference", "-o", str(out), "--no-progress",
+               "--set", "numerics.particles=4000", "--set", "run.end_time_us=0.005"])
+    assert rc == 0
+    m = json.loads((out / "manifest.json").read_text())
+    assert m["status"] == "finished" and m["engine"] == "reference"
+    fr = list(frames(out))
+    assert fr[0].step == 0 and fr[-1].step == m["steps"]["total"] - m["steps"]["total"] % m["steps"]["dump"]
+    assert np.all(fr[-1].rho > 0.9) and (out / "final.dump").is_file() and (out / "thermo.csv").is_file()
+    assert main(["run", "coalescence", "--engine", "reference", "--np", "2", "-o", str(tmp_path / "x")]) == 2
+
+
+@pytest.mark.slow
+def test_cross_validation_study_tiny(tmp_path):
+    r = subprocess.run([sys.executable, str(ROOT / "validation" / "cross_validation" / "run.py"), "--tiny",
+                        "--out", str(tmp_path)], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    text = (tmp_path / "RESULTS.md").read_text()
+    assert "**NO**" not in text and "(d) The same collision, LAMMPS on 2 MPI ranks" in text
+    assert (tmp_path / "collision.png").stat().st_size > 10_000
