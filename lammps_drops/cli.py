@@ -88,7 +88,27 @@ def cmd_run(args) -> int:
         record = run_folder(run_dir, ranks=args.np, progress=not args.no_progress)
         log.info("finished %s: %d steps in %.1f s on %d rank(s)", record.run_dir, record.steps, record.wall_s,
                  record.ranks)
+    if args.analyze:
+        from .analysis.pipeline import analyze
+
+        summary = analyze(record.run_dir)
+        sys.stdout.write(_summary_line(summary))
     sys.stdout.write(f"{record.run_dir}\n")
+    return 0
+
+
+def _summary_line(s: dict) -> str:
+    onset = ", ".join(f"{k}: {'-' if v is None else f'{v:.3g} us'}" for k, v in s["contact_onset_us"].items())
+    return (f"regime: {s['regime']} ({s['regime_reason']}); fragments {s['fragments']}, satellites "
+            f"{s['satellites']}; contact onset {onset}; energy drift {s['energy_drift_rel']:.2e}\n")
+
+
+def cmd_analyze(args) -> int:
+    from .analysis.pipeline import analyze
+
+    summary = analyze(args.run_dir, figures_too=not args.no_figures)
+    sys.stdout.write(_summary_line(summary))
+    sys.stdout.write(f"{Path(args.run_dir) / 'summary.json'}\n")
     return 0
 
 
@@ -122,7 +142,13 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--engine", default="lammps", choices=["lammps", "reference"],
                    help="lammps (the deck, serial or MPI) or reference (the NumPy solver, serial)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
+    s.add_argument("--analyze", action="store_true", help="analyse the run when it finishes (as `analyze`)")
     s.set_defaults(func=cmd_run)
+
+    s = sub.add_parser("analyze", help="analyse a run folder: results.h5, figures/*.png, summary.json")
+    s.add_argument("run_dir", help="a run folder that has run")
+    s.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    s.set_defaults(func=cmd_analyze)
     return p
 
 
@@ -131,6 +157,8 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     level = logging.WARNING - 10 * min(args.verbose + 1, 2)
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    # MDAnalysis reports every step of its readers and analyses at INFO; only -vv shows them
+    logging.getLogger("MDAnalysis").setLevel(logging.DEBUG if args.verbose >= 2 else logging.ERROR)
     try:
         return args.func(args)
     except ScenarioError as exc:

@@ -30,8 +30,21 @@ def _dt_us(run_dir: Path) -> float:
     return float(json.loads(m.read_text())["dt_us"])
 
 
-def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact: bool = False):
-    """An MDAnalysis Universe over the run folder's dump; ``ts.time`` in us."""
+def _simulation_coordinates(ts):
+    """On-the-fly transformation: positions and velocities from the float64 columns, so that the
+    Universe shows the simulation's coordinates (MDAnalysis would shift them to a box origin at 0,
+    and the origin of a shrink-wrapped box moves)."""
+    d = ts.data
+    ts.positions = np.column_stack([d["x"], d["y"], d["z"]])
+    ts.velocities = np.column_stack([d["vx"], d["vy"], d["vz"]])
+    return ts
+
+
+def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact: bool = True):
+    """An MDAnalysis Universe over the run folder's dump; ``ts.time`` in us.
+
+    With ``exact`` (the default) positions and velocities are those of the simulation
+    (um, m/s; float32 in ``ts.positions`` as MDAnalysis keeps them, float64 in ``ts.data``)."""
     import MDAnalysis as mda
 
     run_dir = Path(run_dir)
@@ -41,8 +54,11 @@ def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact
     cols = EXTRA_COLUMNS + (EXACT_COLUMNS if exact else [])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # MDAnalysis warns about guessed attributes
-        return mda.Universe(str(run_dir / "particles.data"), str(traj), format="LAMMPSDUMP",
-                            atom_style=DATA_ATOM_STYLE, additional_columns=cols, dt=_dt_us(run_dir))
+        u = mda.Universe(str(run_dir / "particles.data"), str(traj), format="LAMMPSDUMP",
+                         atom_style=DATA_ATOM_STYLE, additional_columns=cols, dt=_dt_us(run_dir))
+    if exact:
+        u.trajectory.add_transformations(_simulation_coordinates)
+    return u
 
 
 @dataclass(frozen=True)

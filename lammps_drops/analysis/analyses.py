@@ -1,0 +1,217 @@
+"""The analyses of a run, as MDAnalysis ``AnalysisBase`` subclasses.
+
+Each works on a Universe from :func:`lammps_drops.analysis.trajectory.open_universe`
+(positions in the simulation's own coordinates, um; velocities m/s; times us; the
+drop id, rho, esph, e and p of every atom in ``ts.data``).  Results are NumPy
+arrays in ``.results``, one row per analysed frame, with the unit in the name.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from MDAnalysis.analysis.base import AnalysisBase
+
+from .clusters import CLUSTER_CUTOFF_SPACINGS, clusters
+from .contact import CONTACT_CUTOFF_SPACINGS, contact_section, zones
+
+
+class _RunAnalysis(AnalysisBase):
+    def __init__(self, universe, **kwargs):
+        super().__init__(universe.trajectory, **kwargs)
+        self.u = universe
+        self.mass_pg = np.asarray(universe.atoms.masses, dtype=float)
+
+    def _frame(self):
+        ts = self._ts
+        return ts.positions.astype(float), ts.velocities.astype(float), np.asarray(ts.data["mol"]).astype(np.int64)
+
+    def _prepare_times(self):
+        self.results.time_us = np.zeros(self.n_frames)
+        self.results.step = np.zeros(self.n_frames, dtype=np.int64)
+
+    def _record_time(self):
+        self.results.time_us[self._frame_index] = self._ts.time
+        self.results.step[self._frame_index] = int(self._ts.data["step"])
+
+
+class Fragments(_RunAnalysis):
+    """Clusters of particles (pieces of liquid) per frame, with their shapes.
+
+    Particles closer than ``cutoff_um`` (default 1.1 spacings,
+    :mod:`lammps_drops.analysis.clusters`) belong to one cluster.  A *fragment* is a
+    cluster of at least ``min_particles`` particles; a *satellite* is a fragment
+    smaller than ``satellite_fraction`` of the smallest initial drop (in particles).
+
+    Results: ``n_clusters``, ``n_fragments``, ``n_satellites`` per frame; and one row
+    per fragment and frame in ``fragment_frame`` (frame index), ``fragment_particles``,
+    ``fragment_mass_pg``, ``fragment_centre_um`` (k,3), ``fragment_velocity_mps`` (k,3),
+    ``fragment_drop_counts`` (k, n_drops), ``fragment_mixing`` (1 - largest drop's
+    share), ``fragment_rg_um``, ``fragment_asphericity_um2`` and ``fragment_kappa2``
+    (gyration tensor invariants, :class:`lammps_drops.analysis.clusters.Shape`).
+    """
+
+    def __init__(self, universe, spacing_um: float, n_drops: int, smallest_drop_particles: int,
+                 cutoff_um: float | None = None, min_particles: int = 5, satellite_fraction: float = 0.5, **kw):
+        super().__init__(universe, **kw)
+        self.cutoff_um = CLUSTER_CUTOFF_SPACINGS * spacing_um if cutoff_um is None else cutoff_um
+        self.n_drops = n_drops
+        self.min_particles = min_particles
+        self.satellite_below = satellite_fraction * smallest_drop_particles
+
+    def _prepare(self):
+        self._prepare_times()
+        for k in ("n_clusters", "n_fragments", "n_satellites"):
+            self.results[k] = np.zeros(self.n_frames, dtype=np.int64)
+        self._rows = []
+
+    def _single_frame(self):
+        self._record_time()
+        x, v, mol = self._frame()
+        cl = clusters(x, v, self.mass_pg, mol, self.cutoff_um, self.n_drops)
+        frag = [c for c in cl if c.n_particles >= self.min_particles]
+        i = self._frame_index
+        self.results.n_clusters[i] = len(cl)
+        self.results.n_fragments[i] = len(frag)
+        self.results.n_satellites[i] = sum(c.n_particles < self.satellite_below for c in frag)
+        self._rows += [(i, c) for c in frag]
+
+    def _conclude(self):
+        r, rows = self.results, self._rows
+        r.fragment_frame = np.array([i for i, _ in rows], dtype=np.int64)
+        r.fragment_particles = np.array([c.n_particles for _, c in rows], dtype=np.int64)
+        r.fragment_mass_pg = np.array([c.mass_pg for _, c in rows])
+        r.fragment_centre_um = np.array([c.centre_um for _, c in rows]).reshape(-1, 3)
+        r.fragment_velocity_mps = np.array([c.velocity_mps for _, c in rows]).reshape(-1, 3)
+        r.fragment_drop_counts = np.array([c.drop_counts for _, c in rows], dtype=np.int64).reshape(-1, self.n_drops)
+        r.fragment_mixing = np.array([c.mixing for _, c in rows])
+        r.fragment_rg_um = np.array([c.shape.rg_um for _, c in rows])
+        r.fragment_asphericity_um2 = np.array([c.shape.asphericity_um2 for _, c in rows])
+        r.fragment_kappa2 = np.array([c.shape.kappa2 for _, c in rows])
+
+    def final_fragments(self) -> np.ndarray:
+        """Indices (rows) of the fragments of the last analysed frame."""
+        return np.flatnonzero(self.results.fragment_frame == self.n_frames - 1)
+
+
+class DropMotion(_RunAnalysis):
+    """Centre of mass (um) and mean velocity (m/s) of each initial drop, by drop id:
+    ``com_um`` and ``velocity_mps``, shape (frames, n_drops, 3), c = sum m x / sum m over the
+    drop's particles wherever they are."""
+
+    def __init__(self, universe, n_drops: int, **kw):
+        super().__init__(universe, **kw)
+        self.n_drops = n_drops
+
+    def _prepare(self):
+        self._prepare_times()
+        self.results.com_um = np.zeros((self.n_frames, self.n_drops, 3))
+        self.results.velocity_mps = np.zeros((self.n_frames, self.n_drops, 3))
+
+    def _single_frame(self):
+        self._record_time()
+        x, v, mol = self._frame()
+        for k in range(self.n_drops):
+            sel = mol == k + 1
+            m = self.mass_pg[sel]
+            self.results.com_um[self._frame_index, k] = (m[:, None] * x[sel]).sum(axis=0) / m.sum()
+            self.results.velocity_mps[self._frame_index, k] = (m[:, None] * v[sel]).sum(axis=0) / m.sum()
+
+
+class ContactSections(_RunAnalysis):
+    """The contact section and neck of each pair of drops per frame
+    (:mod:`lammps_drops.analysis.contact`).
+
+    Results, shape (frames, pairs) with ``pairs`` the list of (a, b) drop ids:
+    ``contact_particles`` (both sides), ``radius_um`` (contact section), ``neck_radius_um``,
+    ``distance_um`` (between the drops' centres of mass) and ``penetration``
+    (1 - distance / (R_a + R_b), with the initial radii ``radii_um``); and ``onset_us`` per
+    pair: the time of the first analysed frame in contact (NaN if never), i.e. the onset
+    is known to within one dump interval.
+    """
+
+    def __init__(self, universe, spacing_um: float, radii_um, cutoff_um: float | None = None, **kw):
+        super().__init__(universe, **kw)
+        self.spacing_um = spacing_um
+        self.radii_um = np.asarray(radii_um, float)
+        n_drops = len(self.radii_um)
+        self.cutoff_um = CONTACT_CUTOFF_SPACINGS * spacing_um if cutoff_um is None else cutoff_um
+        self.pairs = list(itertools.combinations(range(1, n_drops + 1), 2))
+
+    def _prepare(self):
+        self._prepare_times()
+        shape = (self.n_frames, len(self.pairs))
+        self.results.contact_particles = np.zeros(shape, dtype=np.int64)
+        self.results.radius_um = np.zeros(shape)
+        self.results.neck_radius_um = np.zeros(shape)
+        self.results.distance_um = np.zeros(shape)
+
+    def _single_frame(self):
+        self._record_time()
+        x, _, mol = self._frame()
+        for k, (a, b) in enumerate(self.pairs):
+            c = contact_section(x, mol, a, b, self.cutoff_um, self.spacing_um)
+            self.results.contact_particles[self._frame_index, k] = c.n_a + c.n_b if c.in_contact else 0
+            self.results.radius_um[self._frame_index, k] = c.radius_um
+            self.results.neck_radius_um[self._frame_index, k] = c.neck_radius_um
+            self.results.distance_um[self._frame_index, k] = c.distance_um
+
+    def _conclude(self):
+        on = self.results.contact_particles > 0
+        first = np.argmax(on, axis=0)
+        self.results.onset_us = np.where(on.any(axis=0), self.results.time_us[first], np.nan)
+        self.results.pairs = np.array(self.pairs, dtype=np.int64).reshape(-1, 2)
+        rsum = np.array([self.radii_um[a - 1] + self.radii_um[b - 1] for a, b in self.pairs])
+        self.results.penetration = 1.0 - self.results.distance_um / rsum
+
+
+class VelocityZones(_RunAnalysis):
+    """Speeds |v| (m/s, lab frame) in the contact zone and in the interior per frame
+    (zones as in :func:`lammps_drops.analysis.contact.zones`): ``contact_mean_mps``,
+    ``contact_max_mps``, ``interior_mean_mps``, ``interior_max_mps`` (NaN for an empty
+    zone) and the zone sizes ``contact_particles``, ``interior_particles``."""
+
+    def __init__(self, universe, spacing_um: float, support_um: float, **kw):
+        super().__init__(universe, **kw)
+        self.spacing_um, self.support_um = spacing_um, support_um
+
+    def _prepare(self):
+        self._prepare_times()
+        for k in ("contact_mean_mps", "contact_max_mps", "interior_mean_mps", "interior_max_mps"):
+            self.results[k] = np.full(self.n_frames, np.nan)
+        self.results.contact_particles = np.zeros(self.n_frames, dtype=np.int64)
+        self.results.interior_particles = np.zeros(self.n_frames, dtype=np.int64)
+
+    def _single_frame(self):
+        self._record_time()
+        x, v, mol = self._frame()
+        z = zones(x, mol, self.spacing_um, self.support_um)
+        speed = np.linalg.norm(v, axis=1)
+        i, r = self._frame_index, self.results
+        for name, mask in (("contact", z.contact), ("interior", z.interior)):
+            r[f"{name}_particles"][i] = int(mask.sum())
+            if mask.any():
+                r[f"{name}_mean_mps"][i] = float(speed[mask].mean())
+                r[f"{name}_max_mps"][i] = float(speed[mask].max())
+
+
+class EnergyBudget(_RunAnalysis):
+    """Kinetic energy sum m v^2/2, internal energy sum esph and their total (pg um^2/us^2 =
+    1e-15 J) per frame: ``kinetic``, ``internal``, ``total``; ``drift_rel`` = (E(t) - E(0)) / E(0)."""
+
+    def _prepare(self):
+        self._prepare_times()
+        for k in ("kinetic", "internal", "total"):
+            self.results[k] = np.zeros(self.n_frames)
+
+    def _single_frame(self):
+        self._record_time()
+        _, v, _ = self._frame()
+        i = self._frame_index
+        self.results.kinetic[i] = 0.5 * float(np.dot(self.mass_pg, np.einsum("ij,ij->i", v, v)))
+        self.results.internal[i] = float(np.sum(self._ts.data["esph"]))
+        self.results.total[i] = self.results.kinetic[i] + self.results.internal[i]
+
+    def _conclude(self):
+        e0 = self.results.total[0]
+        self.results.drift_rel = (self.results.total - e0) / e0 if e0 != 0 else np.zeros_like(self.results.total)

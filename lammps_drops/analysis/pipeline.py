@@ -1,0 +1,124 @@
+"""``lammps-drops analyze RUN_DIR``: every analysis of a finished run folder, its files and summary.
+
+Writes RUN_DIR/results.h5, RUN_DIR/figures/{snapshots,velocity,timeseries}.png and
+RUN_DIR/summary.json, and records the analysis in the manifest.  Works the same on
+folders run by either engine.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import TrajectoryError
+from ..rundir import read_manifest, update_manifest
+from ..scenario import Scenario
+from . import figures
+from .analyses import ContactSections, DropMotion, EnergyBudget, Fragments, VelocityZones
+from .regime import classify
+from .results import write_results_h5, write_summary
+from .trajectory import open_universe
+
+log = logging.getLogger(__name__)
+
+MIN_FRAGMENT_PARTICLES = 5
+
+
+def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
+    """Analyse a run folder; returns the summary."""
+    run_dir = Path(run_dir).resolve()
+    manifest = read_manifest(run_dir)
+    if not manifest:
+        raise TrajectoryError(f"{run_dir}: no manifest.json; not a run folder")
+    if manifest.get("status") not in ("finished", "failed"):
+        raise TrajectoryError(f"{run_dir}: status is {manifest.get('status')!r}; run it first")
+    t0 = time.perf_counter()
+    scenario = Scenario.load(run_dir / "scenario.toml")
+    spacing = float(manifest["spacing_um"])
+    counts = manifest["particles_per_drop"]
+    n_drops = len(counts)
+    u = open_universe(run_dir)
+    if u.trajectory.n_frames < 1:
+        raise TrajectoryError(f"{run_dir}: the trajectory has no frames")
+
+    ana = {
+        "fragments": Fragments(u, spacing, n_drops, min(counts), min_particles=MIN_FRAGMENT_PARTICLES),
+        "drops": DropMotion(u, n_drops),
+        "contact": ContactSections(u, spacing, [d.radius_um for d in scenario.drops]),
+        "velocity": VelocityZones(u, spacing, scenario.numerics.support_um),
+        "energy": EnergyBudget(u),
+    }
+    for name, a in ana.items():
+        log.info("%s: %s over %d frames", run_dir.name, name, u.trajectory.n_frames)
+        a.run()
+
+    fr, ct, vz, en = ana["fragments"], ana["contact"], ana["velocity"], ana["energy"]
+    last = fr.final_fragments()
+    outcome = classify(radii_um=[d.radius_um for d in scenario.drops],
+                       final_drop_counts=fr.results.fragment_drop_counts[last],
+                       n_satellites=int(fr.results.n_satellites[-1]), pairs=ct.pairs,
+                       onset_us=ct.results.onset_us, final_neck_um=ct.results.neck_radius_um[-1],
+                       final_penetration=ct.results.penetration[-1])
+
+    def finite(x):
+        x = float(x)
+        return None if math.isnan(x) else x
+
+    summary = {
+        "run_dir": str(run_dir),
+        "scenario": scenario.name,
+        "scenario_hash": manifest.get("scenario_hash"),
+        "engine": manifest.get("engine", "lammps"),
+        "status": manifest.get("status"),
+        "regime": outcome.regime,
+        "regime_reason": outcome.reason,
+        "pair_outcomes": outcome.pairs,
+        "fragments": int(fr.results.n_fragments[-1]),
+        "fragments_min_particles": MIN_FRAGMENT_PARTICLES,
+        "satellites": int(fr.results.n_satellites[-1]),
+        "contact_onset_us": {f"{a}-{b}": finite(t) for (a, b), t in zip(ct.pairs, ct.results.onset_us)},
+        "final_contact_radius_um": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.radius_um[-1])},
+        "final_neck_radius_um": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.neck_radius_um[-1])},
+        "final_penetration": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.penetration[-1])},
+        "max_speed_contact_mps": finite(np.nanmax(vz.results.contact_max_mps)) if np.isfinite(vz.results.contact_max_mps).any() else None,
+        "mean_speed_contact_mps": finite(vz.results.contact_mean_mps[-1]),
+        "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
+        "energy_drift_rel": float(en.results.drift_rel[-1]),
+        "particles": int(u.atoms.n_atoms),
+        "frames": int(u.trajectory.n_frames),
+        "dump_interval_us": float(manifest["dt_us"]) * int(manifest["steps"]["dump"]),
+        "t_end_us": float(fr.results.time_us[-1]),
+        "notes": {
+            "cluster_cutoff_um": fr.cutoff_um,
+            "contact_cutoff_um": ct.cutoff_um,
+            "speeds": "at the last frame, lab frame; max_speed_contact_mps is the largest over all frames",
+            "onset": "first dumped frame in contact: known to within one dump interval",
+        },
+    }
+    provenance = {"scenario_hash": manifest.get("scenario_hash") or "", "engine": summary["engine"],
+                  "versions": manifest.get("versions", {}), "run_dir": str(run_dir)}
+    write_results_h5(run_dir / "results.h5", u, ana, provenance)
+    if figures_too:
+        fig_dir = run_dir / "figures"
+        fig_dir.mkdir(exist_ok=True)
+        title = f"{scenario.name} ({summary['particles']} particles, {summary['engine']})"
+        figures.snapshots(u, fig_dir / "snapshots.png", n_drops, spacing, title)
+        figures.velocity_fields(u, fig_dir / "velocity.png", spacing, title)
+        figures.time_series(fig_dir / "timeseries.png", ct, fr, en, title)
+    write_summary(run_dir / "summary.json", summary)
+    wall = time.perf_counter() - t0
+    update_manifest(run_dir, analysis={"wall_s": round(wall, 3), "regime": outcome.regime,
+                                       "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+    log.info("%s: %s (%s); analysis %.1f s", run_dir.name, outcome.regime, outcome.reason, wall)
+    return summary
+
+
+def read_summary(run_dir: str | Path) -> dict:
+    p = Path(run_dir) / "summary.json"
+    if not p.is_file():
+        raise TrajectoryError(f"{run_dir}: no summary.json; run `lammps-drops analyze {run_dir}`")
+    return json.loads(p.read_text())

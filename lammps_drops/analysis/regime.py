@@ -1,0 +1,73 @@
+"""The outcome of a collision, from the analyses of its last frame.
+
+Criteria, applied in this order to the last analysed frame:
+
+1. ``no contact``: no pair of drops was ever in contact (ContactSections).
+2. ``fragmentation``: there is at least one satellite (a fragment smaller than half
+   the smallest initial drop), or more fragments than initial drops.
+3. A drop *belongs* to the fragment holding most of its particles.  A pair of drops
+   in one fragment is *coalesced* when both its neck radius is at least ``NECK_RATIO``
+   (0.5) of the smaller drop's radius and its penetration 1 - d/(R_a + R_b) (d the
+   distance of the two drops' centres of mass) at least ``PENETRATION`` (0.1): the
+   liquid joins over a wide bridge and the drops have moved into one another (two
+   equal drops merged into one sphere reach 0.53).  Otherwise they are
+   *flocculated*: touching, flattened at the contact, each keeping its place.
+   ``coalescence`` if any pair is coalesced, else ``flocculation`` if any pair is
+   flocculated.  (Both, because at a few spacings per radius the neck of two spheres
+   touching at a point already measures 0.3-0.5 R, see contact.py, and penetration
+   alone cannot tell a flat contact from a merger of unequal drops.)
+4. ``bouncing/separation``: drops touched at some time but no two share a fragment
+   at the end.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+NECK_RATIO = 0.5
+PENETRATION = 0.1
+REGIMES = ("no contact", "fragmentation", "coalescence", "flocculation", "bouncing/separation")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    regime: str
+    reason: str
+    pairs: dict = field(default_factory=dict)  # "a-b" -> "coalesced" | "flocculated" | "separate" | "never touched"
+
+
+def classify(*, radii_um, final_drop_counts: np.ndarray, n_satellites: int, pairs, onset_us,
+             final_neck_um, final_penetration) -> Outcome:
+    """Regime from: drop radii (um); particles of each drop in each final fragment (k, n_drops);
+    the number of final satellites; the pair list (a, b) with ids from 1, each pair's contact
+    onset (NaN: never), final neck radius (um) and final penetration."""
+    radii = np.asarray(radii_um, float)
+    n_drops = len(radii)
+    counts = np.asarray(final_drop_counts).reshape(-1, n_drops)
+    onset = np.asarray(onset_us, float)
+    home = counts.argmax(axis=0) if len(counts) else np.full(n_drops, -1)
+    verdict = {}
+    for k, (a, b) in enumerate(pairs):
+        key = f"{a}-{b}"
+        if np.isnan(onset[k]):
+            verdict[key] = "never touched"
+        elif home[a - 1] == home[b - 1] and home[a - 1] >= 0:
+            wide = final_neck_um[k] >= NECK_RATIO * min(radii[a - 1], radii[b - 1])
+            verdict[key] = "coalesced" if wide and final_penetration[k] >= PENETRATION else "flocculated"
+        else:
+            verdict[key] = "separate"
+    n_frag = len(counts)
+    if np.all(np.isnan(onset)):
+        return Outcome("no contact", "no pair of drops came within the contact cutoff", verdict)
+    if n_satellites > 0 or n_frag > n_drops:
+        return Outcome("fragmentation", f"{n_frag} fragments from {n_drops} drops, {n_satellites} satellite(s)",
+                       verdict)
+    if "coalesced" in verdict.values():
+        return Outcome("coalescence", f"neck >= {NECK_RATIO} x the smaller radius and penetration >= {PENETRATION} for "
+                       + ", ".join(k for k, v in verdict.items() if v == "coalesced"), verdict)
+    if "flocculated" in verdict.values():
+        return Outcome("flocculation", f"drops share a fragment, necks below {NECK_RATIO} x the smaller radius "
+                       f"or penetration below {PENETRATION}",
+                       verdict)
+    return Outcome("bouncing/separation", "drops touched, then no two shared a fragment", verdict)
