@@ -70,6 +70,10 @@ def cmd_generate(args) -> int:
 def cmd_run(args) -> int:
     if args.engine == "reference" and args.np not in (None, 1):
         raise ScenarioError(f"--np {args.np}: the reference engine runs on one process; drop --np")
+    if args.resume and not _is_run_dir(args.scenario):
+        raise ScenarioError(f"--resume needs a run folder, not {args.scenario!r}")
+    if args.resume and args.engine != "lammps":
+        raise ScenarioError("--resume continues LAMMPS runs; the reference engine starts again instead")
     if _is_run_dir(args.scenario):
         if args.set:
             raise ScenarioError("--set applies to a scenario, not to an existing run folder; edit scenario.toml "
@@ -85,7 +89,7 @@ def cmd_run(args) -> int:
     else:
         from .engine.runner import run_folder
 
-        record = run_folder(run_dir, ranks=args.np, progress=not args.no_progress)
+        record = run_folder(run_dir, ranks=args.np, progress=not args.no_progress, resume=args.resume)
         log.info("finished %s: %d steps in %.1f s on %d rank(s)", record.run_dir, record.steps, record.wall_s,
                  record.ranks)
     if args.analyze:
@@ -143,6 +147,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="lammps (the deck, serial or MPI) or reference (the NumPy solver, serial)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
     s.add_argument("--analyze", action="store_true", help="analyse the run when it finishes (as `analyze`)")
+    s.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run folder from its last restart file")
     s.set_defaults(func=cmd_run)
 
     s = sub.add_parser("analyze", help="analyse a run folder: results.h5, figures/*.png, summary.json")

@@ -65,8 +65,12 @@ def generate(scenario: Scenario, out_dir: str | Path | None = None, force: bool 
                     title=f"lammps-drops {scenario.name} {digest}")
     atomic_write_text(out / "in.lammps", render_deck(scenario, particles))
     atomic_write_text(out / "scenario.toml", scenario.to_toml())
-    for stale in ("traj.lammpstrj", "log.lammps", "thermo.csv", "final.restart"):
+    for stale in ("traj.lammpstrj", "log.lammps", "thermo.csv", "final.restart", "final.dump", "in.resume.lammps",
+                  "results.h5", "summary.json"):
         (out / stale).unlink(missing_ok=True)
+    for pattern in ("restart.*", "log.segment-*.lammps", "traj.lammpstrj.tmp"):
+        for stale in out.glob(pattern):
+            stale.unlink()
     ts = scenario.timestep()
     manifest = {
         "status": "generated",

@@ -206,6 +206,8 @@ class Numerics:
     delta-SPH a perturbed drop leaves the EOS table within a few thousand steps
     (tests/test_stability.py).
     ``dt_us``: an explicit time step; refused when above the stability limit.
+    ``courant_limit``: sph/tabeos stops the run when dt (c + |v|) / spacing exceeds it at
+    any particle (the step was stable at the start but no longer is).
     """
 
     lattice: str = "sc"
@@ -227,6 +229,7 @@ class Numerics:
     table_rho_min: float = 0.5
     table_rho_max: float = 1.5
     table_n: int = 2001
+    courant_limit: float = 1.0
 
     def _validate(self, path: str, diameters) -> "Numerics":
         d = {}
@@ -247,6 +250,7 @@ class Numerics:
         d["table_rho_max"] = _num(f"{path}.table_rho_max", self.table_rho_max, gt=d["table_rho_min"])
         d["table_n"] = _num(f"{path}.table_n", self.table_n, ge=2, integer=True)
         d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0)
+        d["courant_limit"] = _num(f"{path}.courant_limit", self.courant_limit, gt=d["cfl"], le=4.0)
         if d["pair_style"] in BUILTIN_STYLES and d["kernel"] != "lucy":
             _fail(f"{path}.kernel", self.kernel, f"must be lucy with pair_style {d['pair_style']} (its fixed kernel)")
         particles = None if self.particles is None else _num(f"{path}.particles", self.particles, ge=1, integer=True)
@@ -270,8 +274,9 @@ class Numerics:
 
 @dataclass(frozen=True)
 class RunControl:
-    """End time (us), dump and thermo intervals (us), output folder, MPI ranks, and the significant
-    digits of floats in the trajectory dump (10: compact; 17: every bit of a double)."""
+    """End time (us), dump, thermo and restart-file intervals (us), output folder, MPI ranks, and
+    the significant digits of floats in the trajectory dump (10: compact; 17: every bit of a double).
+    Restart files (restart.STEP) are written every restart_interval_us (default: a tenth of the run)."""
 
     end_time_us: float = 0.1
     dump_interval_us: float | None = None
@@ -279,6 +284,7 @@ class RunControl:
     output_dir: str | None = None
     ranks: int = 1
     dump_digits: int = 10
+    restart_interval_us: float | None = None
 
     def _validate(self, path: str, name: str) -> "RunControl":
         end = _num(f"{path}.end_time_us", self.end_time_us, gt=0)
@@ -291,7 +297,9 @@ class RunControl:
         if not isinstance(out, str) or not out:
             _fail(f"{path}.output_dir", out, "must be a non-empty path")
         digits = _num(f"{path}.dump_digits", self.dump_digits, ge=6, le=17, integer=True)
-        return RunControl(end, dump, thermo, out, ranks, digits)
+        restart = end / 10 if self.restart_interval_us is None else _num(
+            f"{path}.restart_interval_us", self.restart_interval_us, gt=0)
+        return RunControl(end, dump, thermo, out, ranks, digits, restart)
 
 
 @dataclass(frozen=True)
@@ -422,7 +430,8 @@ class Scenario:
         total = max(1, math.ceil(self.run.end_time_us / dt - 1e-9))
         return {"total": total,
                 "dump": max(1, round(self.run.dump_interval_us / dt)),
-                "thermo": max(1, round(self.run.thermo_interval_us / dt))}
+                "thermo": max(1, round(self.run.thermo_interval_us / dt)),
+                "restart": max(1, round(self.run.restart_interval_us / dt))}
 
     # ------------------------------------------------------------------ (de)serialise
     def to_dict(self) -> dict:
@@ -496,6 +505,8 @@ class Scenario:
         d["run"].pop("output_dir", None)
         d["run"].pop("ranks", None)
         d["run"].pop("dump_digits", None)  # output precision, not physics
+        d["run"].pop("restart_interval_us", None)
+        d["numerics"].pop("courant_limit", None)  # a check that stops a run, not a change to it
         d.pop("description", None)
         return d
 

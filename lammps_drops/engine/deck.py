@@ -35,7 +35,8 @@ def _env() -> jinja2.Environment:
                               autoescape=False)
 
 
-def deck_variables(scenario: Scenario, particles: ParticleSet) -> dict:
+def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str | None = None,
+                   resume_step: int | None = None) -> dict:
     num, mat = scenario.numerics, scenario.material
     ts = scenario.timestep()
     steps = scenario.steps()
@@ -56,6 +57,9 @@ def deck_variables(scenario: Scenario, particles: ParticleSet) -> dict:
         "steps_total": steps["total"],
         "steps_dump": steps["dump"],
         "steps_thermo": steps["thermo"],
+        "steps_restart": steps["restart"],
+        "resume_from": resume_from,
+        "resume_step": resume_step,
         "end_time_us": scenario.run.end_time_us,
         "balance": scenario.run.ranks > 1,
         "pair_style": num.pair_style,
@@ -71,9 +75,12 @@ def deck_variables(scenario: Scenario, particles: ParticleSet) -> dict:
         "c0": repr(getattr(eos, "c0_ref", eos.c0)),
         "seed": 12345,
         "dump_digits": scenario.run.dump_digits,
+        "courant_limit": repr(num.courant_limit),
         "skin_um": repr(num.skin_spacings * num.spacing_um),
     }
 
 
-def render_deck(scenario: Scenario, particles: ParticleSet, template: str = DECK_TEMPLATE) -> str:
-    return _env().get_template(template).render(**deck_variables(scenario, particles))
+def render_deck(scenario: Scenario, particles: ParticleSet, template: str = DECK_TEMPLATE,
+                resume_from: str | None = None, resume_step: int | None = None) -> str:
+    """The deck; with ``resume_from`` (a restart file) the deck that continues from it to the end."""
+    return _env().get_template(template).render(**deck_variables(scenario, particles, resume_from, resume_step))

@@ -94,11 +94,11 @@ class _Progress:
         self.sink(int(ntimestep), time.perf_counter() - self.t0)
 
 
-def run_in_process(run_dir: Path, on_progress=None) -> tuple[int, float]:
-    """Run the deck of ``run_dir`` in this process (serial, or one rank of an mpirun job)."""
+def run_in_process(run_dir: Path, on_progress=None, deck_name: str = "in.lammps") -> tuple[int, float]:
+    """Run a deck of ``run_dir`` in this process (serial, or one rank of an mpirun job)."""
     from .session import open_lammps, run_commands
 
-    deck = (run_dir / "in.lammps").read_text()
+    deck = (run_dir / deck_name).read_text()
     before, run_line, after, steps = split_deck(deck)
     every = max(1, read_manifest(run_dir).get("steps", {}).get("thermo", max(1, steps // 100)))
     t0 = time.perf_counter()
@@ -118,8 +118,14 @@ def run_in_process(run_dir: Path, on_progress=None) -> tuple[int, float]:
     return steps, time.perf_counter() - t0
 
 
-def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = True) -> RunRecord:
-    """Run the LAMMPS deck of a generated run folder; the manifest records status and wall time."""
+def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = True,
+               resume: bool = False) -> RunRecord:
+    """Run the LAMMPS deck of a generated run folder; the manifest records status and wall time.
+
+    With ``resume``, continue an interrupted run from its last readable restart file
+    (:mod:`lammps_drops.engine.resume`)."""
+    from .resume import prepare_resume, thermo_of_segments
+
     run_dir = Path(run_dir).resolve()
     if not (run_dir / "in.lammps").is_file():
         raise ScenarioError(f"{run_dir} is not a run folder (no in.lammps); generate it first")
@@ -127,16 +133,22 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
     ranks = int(ranks or manifest.get("ranks") or 1)
     dt_us = float(manifest.get("dt_us", 0.0))
     steps = int(manifest.get("steps", {}).get("total", 0)) or split_deck((run_dir / "in.lammps").read_text())[3]
-    update_manifest(run_dir, status="running", engine="lammps", ranks=ranks, started=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
+    deck_name, first = "in.lammps", 0
+    if resume:
+        first, deck_name = prepare_resume(run_dir)
+    update_manifest(run_dir, status="running", engine="lammps", ranks=ranks, pid=os.getpid(), reason=None,
+                    started=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
     bar, update = progress_bar(steps, run_dir.name, dt_us, progress)
+    update(first, 0.0)
     t0 = time.perf_counter()
     try:
         if ranks == 1:
-            run_in_process(run_dir, on_progress=update)
+            run_in_process(run_dir, on_progress=update, deck_name=deck_name)
         else:
-            _run_mpi(run_dir, ranks, update)
+            _run_mpi(run_dir, ranks, update, deck_name)
     except BaseException as exc:
         bar.close()
+        _log_lammps_warnings(run_dir)
         reason = str(exc) or type(exc).__name__
         update_manifest(run_dir, status="failed", reason=reason, lammps_wall_s=round(time.perf_counter() - t0, 3))
         if isinstance(exc, LammpsRunError):
@@ -146,12 +158,31 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
         raise LammpsRunError(reason) from exc
     bar.close()
     wall = time.perf_counter() - t0
+    _log_lammps_warnings(run_dir)
     rows = parse_thermo((run_dir / "log.lammps").read_text())
+    if resume:
+        # LAMMPS prints thermo at the first step of every run; an uninterrupted run has no row
+        # there unless it falls on the thermo interval
+        every = int(manifest.get("steps", {}).get("thermo", 1))
+        rows = thermo_of_segments(run_dir, parse_thermo) + [
+            r for r in rows if r["Step"] != first or first % every == 0]
     write_thermo_csv(run_dir / "thermo.csv", rows)
     update_manifest(run_dir, status="finished", lammps_wall_s=round(wall, 3), reason=None,
                     finished=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
-    log.info("%s: %d steps on %d rank(s) in %.1f s", run_dir, steps, ranks, wall)
+    log.info("%s: %d steps on %d rank(s) in %.1f s", run_dir, steps - first, ranks, wall)
     return RunRecord(run_dir, steps, wall, ranks, rows)
+
+
+def _log_lammps_warnings(run_dir: Path) -> None:
+    """LAMMPS's warnings in log.lammps, as log records (each distinct text once)."""
+    p = run_dir / "log.lammps"
+    if not p.is_file():
+        return
+    seen = set()
+    for line in p.read_text(errors="replace").splitlines():
+        if line.startswith("WARNING") and line not in seen:
+            seen.add(line)
+            log.warning("LAMMPS (%s): %s", run_dir.name, line)
 
 
 def mpi_env() -> dict:
@@ -163,8 +194,9 @@ def mpi_env() -> dict:
     return env
 
 
-def _run_mpi(run_dir: Path, ranks: int, update) -> None:
-    cmd = [str(mpi_bin("mpirun")), "-np", str(ranks), sys.executable, "-m", "lammps_drops.engine.worker", str(run_dir)]
+def _run_mpi(run_dir: Path, ranks: int, update, deck_name: str = "in.lammps") -> None:
+    cmd = [str(mpi_bin("mpirun")), "-np", str(ranks), sys.executable, "-m", "lammps_drops.engine.worker", str(run_dir),
+           deck_name]
     log.debug("running %s", " ".join(cmd))
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=mpi_env())
     tail: list[str] = []
@@ -192,12 +224,13 @@ def worker_progress_printer(rank: int):
 
 
 def main_worker(argv=None) -> int:
-    """Entry of one MPI rank: python -m lammps_drops.engine.worker RUN_DIR."""
+    """Entry of one MPI rank: python -m lammps_drops.engine.worker RUN_DIR [DECK]."""
     argv = sys.argv[1:] if argv is None else argv
     run_dir = Path(argv[0])
+    deck_name = argv[1] if len(argv) > 1 else "in.lammps"
     rank = int(os.environ.get("PMI_RANK", os.environ.get("OMPI_COMM_WORLD_RANK", "0")))
     try:
-        run_in_process(run_dir, on_progress=worker_progress_printer(rank))
+        run_in_process(run_dir, on_progress=worker_progress_printer(rank), deck_name=deck_name)
     except LammpsRunError as exc:
         print(f"ERROR: {exc}", flush=True)
         return 1

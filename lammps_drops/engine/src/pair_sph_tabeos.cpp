@@ -53,6 +53,10 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   delta_coeff = 0.0;
   reinit_every = 0;
   reinit_shepard = 0;
+  store_state = 0;
+  resume_pending = 0;
+  courant_max = courant_dx = 0.0;
+  for (int &k : state_index) k = -1;
 
   cut = hsmooth = inv_wdp = nullptr;
   ntab = 0;
@@ -202,8 +206,12 @@ void PairSPHTabEOS::eos_peratom(int nall)
     if (!(rh >= rho_lo && rh <= rho_hi))
       error->one(FLERR,
                  "sph/tabeos: atom {} has density {} (pg/um^3) outside the EOS table range "
-                 "[{}, {}] of {}; the run is unstable or the table too narrow",
-                 tag[i], rh, rho_lo, rho_hi, table_file);
+                 "[{}, {}] of {} at step {} (t = {:.6g} us): {}",
+                 tag[i], rh, rho_lo, rho_hi, table_file, update->ntimestep, update->atime +
+                 (update->ntimestep - update->atimestep) * update->dt,
+                 std::isfinite(rh) ? "the run is unstable (lower numerics.cfl) or the table too narrow "
+                                     "(widen numerics.table_rho_min/table_rho_max)"
+                                   : "the run blew up (non-finite values); lower numerics.cfl");
     const TableValues v = lookup(rh);
     const double m = use_rmass ? rmass[i] : mass[type[i]];
     const double e = esph[i] / m;    // specific internal energy (um^2/us^2)
@@ -211,9 +219,10 @@ void PairSPHTabEOS::eos_peratom(int nall)
     const double c2 = sound_speed_sq(v, rh, e, p);
     if (!(c2 > 0.0))
       error->one(FLERR,
-                 "sph/tabeos: atom {} has c^2 = {} <= 0 (rho = {} pg/um^3, e = {} um^2/us^2); "
-                 "the EOS is not stable there",
-                 tag[i], c2, rh, e);
+                 "sph/tabeos: atom {} has c^2 = {} <= 0 (rho = {} pg/um^3, e = {} um^2/us^2) at step {}; "
+                 "the EOS is not stable there{}",
+                 tag[i], c2, rh, e, update->ntimestep,
+                 std::isfinite(e) ? "" : " (non-finite energy: the run blew up; lower numerics.cfl)");
     pressure[i] = p;
     p_over_rho2[i] = p / (rh * rh);
     csound[i] = csound_local ? std::sqrt(c2) : csound_const;
@@ -298,6 +307,13 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   if (reinit_every > 0 && !update->setupflag && update->ntimestep % reinit_every == 0)
     reinit_density();
 
+  // a resumed run: evaluate the state the interrupted run evaluated at this step (its
+  // vest, and rho and esph at the half step), so that f, drho and desph are those it had
+  std::vector<double> saved;
+  const bool resuming = update->setupflag && resume_pending;
+  if (resuming) swap_in_stored_state(atom->nlocal + atom->nghost, saved);
+  if (store_state) store_evaluated_state();
+
   double **x = atom->x;
   double **f = atom->f;
   double **vest = atom->vest;
@@ -313,6 +329,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   const int newton_pair = force->newton_pair;
 
   eos_peratom(nall);
+  if (courant_max > 0.0) check_courant(nlocal);
 
   const bool do_av = (alpha != 0.0 || beta != 0.0);
   const bool do_morris = (mu_visc != 0.0);
@@ -430,11 +447,105 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
+
+  if (resuming) {
+    // back to the state at the end of the step (vest is set anew by fix sph each step)
+    const int nall = atom->nlocal + atom->nghost;
+    for (int i = 0; i < nall; i++) {
+      atom->rho[i] = saved[2 * i];
+      atom->esph[i] = saved[2 * i + 1];
+    }
+    resume_pending = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   Courant number dt (c_i + |v_i|) / dx over all atoms; above courant_max the explicit
+   integration is unstable: stop, naming the atom, rather than produce garbage.
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::check_courant(int nlocal)
+{
+  struct {
+    double value;
+    int rank;
+  } mine = {0.0, comm->me}, all;
+  int worst = -1;
+  double **v = atom->v;
+  for (int i = 0; i < nlocal; i++) {
+    const double s = csound[i] + std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    if (!(s <= mine.value)) {    // also catches NaN
+      mine.value = std::isfinite(s) ? s : HUGE_VAL;
+      worst = i;
+    }
+  }
+  mine.value *= update->dt / courant_dx;
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  if (all.value > courant_max) {
+    if (comm->me == all.rank)
+      error->one(FLERR,
+                 "sph/tabeos: Courant number {:.4g} > {} at atom {} (|v| = {:.5g} m/s, c = {:.5g} m/s) "
+                 "at step {}: the time step is no longer stable; lower numerics.cfl or set numerics.dt_us",
+                 all.value, courant_max, atom->tag[worst],
+                 std::sqrt(v[worst][0] * v[worst][0] + v[worst][1] * v[worst][1] + v[worst][2] * v[worst][2]),
+                 csound[worst], update->ntimestep);
+    error->all(FLERR, "sph/tabeos: Courant number {:.4g} > {}: the time step is no longer stable",
+               all.value, courant_max);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the evaluated state, kept in fix property/atom d_tabeos_* (saved in restart files)
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::find_state()
+{
+  static const char *names[5] = {"tabeos_vx", "tabeos_vy", "tabeos_vz", "tabeos_rho", "tabeos_esph"};
+  for (int k = 0; k < 5; k++) {
+    int flag = -1, cols = -1;
+    state_index[k] = atom->find_custom(names[k], flag, cols);
+    if (state_index[k] < 0 || flag != 1 || cols != 0)
+      error->all(FLERR,
+                 "pair_style sph/tabeos store/resume needs 'fix ID all property/atom d_tabeos_vx "
+                 "d_tabeos_vy d_tabeos_vz d_tabeos_rho d_tabeos_esph ghost yes' (missing d_{})",
+                 names[k]);
+  }
+}
+
+void PairSPHTabEOS::store_evaluated_state()
+{
+  const int nlocal = atom->nlocal;
+  double **vest = atom->vest;
+  double *const *dv = atom->dvector;
+  for (int i = 0; i < nlocal; i++) {
+    dv[state_index[0]][i] = vest[i][0];
+    dv[state_index[1]][i] = vest[i][1];
+    dv[state_index[2]][i] = vest[i][2];
+    dv[state_index[3]][i] = atom->rho[i];
+    dv[state_index[4]][i] = atom->esph[i];
+  }
+}
+
+void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
+{
+  double **vest = atom->vest;
+  double *const *dv = atom->dvector;
+  saved.resize(2 * static_cast<size_t>(nall));
+  for (int i = 0; i < nall; i++) {
+    saved[2 * i] = atom->rho[i];
+    saved[2 * i + 1] = atom->esph[i];
+    vest[i][0] = dv[state_index[0]][i];
+    vest[i][1] = dv[state_index[1]][i];
+    vest[i][2] = dv[state_index[2]][i];
+    atom->rho[i] = dv[state_index[3]][i];
+    atom->esph[i] = dv[state_index[4]][i];
+  }
 }
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
      [morris MU] [csound local|C] [astress EPS N DP] [delta D] [reinit N sum|shepard]
+     [courant LIMIT DX] [store | resume]
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -498,10 +609,24 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       else if (strcmp(arg[iarg + 2], "shepard") == 0) reinit_shepard = 1;
       else error->all(FLERR, "pair_style sph/tabeos: reinit N sum|shepard, not {}", arg[iarg + 2]);
       iarg += 3;
+    } else if (kw == "courant") {
+      need(2, "courant");
+      courant_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      courant_dx = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (courant_max <= 0.0 || courant_dx <= 0.0)
+        error->all(FLERR, "pair_style sph/tabeos: courant needs LIMIT > 0 and DX > 0");
+      iarg += 3;
+    } else if (kw == "store") {
+      store_state = 1;
+      iarg += 1;
+    } else if (kw == "resume") {
+      store_state = 1;
+      resume_pending = 1;
+      iarg += 1;
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
-                 "csound, astress, delta, reinit",
+                 "csound, astress, delta, reinit, courant, store, resume",
                  kw);
     }
   }
@@ -659,6 +784,7 @@ void PairSPHTabEOS::coeff(int narg, char **arg)
 void PairSPHTabEOS::init_style()
 {
   if (ntab < 2) error->all(FLERR, "pair_style sph/tabeos: no EOS table loaded");
+  if (store_state) find_state();
   neighbor->add_request(this);
 }
 

@@ -49,6 +49,10 @@ class PairSPHTabEOS : public Pair {
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_shepard;      // 0: rho = sum m W (paper Eq. 5); 1: Shepard-normalised
+  double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
+  double courant_dx;       // particle spacing for that check (um)
+  int store_state;         // keep each evaluation's vest, rho, esph in the per-atom properties below
+  int resume_pending;      // the first setup evaluates the stored state, not the current one
 
   // --- per type-pair ------------------------------------------------------
   double **cut;        // kernel support radius H (um) = LAMMPS cutoff
@@ -84,6 +88,11 @@ class PairSPHTabEOS : public Pair {
   void grow_peratom();
   void eos_peratom(int nall);
   void reinit_density();
+  int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
+  void find_state();
+  void check_courant(int nlocal);
+  void store_evaluated_state();
+  void swap_in_stored_state(int nall, std::vector<double> &saved);
   double kernel_w(double r, double h) const;
   double kernel_wfd(double r, double h) const;
   double smoothing_length(double H) const;
