@@ -96,3 +96,16 @@ def test_resume_refuses_what_it_cannot_resume(tmp_path):
     (run / "manifest.json").write_text(json.dumps(m))
     with pytest.raises(ScenarioError, match="no restart file yet"):
         run_folder(run, resume=True)
+
+
+def test_two_runs_in_different_folders_do_not_interfere(tmp_path):
+    short = SET[:2] + ["--set", "run.end_time_us=0.01"]
+    procs = [subprocess.Popen([sys.executable, "-m", "lammps_drops.cli", "run", "coalescence", "-o",
+                               str(tmp_path / name), "--no-progress", *short],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE) for name in ("a", "b")]
+    for p in procs:
+        assert p.wait(timeout=300) == 0
+    a, b = read_thermo_csv(tmp_path / "a" / "thermo.csv"), read_thermo_csv(tmp_path / "b" / "thermo.csv")
+    assert a == b and len(a) > 2  # the same scenario, run at the same time: the same numbers
+    for name in ("a", "b"):
+        assert json.loads((tmp_path / name / "manifest.json").read_text())["status"] == "finished"
