@@ -58,13 +58,13 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   courant_max = courant_dx = 0.0;
   for (int &k : state_index) k = -1;
 
-  cut = hsmooth = inv_wdp = nullptr;
+  cut = hsmooth = inv_wdp = inv_cut = delta_pre = nullptr;
   ntab = 0;
   rho_lo = rho_hi = drho_tab = inv_drho_tab = 0.0;
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  p_over_rho2 = csound = astress = pressure = rho_sum = vol_sum = nullptr;
+  p_over_rho2 = csound = astress = pressure = rho_sum = vol_sum = pmass = pvol = nullptr;
   comm_mode = COMM_SETUP;
 }
 
@@ -76,6 +76,8 @@ PairSPHTabEOS::~PairSPHTabEOS()
     memory->destroy(cut);
     memory->destroy(hsmooth);
     memory->destroy(inv_wdp);
+    memory->destroy(inv_cut);
+    memory->destroy(delta_pre);
   }
   memory->destroy(p_over_rho2);
   memory->destroy(csound);
@@ -83,6 +85,8 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(pressure);
   memory->destroy(rho_sum);
   memory->destroy(vol_sum);
+  memory->destroy(pmass);
+  memory->destroy(pvol);
 }
 
 /* ----------------------------------------------------------------------
@@ -152,6 +156,10 @@ void PairSPHTabEOS::grow_peratom()
   memory->destroy(pressure);
   memory->destroy(rho_sum);
   memory->destroy(vol_sum);
+  memory->destroy(pmass);
+  memory->destroy(pvol);
+  memory->create(pmass, nmax, "sph/tabeos:pmass");
+  memory->create(pvol, nmax, "sph/tabeos:pvol");
   memory->create(p_over_rho2, nmax, "sph/tabeos:p_over_rho2");
   memory->create(csound, nmax, "sph/tabeos:csound");
   memory->create(astress, nmax, "sph/tabeos:astress");
@@ -224,6 +232,8 @@ void PairSPHTabEOS::eos_peratom(int nall)
                  tag[i], c2, rh, e, update->ntimestep,
                  std::isfinite(e) ? "" : " (non-finite energy: the run blew up; lower numerics.cfl)");
     pressure[i] = p;
+    pmass[i] = m;
+    pvol[i] = m / rh;
     p_over_rho2[i] = p / (rh * rh);
     csound[i] = csound_local ? std::sqrt(c2) : csound_const;
     astress[i] = (p < 0.0) ? -astress_eps * p / (rh * rh) : 0.0;
@@ -314,27 +324,106 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   if (resuming) swap_in_stored_state(atom->nlocal + atom->nghost, saved);
   if (store_state) store_evaluated_state();
 
+  const int nall = atom->nlocal + atom->nghost;
+  eos_peratom(nall);
+  if (courant_max > 0.0) check_courant(atom->nlocal);
+
+  switch (kernel) {
+    case KERNEL_LUCY:
+      pair_loop<KERNEL_LUCY>();
+      break;
+    case KERNEL_WENDLAND:
+      pair_loop<KERNEL_WENDLAND>();
+      break;
+    default:
+      pair_loop<KERNEL_CUBIC>();
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+
+  if (resuming) {
+    // back to the state at the end of the step (vest is set anew by fix sph each step)
+    const int nall = atom->nlocal + atom->nghost;
+    for (int i = 0; i < nall; i++) {
+      atom->rho[i] = saved[2 * i];
+      atom->esph[i] = saved[2 * i + 1];
+    }
+    resume_pending = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   kernel W and F = (1/r) dW/dr together, for a kernel known at compile time;
+   iH = 1/H, s = r/H < 1 (the caller checked r < H)
+------------------------------------------------------------------------- */
+
+namespace {
+template <int KERNEL> struct Kernel;
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
+  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -315.0 / (4.0 * PI) * iH5 * t * t; }
+  static inline double w(double s, double iH3)
+  {
+    const double t = 1.0 - s;
+    return 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t * t * t;
+  }
+};
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
+  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -210.0 / PI * iH5 * t * t * t; }
+  static inline double w(double s, double iH3)
+  {
+    const double t = 1.0 - s;
+    const double t2 = t * t;
+    return 21.0 / (2.0 * PI) * iH3 * t2 * t2 * (1.0 + 4.0 * s);
+  }
+};
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
+  // q = 2s; sigma = 8/(pi H^3); F = sigma 4/H^2 (-3 + 2.25 q) (q < 1), -sigma 3/H^2 (2 - q)^2 / q
+  static inline double f(double s, double iH5)
+  {
+    const double q = 2.0 * s;
+    const double c = 8.0 / PI * iH5;
+    if (q < 1.0) return c * 4.0 * (-3.0 + 2.25 * q);
+    const double u = 2.0 - q;
+    return -c * 3.0 * u * u / q;
+  }
+  static inline double w(double s, double iH3)
+  {
+    const double q = 2.0 * s;
+    const double sigma = 8.0 / PI * iH3;
+    if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double u = 2.0 - q;
+    return sigma * 0.25 * u * u * u;
+  }
+};
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   the pair loop (docs/equations.md, "Rates"), one instance per kernel
+------------------------------------------------------------------------- */
+
+template <int KERNEL> void PairSPHTabEOS::pair_loop()
+{
+  using K = Kernel<KERNEL>;
   double **x = atom->x;
   double **f = atom->f;
   double **vest = atom->vest;
   const double *rho = atom->rho;
   double *drho = atom->drho;
   double *desph = atom->desph;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
   const int *type = atom->type;
-  const int use_rmass = atom->rmass_flag;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-
-  eos_peratom(nall);
-  if (courant_max > 0.0) check_courant(nlocal);
+  const double *m = pmass;    // per-atom mass, owned and ghost
+  const double *vol = pvol;   // m / rho
 
   const bool do_av = (alpha != 0.0 || beta != 0.0);
   const bool do_morris = (mu_visc != 0.0);
   const bool do_astress = (astress_eps != 0.0);
   const bool do_delta = (delta_coeff != 0.0);
+  const double two_mu = 2.0 * mu_visc;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -346,11 +435,13 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double vxi = vest[i][0], vyi = vest[i][1], vzi = vest[i][2];
     const int itype = type[i];
-    const double mi = use_rmass ? rmass[i] : mass[itype];
+    const double mi = m[i];
+    const double voli = vol[i];
     const double rhoi = rho[i];
     const double pri = p_over_rho2[i];
     const double ci = csound[i];
     const double Ri = astress[i];
+    const double *cutsqi = cutsq[itype];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
 
@@ -363,12 +454,14 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
       const double dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       const int jtype = type[j];
-      if (rsq >= cutsq[itype][jtype]) continue;
+      if (rsq >= cutsqi[jtype]) continue;
 
-      const double H = cut[itype][jtype];
+      const double iH = inv_cut[itype][jtype];
+      const double iH2 = iH * iH;
       const double r = std::sqrt(rsq);
-      const double wfd = kernel_wfd(r, H);
-      const double mj = use_rmass ? rmass[j] : mass[jtype];
+      const double s = r * iH;
+      const double wfd = K::f(s, iH2 * iH2 * iH);
+      const double mj = m[j];
       const double rhoj = rho[j];
 
       const double dvx = vxi - vest[j][0];
@@ -382,16 +475,14 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
       if (do_av && dvdr < 0.0) {
         const double hs = hsmooth[itype][jtype];
         const double muij = hs * dvdr / (rsq + 0.01 * hs * hs);
-        const double cbar = 0.5 * (ci + csound[j]);
-        const double rhobar = 0.5 * (rhoi + rhoj);
-        pterm += (-alpha * cbar * muij + beta * muij * muij) / rhobar;
+        pterm += (-alpha * (ci + csound[j]) * muij + 2.0 * beta * muij * muij) / (rhoi + rhoj);
       }
 
       // Monaghan (2000) artificial stress: (R_i + R_j) (W(r)/W(dp))^n
       if (do_astress) {
         const double Rij = Ri + astress[j];
         if (Rij != 0.0) {
-          const double fw = kernel_w(r, H) * inv_wdp[itype][jtype];
+          const double fw = K::w(s, iH2 * iH) * inv_wdp[itype][jtype];
           double fwn;
           if (astress_n == 4.0) {
             const double fw2 = fw * fw;
@@ -403,37 +494,39 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
         }
       }
 
-      const double fpair = -mi * mj * pterm * wfd;
-      double fvisc = 0.0;
-      if (do_morris) fvisc = 2.0 * mu_visc * mi * mj * wfd / (rhoi * rhoj);
+      const double mimj = mi * mj;
+      const double fpair = -mimj * pterm * wfd;
+      double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
+      double deltaE = fpair * dvdr;
+      if (do_morris) {
+        const double fvisc = two_mu * voli * vol[j] * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
+        fx += dvx * fvisc;
+        fy += dvy * fvisc;
+        fz += dvz * fvisc;
+        deltaE += fvisc * (dvx * dvx + dvy * dvy + dvz * dvz);
+      }
+      deltaE *= -0.5;
 
-      const double dv2 = dvx * dvx + dvy * dvy + dvz * dvz;
-      const double deltaE = -0.5 * (fpair * dvdr + fvisc * dv2);
-
-      const double fx = dx * fpair + dvx * fvisc;
-      const double fy = dy * fpair + dvy * fvisc;
-      const double fz = dz * fpair + dvz * fvisc;
       fxi += fx;
       fyi += fy;
       fzi += fz;
-      drhoi += mj * dvdr * wfd;
+      const double vw = dvdr * wfd;
+      drhoi += mj * vw;
       desphi += deltaE;
 
-      double ddi = 0.0, ddj = 0.0;
+      double ddj = 0.0;
       if (do_delta) {
         // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
-        const double hs = hsmooth[itype][jtype];
-        const double k = 2.0 * delta_coeff * hs * c_ref * wfd * (rhoi - rhoj);
-        ddi = k * mj / rhoj;
-        ddj = -k * mi / rhoi;
-        drhoi += ddi;
+        const double k = delta_pre[itype][jtype] * wfd * (rhoi - rhoj);
+        drhoi += k * vol[j];
+        ddj = -k * voli;
       }
 
       if (newton_pair || j < nlocal) {
         f[j][0] -= fx;
         f[j][1] -= fy;
         f[j][2] -= fz;
-        drho[j] += mi * dvdr * wfd + ddj;
+        drho[j] += mi * vw + ddj;
         desph[j] += deltaE;
       }
 
@@ -444,18 +537,6 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
     f[i][2] += fzi;
     drho[i] += drhoi;
     desph[i] += desphi;
-  }
-
-  if (vflag_fdotr) virial_fdotr_compute();
-
-  if (resuming) {
-    // back to the state at the end of the step (vest is set anew by fix sph each step)
-    const int nall = atom->nlocal + atom->nghost;
-    for (int i = 0; i < nall; i++) {
-      atom->rho[i] = saved[2 * i];
-      atom->esph[i] = saved[2 * i + 1];
-    }
-    resume_pending = 0;
   }
 }
 
@@ -755,6 +836,8 @@ void PairSPHTabEOS::allocate()
   memory->create(cut, n + 1, n + 1, "pair:cut");
   memory->create(hsmooth, n + 1, n + 1, "pair:hsmooth");
   memory->create(inv_wdp, n + 1, n + 1, "pair:inv_wdp");
+  memory->create(inv_cut, n + 1, n + 1, "pair:inv_cut");
+  memory->create(delta_pre, n + 1, n + 1, "pair:delta_pre");
 }
 
 /* pair_coeff I J H   (H = kernel support radius, um) */
@@ -797,6 +880,8 @@ double PairSPHTabEOS::init_one(int i, int j)
   hsmooth[i][j] = hsmooth[j][i] = smoothing_length(cut[i][j]);
   const double wdp = (astress_eps > 0.0) ? kernel_w(astress_dp, cut[i][j]) : 0.0;
   inv_wdp[i][j] = inv_wdp[j][i] = (wdp > 0.0) ? 1.0 / wdp : 0.0;
+  inv_cut[i][j] = inv_cut[j][i] = 1.0 / cut[i][j];
+  delta_pre[i][j] = delta_pre[j][i] = 2.0 * delta_coeff * hsmooth[i][j] * c_ref;
   return cut[i][j];
 }
 
@@ -876,5 +961,5 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 
 double PairSPHTabEOS::memory_usage()
 {
-  return 6.0 * nmax * sizeof(double) + coef.size() * sizeof(double);
+  return 8.0 * nmax * sizeof(double) + coef.size() * sizeof(double);
 }

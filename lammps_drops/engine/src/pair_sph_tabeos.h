@@ -58,6 +58,8 @@ class PairSPHTabEOS : public Pair {
   double **cut;        // kernel support radius H (um) = LAMMPS cutoff
   double **hsmooth;    // smoothing length h of the kernel with support cut (um)
   double **inv_wdp;    // 1 / W(astress_dp) for the artificial stress
+  double **inv_cut;    // 1 / H
+  double **delta_pre;  // 2 delta h c_ref of the delta-SPH term
 
   // --- EOS table: uniform grid in rho, cubic Hermite per interval ----------
   int ntab;
@@ -75,6 +77,8 @@ class PairSPHTabEOS : public Pair {
   double *pressure;       // P_i (kPa), exposed to fix pair / dumps
   double *rho_sum;        // summation density accumulator
   double *vol_sum;        // Shepard denominator sum_j (m_j/rho_j) W_ij
+  double *pmass;          // m_i (pg), per type or per atom
+  double *pvol;           // m_i / rho_i (um^3)
   int comm_mode;
 
   struct TableValues {
@@ -91,6 +95,7 @@ class PairSPHTabEOS : public Pair {
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();
   void check_courant(int nlocal);
+  template <int KERNEL> void pair_loop();
   void store_evaluated_state();
   void swap_in_stored_state(int nall, std::vector<double> &saved);
   double kernel_w(double r, double h) const;

@@ -1,0 +1,370 @@
+#!/usr/bin/env python
+"""Performance of the LAMMPS path: sph/tabeos against sph/taitwater, scaling, ranks, end to end.
+
+    python validation/performance/run.py           # the full benchmark, about 15 minutes on 2 cores
+    python validation/performance/run.py --quick   # a one-minute version (the slow test runs it)
+
+Regenerates REPORT.md, results.json and scaling.png beside this file (or in --out).  Every
+comparison is measured in one process, alternating the contenders, several repeats; the
+table shows the median and the spread (min-max).  Benchmarks report numbers: nothing here
+passes or fails.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from lammps_drops.engine.datafile import write_data_file
+from lammps_drops.engine.session import open_lammps, run_commands
+from lammps_drops.eos import TableGrid, make_eos, write_table
+from lammps_drops.io import atomic_write_bytes, atomic_write_text
+from lammps_drops.presets import preset
+from lammps_drops.rundir import make_particles
+
+log = logging.getLogger("performance")
+HERE = Path(__file__).resolve().parent
+C0 = 1483.2
+
+
+def _commit() -> str:
+    r = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=HERE)
+    return r.stdout.strip() or "unknown"
+
+
+def two_drop_particles(n: int):
+    """The issue's case: two equal drops head-on at 15 m/s each, about n particles in all."""
+    from lammps_drops.scenario import Drop, Numerics, RunControl, Scenario
+
+    sc = Scenario(name="two-drop", drops=(Drop(centre_um=(-10.5, 0, 0), diameter_um=20.0, velocity_mps=(15, 0, 0)),
+                                          Drop(centre_um=(10.5, 0, 0), diameter_um=20.0, velocity_mps=(-15, 0, 0))),
+                  numerics=Numerics(particles=n), run=RunControl(end_time_us=0.1))
+    return sc, make_particles(sc)
+
+
+def pair_lines(style: str, H: float, spacing: float, table: Path) -> str:
+    """The pair style under test on the same particles and cutoff."""
+    if style == "sph/taitwater":
+        return f"pair_style sph/taitwater\npair_coeff 1 1 1.0 {C0} 0.1 {H!r}\n"
+    if style == "tabeos-same-work":  # what sph/taitwater computes: Lucy, Tait table, constant c
+        return (f"pair_style sph/tabeos {table}/tait.table kernel lucy artificial 0.1 0 csound {C0}\n"
+                f"pair_coeff 1 1 {H!r}\n")
+    if style == "tabeos-paper":  # the presets' options with the paper's EOS
+        return (f"pair_style sph/tabeos {table}/paper.table kernel cubic artificial 0.1 0 astress 0.2 4 {spacing!r} "
+                f"delta 0.1 reinit 30 shepard\npair_coeff 1 1 {H!r}\n")
+    raise ValueError(style)
+
+
+STYLES = ("sph/taitwater", "tabeos-same-work", "tabeos-paper")
+
+
+def time_steps(data: Path, lines: str, steps: int, dt: float, skin: float) -> dict:
+    """Wall time per step (s) of `steps` steps after a 10-step warm-up, and the neighbour count."""
+    lmp = open_lammps()
+    try:
+        run_commands(lmp, f"""units micro
+atom_style sph
+atom_modify map array
+boundary m m m
+newton on
+fix dropid all property/atom mol ghost yes
+read_data {data} fix dropid NULL Molecules
+{lines}neighbor {skin!r} bin
+neigh_modify every 1 delay 0 check yes
+timestep {dt!r}
+fix integrate all sph
+thermo 0
+run 10
+""")
+        t0 = time.perf_counter()
+        run_commands(lmp, f"run {steps}")
+        wall = time.perf_counter() - t0
+        n = lmp.get_natoms()
+    finally:
+        lmp.close()
+    return {"step_s": wall / steps, "natoms": n}
+
+
+def neighbour_count(particles, H: float) -> float:
+    from scipy.spatial import cKDTree
+
+    t = cKDTree(particles.x_um)
+    return float(np.mean(t.query_ball_point(particles.x_um, H, return_length=True)) - 1)
+
+
+def bench_styles(work: Path, n: int, cutoffs, repeats: int, steps: int) -> list[dict]:
+    sc, ps = two_drop_particles(n)
+    data = work / f"two-drop-{n}.data"
+    write_data_file(data, ps, margin_um=8 * ps.spacing_um)
+    write_table(make_eos("tait", c0_ref=C0), work / "tait.table", TableGrid.around(1.0))
+    write_table(make_eos("paper"), work / "paper.table", TableGrid.around(1.0))
+    dt = sc.timestep().dt_us
+    rows = []
+    for k in cutoffs:
+        H = k * ps.spacing_um
+        times = {s: [] for s in STYLES}
+        for _ in range(repeats):
+            for s in STYLES:  # alternating, so a slow spell of the machine hits all alike
+                times[s].append(time_steps(data, pair_lines(s, H, ps.spacing_um, work), steps, dt,
+                                           0.3 * ps.spacing_um)["step_s"])
+        nn = neighbour_count(ps, H)
+        for s in STYLES:
+            med = statistics.median(times[s])
+            rows.append({"style": s, "support_spacings": k, "neighbours": nn, "particles": len(ps),
+                         "step_ms": 1e3 * med, "min_ms": 1e3 * min(times[s]), "max_ms": 1e3 * max(times[s]),
+                         "psps": len(ps) / med, "pairs_per_s": len(ps) * nn / 2 / med,
+                         "ratio_to_builtin": statistics.median(times["sph/taitwater"]) / med})
+            log.info("%s H=%.1f sp: %.2f ms/step", s, k, 1e3 * med)
+    return rows
+
+
+def bench_reference(n: int, steps: int) -> dict:
+    from lammps_drops.reference.run import make_solver
+
+    sc, ps = two_drop_particles(n)
+    solver = make_solver(sc)
+    solver.setup()
+    t0 = time.perf_counter()
+    solver.run(steps)
+    wall = time.perf_counter() - t0
+    return {"particles": len(ps), "steps": steps, "psps": len(ps) * steps / wall}
+
+
+def bench_scaling(work: Path, counts, steps: int) -> list[dict]:
+    """Preset options at 2.6 spacings, 1 and 2 ranks (mpirun, rcb balance), per particle count."""
+    rows = []
+    for n in counts:
+        sc, ps = two_drop_particles(n)
+        data = work / f"scale-{n}.data"
+        write_data_file(data, ps, margin_um=8 * ps.spacing_um)
+        write_table(make_eos("paper"), work / "paper.table", TableGrid.around(1.0))
+        deck = work / f"scale-{n}.lmp"
+        lines = pair_lines("tabeos-paper", 2.6 * ps.spacing_um, ps.spacing_um, work)
+        atomic_write_text(deck, _scaling_deck(data, lines, sc.timestep().dt_us, 0.3 * ps.spacing_um, steps))
+        row = {"particles": len(ps)}
+        for ranks in (1, 2):
+            out = _run_lmp(deck, ranks)
+            row[f"step_ms_np{ranks}"] = 1e3 * out["loop_s"] / steps
+            row[f"rss_mb_np{ranks}"] = out["rss_mb"]
+        row["speedup"] = row["step_ms_np1"] / row["step_ms_np2"]
+        row["bytes_per_particle"] = row["rss_mb_np1"] * 2**20 / len(ps)
+        rows.append(row)
+        log.info("scaling n=%d: %.1f ms (1 rank), %.1f ms (2 ranks)", len(ps), row["step_ms_np1"], row["step_ms_np2"])
+    return rows
+
+
+def _scaling_deck(data, lines, dt, skin, steps) -> str:
+    return f"""units micro
+atom_style sph
+atom_modify map array
+boundary m m m
+newton on
+comm_style tiled
+fix dropid all property/atom mol ghost yes
+read_data {data} fix dropid NULL Molecules
+{lines}neighbor {skin!r} bin
+neigh_modify every 1 delay 0 check yes
+balance 1.05 rcb
+timestep {dt!r}
+fix integrate all sph
+thermo 0
+run 10
+run {steps}
+"""
+
+
+def _run_lmp(deck: Path, ranks: int) -> dict:
+    """Run a deck under mpirun in a child process; the second run's loop time and the peak RSS."""
+    from lammps_drops.engine.plugin import mpi_bin
+    from lammps_drops.engine.runner import mpi_env
+
+    code = ("import resource,sys\nfrom lammps_drops.engine.session import open_lammps\n"
+            f"l=open_lammps(log_file={str(deck) + '.np' + str(ranks) + '.log'!r})\nl.file({str(deck)!r})\nl.close()\n"
+            "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+    cmd = [str(mpi_bin("mpirun")), "-np", str(ranks), sys.executable, "-c", code]
+    r = subprocess.run(cmd, capture_output=True, text=True, env=mpi_env(), timeout=3600)
+    if r.returncode:
+        raise RuntimeError(r.stdout[-2000:] + r.stderr[-2000:])
+    loops = [float(line.split()[3]) for line in Path(str(deck) + f".np{ranks}.log").read_text().splitlines()
+             if line.startswith("Loop time")]
+    rss = sum(int(line.split()[1]) for line in r.stdout.splitlines() if line.startswith("RSS")) / 1024
+    return {"loop_s": loops[-1], "rss_mb": rss}
+
+
+def bench_end_to_end(work: Path, particles: int | None) -> dict:
+    """`lammps-drops run coalescence --analyze` on one rank, with its split."""
+    out = work / "e2e"
+    cmd = [sys.executable, "-m", "lammps_drops.cli", "run", "coalescence", "-o", str(out), "--no-progress",
+           "--analyze", "--force"]
+    if particles:
+        cmd += ["--set", f"numerics.particles={particles}"]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    m = json.loads((out / "manifest.json").read_text())
+    return {"particles": m["particles"], "steps": m["steps"]["total"], "total_s": wall,
+            "generate_s": m["generate_wall_s"], "lammps_s": m["lammps_wall_s"], "analysis_s": m["analysis"]["wall_s"]}
+
+
+def bench_pysph(n: int, steps: int) -> dict | None:
+    """PySPH's WCSPH scheme on the two-drop case, if PySPH is installed (pip install '.[bench]')."""
+    try:
+        import pysph  # noqa: F401
+    except ImportError:
+        return None
+    sys.path.insert(0, str(HERE))
+    from pysph_two_drop import run_pysph  # beside this file
+
+    run_pysph(n, 5)  # PySPH compiles its kernels on the first run: not part of the timing
+    return run_pysph(n, steps)
+
+
+# ----------------------------------------------------------------------------- report
+
+def _figure(scaling: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = np.array([r["particles"] for r in scaling])
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ranks in (1, 2):
+        t = np.array([r[f"step_ms_np{ranks}"] for r in scaling])
+        ax[0].loglog(n, t, "o-", label=f"{ranks} rank{'s' if ranks > 1 else ''}")
+    ax[0].loglog(n, scaling[0]["step_ms_np1"] * n / n[0], "k:", label="linear in N")
+    ax[0].set(xlabel="particles", ylabel="time per step (ms)", title="cost against particle count")
+    ax[1].semilogx(n, [r["bytes_per_particle"] / 1024 for r in scaling], "o-")
+    ax[1].set(xlabel="particles", ylabel="peak memory per particle (KiB, 1 rank)", title="memory")
+    for a in ax:
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8) if a is ax[0] else None
+    fig.suptitle("sph/tabeos with the presets' options, two drops, 2.6-spacing support; two ranks with rcb balance")
+    import io
+
+    b = io.BytesIO()
+    fig.savefig(b, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write_bytes(path, b.getvalue())
+
+
+def report(res: dict) -> str:
+    L = ["# Performance of sph/tabeos", "",
+         f"Generated by `python validation/performance/run.py{' --quick' if res['quick'] else ''}` at commit "
+         f"`{res['commit']}` on {res['date']} ({res['machine']}, {res['cpus']} cores); wall time "
+         f"{res['wall_s']:.0f} s.  Medians over {res['repeats']} alternating repeats in one process; "
+         "spread = min-max.", "",
+         "## Pair styles on identical particles and neighbour lists (one rank)", "",
+         f"Two drops of 20 um head-on, {res['styles'][0]['particles']} particles, {res['steps']} steps after a "
+         "10-step warm-up.  `tabeos-same-work`: our style doing what sph/taitwater does (Lucy kernel, Tait "
+         "EOS from the table, constant c, alpha only); `tabeos-paper`: the presets' options (cubic spline, "
+         "the paper's EOS, local c, artificial stress, delta-SPH, Shepard re-initialisation every 30 steps).", "",
+         "| style | support (spacings) | neighbours | ms/step (spread) | particle-steps/s | pair interactions/s "
+         "| speed vs sph/taitwater |", "|---|---|---|---|---|---|---|"]
+    for r in res["styles"]:
+        L.append(f"| {r['style']} | {r['support_spacings']} | {r['neighbours']:.0f} | {r['step_ms']:.2f} "
+                 f"({r['min_ms']:.2f}-{r['max_ms']:.2f}) | {r['psps']:.3g} | {r['pairs_per_s']:.3g} | "
+                 f"{r['ratio_to_builtin']:.2f}x |")
+    L += ["", "Pair interactions/s counts each pair once (N x neighbours / 2) per step.", ""]
+    L += ["## Cost against particle count, and two ranks", "",
+          "| particles | ms/step, 1 rank | ms/step, 2 ranks | speed-up | peak memory per particle (1 rank) |",
+          "|---|---|---|---|---|"]
+    for r in res["scaling"]:
+        L.append(f"| {r['particles']} | {r['step_ms_np1']:.1f} | {r['step_ms_np2']:.1f} | {r['speedup']:.2f} | "
+                 f"{r['bytes_per_particle'] / 1024:.2f} KiB |")
+    L += ["", "![scaling](scaling.png)", "",
+          "Peak memory is the process's maximum resident set (Python, NumPy, LAMMPS and MPI included) over the "
+          "particles: at small counts it is mostly the interpreter.", ""]
+    ref = res["reference"]
+    L += ["## Other codes on the two-drop case", "", "| code | particles | particle-steps/s |", "|---|---|---|"]
+    tw = next(r for r in res["styles"] if r["style"] == "sph/taitwater" and r["support_spacings"] == 3.0)
+    tp = next(r for r in res["styles"] if r["style"] == "tabeos-paper" and r["support_spacings"] == 3.0)
+    L.append(f"| LAMMPS sph/taitwater (3 spacings) | {tw['particles']} | {tw['psps']:.3g} |")
+    L.append(f"| sph/tabeos, presets' options (3 spacings) | {tp['particles']} | {tp['psps']:.3g} |")
+    L.append(f"| reference NumPy solver (presets' options, 2.6 spacings) | {ref['particles']} | {ref['psps']:.3g} |")
+    if res.get("pysph") and "psps" in res["pysph"]:
+        p = res["pysph"]
+        L.append(f"| PySPH {p['version']} WCSPH, serial, support 2.6 spacings ({p['note']}) | {p['particles']} "
+                 f"| {p['psps']:.3g} |")
+    elif res.get("pysph"):
+        L.append(f"| PySPH | - | failed: {res['pysph']['error'][-200:]!r} |")
+    else:
+        L.append("| PySPH | - | not measured: PySPH is not installed here (`pip install '.[bench]'`) |")
+    L.append("| DualSPHysics 5.4 CPU, one thread (from ../shared/NOTES, not this run) | about 26,100 | 3.6e5 |")
+    e = res["end_to_end"]
+    L += ["", "## End to end", "",
+          f"`lammps-drops run coalescence --analyze` ({e['particles']} particles, {e['steps']} steps, one rank): "
+          f"{e['total_s']:.1f} s in all; generate {e['generate_s']:.1f} s, LAMMPS {e['lammps_s']:.1f} s, analysis "
+          f"{e['analysis_s']:.1f} s, the rest Python start-up and imports.", ""]
+    L += ["## Targets (issue 9) against what was reached", ""] + res["targets"] + [""]
+    return "\n".join(L)
+
+
+def targets(res: dict) -> list[str]:
+    out = ["| target | reached |", "|---|---|"]
+    paper = [r for r in res["styles"] if r["style"] == "tabeos-paper"]
+    out.append("| sph/tabeos (paper EOS, presets' options) >= 1.0x sph/taitwater at every cutoff | "
+               + ", ".join(f"{r['ratio_to_builtin']:.2f}x at {r['support_spacings']}" for r in paper) + " |")
+    best = max(r["pairs_per_s"] for r in paper)
+    out.append(f"| 1e8 pair interactions/s per core | {best:.3g} (best cutoff) |")
+    tp = next(r for r in paper if r["support_spacings"] == 3.0)
+    out.append(f"| >= 1.5 x DualSPHysics's 3.6e5 particle-steps/s (5.4e5) | {tp['psps']:.3g} |")
+    if res.get("pysph") and "psps" in res["pysph"]:
+        out.append(f"| >= 1.5 x PySPH | {tp['psps'] / res['pysph']['psps']:.2f} x |")
+    big = res["scaling"][-1]
+    out.append(f"| memory < 2 KB per particle | {big['bytes_per_particle'] / 1024:.2f} KiB at {big['particles']} "
+               "particles (whole process) |")
+    out.append("| 2-rank speed-up >= 1.8 on an idle 2-core machine | "
+               + ", ".join(f"{r['speedup']:.2f} at {r['particles']}" for r in res["scaling"]) + " |")
+    e = res["end_to_end"]
+    out.append(f"| coalescence preset end to end < 60 s | {e['total_s']:.1f} s (one rank) |")
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--quick", action="store_true", help="small sizes and few steps")
+    p.add_argument("--out", type=Path, default=HERE)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    logging.getLogger("MDAnalysis").setLevel(logging.ERROR)
+    t0 = time.perf_counter()
+    if args.quick:
+        cfg = dict(n=3000, cutoffs=(2.0, 3.0), repeats=2, steps=20, scaling=(3000, 6000), scale_steps=10,
+                   ref_steps=3, e2e=4000)
+    else:
+        cfg = dict(n=26000, cutoffs=(2.0, 2.4, 3.0), repeats=3, steps=200,
+                   scaling=(3000, 26000, 100_000, 300_000, 1_000_000), scale_steps=20, ref_steps=10, e2e=None)
+    res = {"quick": args.quick, "commit": _commit(), "date": time.strftime("%Y-%m-%d"),
+           "machine": platform.processor() or platform.machine(), "cpus": len(__import__("os").sched_getaffinity(0)),
+           "repeats": cfg["repeats"], "steps": cfg["steps"]}
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        res["styles"] = bench_styles(work, cfg["n"], cfg["cutoffs"],
+                                     cfg["repeats"], cfg["steps"])
+        res["reference"] = bench_reference(cfg["n"], cfg["ref_steps"])
+        res["pysph"] = bench_pysph(cfg["n"], cfg["steps"])
+        res["scaling"] = bench_scaling(work, cfg["scaling"], cfg["scale_steps"])
+        res["end_to_end"] = bench_end_to_end(work, cfg["e2e"])
+    res["wall_s"] = time.perf_counter() - t0
+    res["targets"] = targets(res)
+    args.out.mkdir(parents=True, exist_ok=True)
+    _figure(res["scaling"], args.out / "scaling.png")
+    atomic_write_text(args.out / "REPORT.md", report(res))
+    atomic_write_text(args.out / "results.json", json.dumps(res, indent=1) + "\n")
+    log.info("wrote %s in %.0f s", args.out / "REPORT.md", res["wall_s"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
