@@ -26,7 +26,7 @@ import numpy as np
 from .errors import EOSError, ScenarioError
 from .eos import EOS_NAMES, make_eos
 from .eos.models import EOS
-from .eos.table import TableGrid
+from .eos.table import TableGrid, check_stable
 from .geometry import LATTICES, spacing_for_count
 
 KERNELS = ("cubic", "lucy", "wendland")
@@ -371,9 +371,15 @@ class Scenario:
             raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
         try:
             eos = mat.make_eos()
-            TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n).check(eos)
+            grid = TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n)
+            grid.check(eos)
         except EOSError as exc:
             raise ScenarioError(f"numerics.table_*: {exc}") from None
+        try:
+            check_stable(eos, grid)
+        except EOSError as exc:
+            raise ScenarioError(f"material (eos {mat.eos!r}, eos_params {mat.eos_params}) with numerics.table_rho_min/"
+                                f"table_rho_max: {exc}") from None
         object.__setattr__(self, "drops", tuple(resolved))
         object.__setattr__(self, "material", mat)
         object.__setattr__(self, "numerics", num)

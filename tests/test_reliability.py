@@ -24,6 +24,7 @@ TINY = ["--set", "numerics.particles=4000"]
     ("numerics.table_rho_max", 1.1, r"numerics\.table_\*: .*no node at the branch point rho = 1\.0"),
     ("numerics.particles", 10**9, r"numerics\.particles = 1000000000: must be <= "),
     ("drops[2].diameter_um", "30 um", r"drops\[2\]\.diameter_um = '30 um': must be a number"),
+    ("material.eos_params", {"A2": -1e8}, r"material \(eos 'paper', eos_params \{'A2': -100000000\.0\}\).*c\^2 <= 0 for rho in \[1\.01"),
 ])
 def test_more_bad_fields_are_refused(path, value, message):
     with pytest.raises(ScenarioError, match=message):
