@@ -231,6 +231,16 @@ def bench_pysph(n: int, steps: int) -> dict | None:
 
 # ----------------------------------------------------------------------------- report
 
+def marginal_memory(scaling: list[dict]) -> list[tuple[int, float]]:
+    """(upper size, bytes per extra particle) between consecutive sizes: the interpreter's and
+    libraries' fixed memory cancels."""
+    out = []
+    for a, b in zip(scaling, scaling[1:]):
+        dn = b["particles"] - a["particles"]
+        out.append((b["particles"], (b["rss_mb_np1"] - a["rss_mb_np1"]) * 2**20 / dn))
+    return out
+
+
 def _figure(scaling: list[dict], path: Path) -> None:
     import matplotlib
 
@@ -244,11 +254,16 @@ def _figure(scaling: list[dict], path: Path) -> None:
         ax[0].loglog(n, t, "o-", label=f"{ranks} rank{'s' if ranks > 1 else ''}")
     ax[0].loglog(n, scaling[0]["step_ms_np1"] * n / n[0], "k:", label="linear in N")
     ax[0].set(xlabel="particles", ylabel="time per step (ms)", title="cost against particle count")
-    ax[1].semilogx(n, [r["bytes_per_particle"] / 1024 for r in scaling], "o-")
+    ax[1].semilogx(n, [r["bytes_per_particle"] / 1024 for r in scaling], "o-", label="whole process / N")
+    marg = marginal_memory(scaling)
+    if marg:
+        ax[1].semilogx([m[0] for m in marg], [m[1] / 1024 for m in marg], "s--",
+                       label="marginal: d(peak RSS) / dN between sizes")
+    ax[1].legend(fontsize=8)
     ax[1].set(xlabel="particles", ylabel="peak memory per particle (KiB, 1 rank)", title="memory")
     for a in ax:
         a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=8) if a is ax[0] else None
+    ax[0].legend(fontsize=8)
     fig.suptitle("sph/tabeos with the presets' options, two drops, 2.6-spacing support; two ranks with rcb balance")
     import io
 
@@ -284,7 +299,9 @@ def report(res: dict) -> str:
                  f"{r['bytes_per_particle'] / 1024:.2f} KiB |")
     L += ["", "![scaling](scaling.png)", "",
           "Peak memory is the process's maximum resident set (Python, NumPy, LAMMPS and MPI included) over the "
-          "particles: at small counts it is mostly the interpreter.", ""]
+          "particles: at small counts it is mostly the interpreter.  The marginal cost, the growth of the peak "
+          "between two sizes over the particles added: "
+          + ", ".join(f"{b / 1024:.2f} KiB up to {n}" for n, b in marginal_memory(res["scaling"])) + ".", ""]
     ref = res["reference"]
     L += ["## Other codes on the two-drop case", "", "| code | particles | particle-steps/s |", "|---|---|---|"]
     tw = next(r for r in res["styles"] if r["style"] == "sph/taitwater" and r["support_spacings"] == 3.0)
@@ -322,8 +339,9 @@ def targets(res: dict) -> list[str]:
     if res.get("pysph") and "psps" in res["pysph"]:
         out.append(f"| >= 1.5 x PySPH | {tp['psps'] / res['pysph']['psps']:.2f} x |")
     big = res["scaling"][-1]
+    marg = marginal_memory(res["scaling"])
     out.append(f"| memory < 2 KB per particle | {big['bytes_per_particle'] / 1024:.2f} KiB at {big['particles']} "
-               "particles (whole process) |")
+               "particles (whole process)" + (f"; marginal {marg[-1][1] / 1024:.2f} KiB" if marg else "") + " |")
     out.append("| 2-rank speed-up >= 1.8 on an idle 2-core machine | "
                + ", ".join(f"{r['speedup']:.2f} at {r['particles']}" for r in res["scaling"]) + " |")
     e = res["end_to_end"]
@@ -335,7 +353,14 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--quick", action="store_true", help="small sizes and few steps")
     p.add_argument("--out", type=Path, default=HERE)
+    p.add_argument("--from-json", type=Path, help="re-render REPORT.md and the figure from a results.json")
     args = p.parse_args(argv)
+    if args.from_json:
+        res = json.loads(args.from_json.read_text())
+        res["targets"] = targets(res)
+        _figure(res["scaling"], args.out / "scaling.png")
+        atomic_write_text(args.out / "REPORT.md", report(res))
+        return 0
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     logging.getLogger("MDAnalysis").setLevel(logging.ERROR)
     t0 = time.perf_counter()
