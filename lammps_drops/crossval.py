@@ -74,17 +74,6 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
     return " ".join(words) + f"\npair_coeff 1 1 {opt.support_um!r}\n"
 
 
-def _system(datafile: Path) -> str:
-    return f"""units micro
-atom_style sph
-atom_modify map array
-boundary m m m
-newton on
-fix dropid all property/atom mol ghost yes
-read_data {datafile} fix dropid NULL Molecules
-"""
-
-
 def _sorted(lmp, name):
     ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
     return np.array(lmp.numpy.extract_atom(name), dtype=float)[np.argsort(ids)]
@@ -93,7 +82,7 @@ def _sorted(lmp, name):
 def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, steps: int = 0,
                  dt_us: float = 1e-4, skin_um: float = 0.3) -> dict:
     """f, drho, desph, x, v, rho, esph sorted by atom id after ``steps`` steps (0: one evaluation)."""
-    from .engine.datafile import write_data_file
+    from .engine.datafile import system_commands, write_data_file
     from .engine.session import open_lammps, run_commands
 
     workdir = Path(workdir)
@@ -104,7 +93,7 @@ def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, s
     write_data_file(data, particles, margin_um=2 * opt.support_um)
     lmp = open_lammps()
     try:
-        run_commands(lmp, _system(data) + pair_style_line(opt, str(table)) + f"""
+        run_commands(lmp, system_commands(data) + pair_style_line(opt, str(table)) + f"""
 neighbor {skin_um!r} bin
 neigh_modify every 1 delay 0 check yes
 fix integrate all sph
@@ -249,7 +238,6 @@ def speeds(scenario, workdir: Path, lammps_steps: int = 200, reference_steps: in
     import time
 
     from .engine.runner import run_in_process
-    from .reference.run import make_solver
     from .rundir import generate
 
     dt = scenario.timestep().dt_us
@@ -257,12 +245,23 @@ def speeds(scenario, workdir: Path, lammps_steps: int = 200, reference_steps: in
                                   "run.thermo_interval_us": lammps_steps * dt})
     run_dir = generate(sc, Path(workdir) / f"speed-{scenario.name}", force=True)
     _, wall_lammps = run_in_process(run_dir)
-    solver = make_solver(scenario)
-    solver.setup()
-    t0 = time.perf_counter()
-    solver.run(reference_steps)
-    wall_ref = time.perf_counter() - t0
-    n = len(solver.state)
+    ref = reference_speed(scenario, reference_steps)
+    n, wall_ref = ref["particles"], ref["wall_s"]
     return {"particles": n, "lammps_steps": lammps_steps, "lammps_wall_s": wall_lammps,
             "lammps_psps": n * lammps_steps / wall_lammps, "reference_steps": reference_steps,
             "reference_wall_s": wall_ref, "reference_psps": n * reference_steps / wall_ref}
+
+
+def reference_speed(scenario, steps: int) -> dict:
+    """Particle-steps/s of the reference solver on ``scenario``, over ``steps`` steps after setup."""
+    import time
+
+    from .reference.run import make_solver
+
+    solver = make_solver(scenario)
+    solver.setup()
+    t0 = time.perf_counter()
+    solver.run(steps)
+    wall = time.perf_counter() - t0
+    n = len(solver.state)
+    return {"particles": n, "steps": steps, "wall_s": wall, "psps": n * steps / wall}

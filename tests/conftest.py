@@ -32,16 +32,9 @@ def random_cloud(n_target=500, spacing=1.0, seed=1, jitter=0.1, vel=1.0, drho=1e
 
 
 def system_commands(datafile: str, extra: str = "") -> str:
-    return f"""
-units micro
-atom_style sph
-atom_modify map array
-boundary m m m
-newton on
-fix dropid all property/atom mol ghost yes
-read_data {datafile} fix dropid NULL Molecules
-{extra}
-"""
+    from lammps_drops.engine.datafile import system_commands as preamble
+
+    return preamble(datafile) + extra + "\n"
 
 
 def tait_table(path, c0=1483.2, rho0=1.0):

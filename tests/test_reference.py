@@ -76,7 +76,7 @@ def test_one_evaluation_matches_lammps(tmp_path, drops_state, case):
 
 def test_reference_matches_builtin_sph_taitwater(tmp_path, drops_state):
     """Against LAMMPS's own style, not ours: Lucy kernel, Tait EOS, constant c0, alpha only."""
-    from lammps_drops.engine.datafile import write_data_file
+    from lammps_drops.engine.datafile import system_commands, write_data_file
     from lammps_drops.engine.session import open_lammps, run_commands
 
     c0, alpha, H = 1483.2, 0.3, 2.6
@@ -86,7 +86,7 @@ def test_reference_matches_builtin_sph_taitwater(tmp_path, drops_state):
     write_data_file(tmp_path / "p.data", drops_state, margin_um=2 * H)
     lmp = open_lammps()
     try:
-        run_commands(lmp, cv._system(tmp_path / "p.data") + f"pair_style sph/taitwater\npair_coeff 1 1 1.0 {c0} {alpha} {H}\n"
+        run_commands(lmp, system_commands(tmp_path / "p.data") + f"pair_style sph/taitwater\npair_coeff 1 1 1.0 {c0} {alpha} {H}\n"
                      "fix integrate all sph\nrun 0\n")
         lam = {k: cv._sorted(lmp, k) for k in ("f", "drho", "desph")}
     finally:

@@ -35,3 +35,13 @@ def write_data_file(path, particles: ParticleSet, margin_um: float, title: str =
     for i, m in zip(ids, particles.drop + 1):
         out.write(f"{i} {m}\n")
     atomic_write_text(path, out.getvalue())
+
+
+def system_commands(datafile, comm_tiled: bool = False) -> str:
+    """LAMMPS commands that set up the system of a data file written here (units micro,
+    atom_style sph, boundary m m m, newton on, drop index as molecule id): the preamble of
+    the cross-validation, benchmark and test decks (the run folder's deck has its own, from
+    templates/)."""
+    tiled = "comm_style tiled\n" if comm_tiled else ""
+    return ("units micro\natom_style sph\natom_modify map array\nboundary m m m\nnewton on\n" + tiled
+            + f"fix dropid all property/atom mol ghost yes\nread_data {datafile} fix dropid NULL Molecules\n")

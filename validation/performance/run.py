@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lammps_drops.engine.datafile import write_data_file
+from lammps_drops.engine.datafile import system_commands, write_data_file
 from lammps_drops.engine.session import open_lammps, run_commands
 from lammps_drops.eos import TableGrid, make_eos, write_table
 from lammps_drops.io import atomic_write_bytes, atomic_write_text
@@ -72,14 +72,7 @@ def time_steps(data: Path, lines: str, steps: int, dt: float, skin: float) -> di
     """Wall time per step (s) of `steps` steps after a 10-step warm-up, and the neighbour count."""
     lmp = open_lammps()
     try:
-        run_commands(lmp, f"""units micro
-atom_style sph
-atom_modify map array
-boundary m m m
-newton on
-fix dropid all property/atom mol ghost yes
-read_data {data} fix dropid NULL Molecules
-{lines}neighbor {skin!r} bin
+        run_commands(lmp, system_commands(data) + f"""{lines}neighbor {skin!r} bin
 neigh_modify every 1 delay 0 check yes
 timestep {dt!r}
 fix integrate all sph
@@ -129,15 +122,9 @@ def bench_styles(work: Path, n: int, cutoffs, repeats: int, steps: int) -> list[
 
 
 def bench_reference(n: int, steps: int) -> dict:
-    from lammps_drops.reference.run import make_solver
+    from lammps_drops.crossval import reference_speed
 
-    sc, ps = two_drop_particles(n)
-    solver = make_solver(sc)
-    solver.setup()
-    t0 = time.perf_counter()
-    solver.run(steps)
-    wall = time.perf_counter() - t0
-    return {"particles": len(ps), "steps": steps, "psps": len(ps) * steps / wall}
+    return reference_speed(two_drop_particles(n)[0], steps)
 
 
 def bench_scaling(work: Path, counts, steps: int) -> list[dict]:
@@ -164,15 +151,7 @@ def bench_scaling(work: Path, counts, steps: int) -> list[dict]:
 
 
 def _scaling_deck(data, lines, dt, skin, steps) -> str:
-    return f"""units micro
-atom_style sph
-atom_modify map array
-boundary m m m
-newton on
-comm_style tiled
-fix dropid all property/atom mol ghost yes
-read_data {data} fix dropid NULL Molecules
-{lines}neighbor {skin!r} bin
+    return system_commands(data, comm_tiled=True) + f"""{lines}neighbor {skin!r} bin
 neigh_modify every 1 delay 0 check yes
 balance 1.05 rcb
 timestep {dt!r}
