@@ -101,7 +101,8 @@ def velocity_fields(universe, path, spacing_um: float, title: str, count: int = 
     lo, hi = _limits(universe, frames, spacing_um)
     data = [_frame_data(universe, i) for i in frames]
     slabs = [(t, x[np.abs(x[:, 2]) < spacing_um], v[np.abs(x[:, 2]) < spacing_um]) for t, x, v, _ in data]
-    vmax = max((np.linalg.norm(v[:, :2], axis=1).max() for _, _, v in slabs if len(v)), default=1.0)
+    vmax = max((np.linalg.norm(v[:, :2], axis=1).max() for _, _, v in slabs if len(v)), default=0.0)
+    vmax = vmax if vmax > 0 else 1.0  # a fluid at rest: any arrow scale (all arrows have length 0)
     norm = colors.Normalize(0.0, vmax)
     fig, axes = plt.subplots(1, len(slabs), figsize=(5.0 * len(slabs) + 1, 4.6), squeeze=False, constrained_layout=True)
     q = None
@@ -132,7 +133,10 @@ def time_series(path, contact, fragments, energy, title: str) -> None:
         ax.plot(t, contact.results.radius_um[:, k], "-", color=f"C{k}", label=f"contact {a}-{b}")
         ax.plot(t, contact.results.neck_radius_um[:, k], "--", color=f"C{k}", label=f"neck {a}-{b}")
     ax.set(xlabel="time (us)", ylabel="radius (um)", title="contact section (solid) and neck (dashed)")
-    ax.legend(fontsize=8)
+    if len(contact.results.pairs):
+        ax.legend(fontsize=8)
+    else:
+        ax.text(0.5, 0.5, "one drop: no pairs", transform=ax.transAxes, ha="center")
     ax = axes[1]
     r = fragments.results
     ax.step(r.time_us, r.n_fragments, where="post", label=f"fragments (>= {fragments.min_particles} particles)")

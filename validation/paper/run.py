@@ -1,0 +1,289 @@
+#!/usr/bin/env python
+"""Reproduce the paper: its three cases, a resolution study, sensitivities, the effective surface tension.
+
+    python validation/paper/run.py                 # paper resolution, 1/8 and 4x, sensitivities (hours)
+    python validation/paper/run.py --scales 0.125 1 # a subset of the resolution study
+    python validation/paper/run.py --tiny          # minutes: checks the study runs, not its physics
+
+Regenerates REPORT.md and its figures beside this file (or in --out).  Runs live in --work
+(default runs/paper-study, not in git); a run whose folder already holds a finished,
+analysed run of the same scenario is not run again, so an interrupted study continues.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from lammps_drops.analysis.pipeline import analyze
+from lammps_drops.engine.runner import run_folder
+from lammps_drops.io import atomic_write_text
+from lammps_drops.presets import DIAMETERS_UM, PAPER_PARTICLES, paper_case, preset
+from lammps_drops.rundir import generate, read_manifest
+from lammps_drops.scenario import Drop, RunControl, Scenario
+
+log = logging.getLogger("paper")
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+
+
+@dataclass(frozen=True)
+class PaperCase:
+    """What the paper reports (times converted from ms to us; speeds mm/ms = m/s)."""
+
+    name: str
+    regime: str
+    contact_us: float | None
+    bridge_us: float | None
+    speeds_at_us: float
+    interior_mps: float
+    contact_mps: float
+    contact_label: str
+
+
+PAPER = {
+    "coalescence": PaperCase("coalescence", "coalescence", 0.13, 0.18, 0.27, 12.0, 17.0, "contact zone"),
+    "fragmentation": PaperCase("fragmentation", "fragmentation", None, None, 0.20, 27.0, 35.0, "spreading edges"),
+    "flocculation": PaperCase("flocculation", "flocculation", 2.0, None, 3.2, 0.4, 0.3, "contact zone"),
+}
+
+#: one-at-a-time changes of what the paper leaves unstated, at the study's smallest scale
+SENSITIVITY = {
+    "gap 0.5 um": {"gap_um": 0.5}, "gap 2 um": {"gap_um": 2.0},
+    "alpha 0.03": {"numerics.alpha": 0.03}, "alpha 0.3": {"numerics.alpha": 0.3},
+    "Wendland kernel": {"numerics.kernel": "wendland"},
+    "support 2.2 spacings": {"numerics.support_spacings": 2.2}, "support 3.0 spacings": {"numerics.support_spacings": 3.0},
+    "no re-initialisation": {"numerics.reinit_every": 0}, "re-initialise every 10": {"numerics.reinit_every": 10},
+    "no artificial stress": {"numerics.astress_eps": 0.0}, "no delta-SPH": {"numerics.delta": 0.0},
+}
+
+
+def case_scenario(name: str, scale: float, changes: dict | None = None) -> Scenario:
+    """A paper case at ``scale`` times the paper's particle count, with optional changes."""
+    changes = dict(changes or {})
+    gap = changes.pop("gap_um", None)
+    base = preset(name)
+    if gap is not None:
+        speed = base.drops[0].speed_mps
+        base = paper_case(name, speed, base.run.end_time_us, base.description, gap_um=gap)
+    return base.with_overrides({"numerics.particles": int(round(PAPER_PARTICLES * scale)), **changes})
+
+
+def run_and_analyze(sc: Scenario, folder: Path, ranks: int) -> dict:
+    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists)."""
+    m = read_manifest(folder)
+    if (m.get("status") == "finished" and m.get("scenario_hash") == sc.content_hash()
+            and (folder / "summary.json").is_file()):
+        log.info("%s: reusing the finished run", folder.name)
+        return json.loads((folder / "summary.json").read_text())
+    generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
+    try:
+        run_folder(folder, ranks=ranks, progress=False)
+    except Exception as exc:  # a run that blows up is a result of the study, not its end
+        log.warning("%s failed: %s", folder.name, exc)
+        analyze(folder, figures_too=False)
+        s = json.loads((folder / "summary.json").read_text())
+        s["failed"] = str(exc).splitlines()[0][:300]
+        return s
+    return analyze(folder)
+
+
+def _velocity_at(folder: Path, t_us: float) -> dict:
+    import h5py
+
+    with h5py.File(folder / "results.h5") as f:
+        v = f["analysis/velocity"]
+        t = v["time_us"][()]
+        k = int(np.argmin(np.abs(t - t_us)))
+        return {"time_us": float(t[k]), "interior_mps": float(v["interior_mean_mps"][k]),
+                "contact_mps": float(v["contact_mean_mps"][k]), "contact_max_mps": float(v["contact_max_mps"][k])}
+
+
+def _bridge_time(folder: Path) -> float | None:
+    """First time any pair's neck reaches half the smaller drop's radius (regime.NECK_RATIO)."""
+    import h5py
+
+    from lammps_drops.analysis.regime import NECK_RATIO
+
+    radii = np.asarray(DIAMETERS_UM) / 2
+    with h5py.File(folder / "results.h5") as f:
+        c = f["analysis/contact"]
+        t, neck, pairs = c["time_us"][()], c["neck_radius_um"][()], c["pairs"][()]
+    small = np.array([min(radii[a - 1], radii[b - 1]) for a, b in pairs])
+    hit = np.flatnonzero((neck >= NECK_RATIO * small).any(axis=1))
+    return float(t[hit[0]]) if len(hit) else None
+
+
+def observe(name: str, folder: Path, summary: dict) -> dict:
+    onsets = [v for v in summary["contact_onset_us"].values() if v is not None]
+    return {"regime": summary["regime"], "contact_us": min(onsets) if onsets else None,
+            "bridge_us": _bridge_time(folder), "speeds": _velocity_at(folder, PAPER[name].speeds_at_us),
+            "fragments": summary["fragments"], "satellites": summary["satellites"],
+            "particles": summary["particles"], "wall_s": read_manifest(folder).get("lammps_wall_s"),
+            "failed": summary.get("failed")}
+
+
+def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: Path, reinit: str) -> dict:
+    """sigma_eff = dP R / 2 of a resting drop of the paper's model: dP the mean pressure (kPa) of
+    the particles within R/2 of the centre over the second half of the run; kPa um = mN/m.
+
+    With Shepard re-initialisation (the presets) a lattice drop at rest keeps rho0 everywhere
+    and nothing moves; the paper's plain summation (Eq. 5) lowers the surface density, and the
+    tension branch of the EOS then pulls the drop together: its cohesion, if any, shows there."""
+    import h5py
+
+    n = int(round(PAPER_PARTICLES * scale * (diameter_um**3 / sum(d**3 for d in DIAMETERS_UM))))
+    sc = Scenario(name=f"resting-{diameter_um:g}", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=diameter_um),),
+                  numerics=preset("coalescence").numerics.__class__(particles=max(n, 200), reinit_mode=reinit,
+                                                                    table_rho_min=0.25),
+                  run=RunControl(end_time_us=end_us))
+    folder = work / f"resting-{diameter_um:g}-{reinit}-x{scale:g}"
+    summary = run_and_analyze(sc, folder, 1)
+    with h5py.File(folder / "results.h5") as f:
+        x = f["observables/x/value"][()], f["observables/y/value"][()], f["observables/z/value"][()]
+        p = f["observables/p/value"][()]
+    r = np.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)
+    R = diameter_um / 2
+    half = p.shape[0] // 2
+    inner = [p[k][r[k] < R / 2].mean() for k in range(half, p.shape[0])]
+    dp = None if summary.get("failed") else float(np.mean(inner))  # a collapsing drop has no Laplace pressure
+    return {"diameter_um": diameter_um, "reinit": reinit, "particles": read_manifest(folder)["particles"],
+            "dp_kpa": dp, "dp_spread_kpa": float(np.std(inner)), "sigma_eff_mn_per_m": None if dp is None else dp * R / 2,
+            "laplace_water_kpa": 2 * 72.0 / R, "failed": summary.get("failed")}
+
+
+# ----------------------------------------------------------------------------- report
+
+def _fmt(v, unit="", digits=3):
+    if v is None:
+        return "-"
+    return f"{v:.{digits}g}{unit}"
+
+
+def _agree(ours, paper, rel=0.5) -> str:
+    if ours is None or paper is None:
+        return "-"
+    return "yes" if abs(ours - paper) <= rel * abs(paper) else "no"
+
+
+def report(res: dict) -> str:
+    L = ["# The paper's three cases, reproduced", "",
+         f"Generated by `python validation/paper/run.py {res['args']}` at commit `{res['commit']}` on {res['date']}; "
+         f"wall time {res['wall_s'] / 60:.0f} min on this 2-core machine.", "",
+         "Times in us (the paper's ms x 1000); speeds in m/s (= mm/ms).  'Agree' for a time or a speed: "
+         "within 50 % of the paper's value (the paper gives one figure per observation, read off its plots).", ""]
+    for scale in res["scales"]:
+        L += [f"## At {scale:g} x the paper's particle count", "",
+              "| case | observation | paper | ours | agree |", "|---|---|---|---|---|"]
+        for name, pc in PAPER.items():
+            o = res["cases"][f"{name}@{scale:g}"]
+            sp = o["speeds"]
+            rows = [("regime", pc.regime, o["regime"] + (f" (run failed: {o['failed']})" if o["failed"] else ""),
+                     "yes" if o["regime"] == pc.regime else "no"),
+                    ("first contact (us)", _fmt(pc.contact_us), _fmt(o["contact_us"]), _agree(o["contact_us"], pc.contact_us)),
+                    ("bridge: neck >= R_small/2 (us)", _fmt(pc.bridge_us), _fmt(o["bridge_us"]), _agree(o["bridge_us"], pc.bridge_us)),
+                    (f"interior speed at {sp['time_us']:.3g} us", _fmt(pc.interior_mps), _fmt(sp["interior_mps"]),
+                     _agree(sp["interior_mps"], pc.interior_mps)),
+                    (f"{pc.contact_label} speed (mean; max)", _fmt(pc.contact_mps),
+                     f"{_fmt(sp['contact_mps'])}; {_fmt(sp['contact_max_mps'])}", _agree(sp["contact_mps"], pc.contact_mps)),
+                    ("fragments, satellites at the end", "ligaments, satellites" if name == "fragmentation" else "-",
+                     f"{o['fragments']}, {o['satellites']}", "-"),
+                    ("particles; LAMMPS wall time", f"{PAPER_PARTICLES}", f"{o['particles']}; {_fmt(o['wall_s'], ' s')}", "-")]
+            L += [f"| {name} | {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+        L.append("")
+    if res.get("sensitivity"):
+        L += [f"## Sensitivity at {res['sensitivity_scale']:g} x the paper's particle count", "",
+              "One change at a time from the presets; the regime each case ends in.", "",
+              "| change | " + " | ".join(PAPER) + " |", "|---|" + "---|" * len(PAPER)]
+        for label, row in res["sensitivity"].items():
+            L.append(f"| {label} | " + " | ".join(row[n] for n in PAPER) + " |")
+        L.append("")
+    if res.get("tension"):
+        L += ["## Effective surface tension of the paper's model", "",
+              "A resting drop; dP = mean pressure within R/2 of the centre over the second half of the run; "
+              "sigma_eff = dP R / 2 (kPa um = mN/m).  Water: 72 mN/m, Laplace pressure 2 sigma / R.", "",
+              "| diameter (um) | re-initialisation | particles | dP (kPa) | sigma_eff (mN/m) | water's 2 sigma/R (kPa) |",
+              "|---|---|---|---|---|---|"]
+        for t in res["tension"]:
+            if t.get("failed"):
+                dp = "- (the drop collapsed: " + t["failed"].split("sph/tabeos: ")[-1].split(" (pg")[0] + ")"
+            else:
+                dp = f"{t['dp_kpa']:.3g} +- {t['dp_spread_kpa']:.2g}"
+            L.append(f"| {t['diameter_um']:g} | {t['reinit']} | {t['particles']} | {dp} | "
+                     f"{_fmt(t['sigma_eff_mn_per_m'])} | {t['laplace_water_kpa']:.3g} |")
+        L += ["", "Water's head-on collisions (Ashgriz & Poo 1990) separate reflexively above We = rho U^2 d / sigma "
+              "of about 19 for equal drops; the paper's speeds give, with water's sigma:", "",
+              "| V_col (m/s) | We, 10 um drop | We, 30 um drop |", "|---|---|---|"]
+        for v in (0.5, 15.0, 30.0):
+            L.append(f"| {v:g} | {1000 * (2 * v) ** 2 * 10e-6 / 0.072:.3g} | {1000 * (2 * v) ** 2 * 30e-6 / 0.072:.3g} |")
+        L.append("")
+    return "\n".join(L)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--scales", type=float, nargs="+", default=[0.125, 1.0, 4.0],
+                   help="particle counts as multiples of the paper's 26,656")
+    p.add_argument("--tiny", action="store_true", help="one small scale, short runs, two sensitivities")
+    p.add_argument("--no-sensitivity", action="store_true")
+    p.add_argument("--ranks", type=int, default=2, help="MPI ranks of the runs at scale >= 1")
+    p.add_argument("--work", type=Path, default=ROOT / "runs" / "paper-study")
+    p.add_argument("--out", type=Path, default=HERE)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    logging.getLogger("MDAnalysis").setLevel(logging.ERROR)
+    t0 = time.perf_counter()
+    scales = [0.16] if args.tiny else args.scales
+    end = {"coalescence": None, "fragmentation": None, "flocculation": 0.3} if args.tiny else {}
+    res = {"args": " ".join(argv if argv is not None else sys.argv[1:]), "date": time.strftime("%Y-%m-%d"),
+           "commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                                    cwd=HERE).stdout.strip(), "scales": scales, "cases": {}}
+    args.work.mkdir(parents=True, exist_ok=True)
+    for scale in scales:
+        for name in PAPER:
+            sc = case_scenario(name, scale)
+            if end.get(name):
+                sc = sc.with_overrides({"run.end_time_us": end[name]})
+            folder = args.work / f"{name}-x{scale:g}"
+            summary = run_and_analyze(sc, folder, args.ranks if scale >= 1 else 1)
+            res["cases"][f"{name}@{scale:g}"] = observe(name, folder, summary)
+            if scale == 1.0:
+                fig = args.out / "figures" / name
+                fig.mkdir(parents=True, exist_ok=True)
+                for png in (folder / "figures").glob("*.png"):
+                    shutil.copy(png, fig / png.name)
+    if not args.no_sensitivity:
+        s_scale = min(scales)
+        res["sensitivity_scale"] = s_scale
+        res["sensitivity"] = {}
+        items = list(SENSITIVITY.items())[:2] if args.tiny else SENSITIVITY.items()
+        for label, change in [("presets as they are", {})] + list(items):
+            row = {}
+            for name in PAPER:
+                sc = case_scenario(name, s_scale, change)
+                if end.get(name):
+                    sc = sc.with_overrides({"run.end_time_us": end[name]})
+                slug = label.replace(" ", "_").replace(".", "p")
+                summary = run_and_analyze(sc, args.work / f"sens-{name}-{slug}-x{s_scale:g}", 1)
+                row[name] = summary["regime"] + (" (failed)" if summary.get("failed") else "")
+            res["sensitivity"][label] = row
+    res["tension"] = [resting_drop_tension(d, min(scales) if args.tiny else 1.0, 0.05 if args.tiny else 0.2,
+                                           args.work, reinit) for reinit in ("shepard", "sum") for d in DIAMETERS_UM]
+    res["wall_s"] = time.perf_counter() - t0
+    args.out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(args.out / "REPORT.md", report(res))
+    atomic_write_text(args.out / "results.json", json.dumps(res, indent=1, default=float) + "\n")
+    log.info("wrote %s in %.0f min", args.out / "REPORT.md", res["wall_s"] / 60)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
