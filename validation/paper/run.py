@@ -199,6 +199,7 @@ def report(res: dict) -> str:
                     ("particles; LAMMPS wall time", f"{PAPER_PARTICLES}", f"{o['particles']}; {_fmt(o['wall_s'], ' s')}", "-")]
             L += [f"| {name} | {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
         L.append("")
+    L += discussion(res)
     if res.get("sensitivity"):
         L += [f"## Sensitivity at {res['sensitivity_scale']:g} x the paper's particle count", "",
               "One change at a time from the presets; the regime each case ends in.", "",
@@ -226,6 +227,48 @@ def report(res: dict) -> str:
             L.append(f"| {v:g} | {1000 * (2 * v) ** 2 * 10e-6 / 0.072:.3g} | {1000 * (2 * v) ** 2 * 30e-6 / 0.072:.3g} |")
         L.append("")
     return "\n".join(L)
+
+
+def discussion(res: dict) -> list[str]:
+    """What the measured rows say, written from them: agreement, convergence, what recovers the paper."""
+    L = ["## What the rows say", ""]
+    scales = sorted(res["scales"])
+    top = scales[-1]
+    for name, pc in PAPER.items():
+        o = res["cases"][f"{name}@{top:g}"]
+        line = f"- **{name}** at {top:g} x: our regime is {o['regime']}"
+        line += " as in the paper." if o["regime"] == pc.regime else f", the paper's is {pc.regime}."
+        if o["regime"] != pc.regime and res.get("sensitivity"):
+            fixes = [label for label, row in res["sensitivity"].items() if row[name].startswith(pc.regime)]
+            line += (f" At {res['sensitivity_scale']:g} x, the paper's regime is reached with: {', '.join(fixes)}."
+                     if fixes else f" None of the sensitivity changes at {res['sensitivity_scale']:g} x gives it.")
+        if len(scales) > 1:
+            vals = [res["cases"][f"{name}@{s:g}"]["speeds"]["interior_mps"] for s in scales]
+            regimes = [res["cases"][f"{name}@{s:g}"]["regime"] for s in scales]
+            line += (f" Interior speed over the scales {', '.join(f'{s:g}' for s in scales)}: "
+                     f"{', '.join(f'{v:.3g}' for v in vals)} m/s; regimes: {', '.join(regimes)}"
+                     + ("" if len(set(regimes)) == 1 else " (the regime depends on the resolution: not converged)")
+                     + ".")
+        L.append(line)
+    gap_note = [s for s in scales if PAPER_PARTICLES * s < 26656 * 0.6]
+    if gap_note:
+        L.append(f"- The presets' gap of 1 um between the closest surfaces is less than one particle spacing below "
+                 f"about 0.6 x the paper's count (scales {', '.join(f'{s:g}' for s in gap_note)}): there the drops "
+                 "touch at t = 0 and the first contact reads 0.")
+    t = [x for x in res.get("tension", []) if x["reinit"] == "shepard"]
+    if t:
+        L.append("- A resting drop of the paper's model with Shepard re-initialisation stays as it was built: "
+                 f"dP = {', '.join(_fmt(x['dp_kpa']) for x in t)} kPa, so sigma_eff = 0: the model has no "
+                 "surface tension at rest.  With the paper's plain summation the surface density drops and the "
+                 "tension branch pulls the surface in; "
+                 + ("the smaller drops collapse (densities above the table) within tens of steps."
+                    if any(x.get("failed") for x in res["tension"] if x["reinit"] == "sum")
+                    else "it gives no steady Laplace pressure of water's size either.")
+                 + "  Water's Weber numbers at the paper's speeds (table below) are 125-1500 at 15 and 30 m/s, far "
+                 "above the reflexive-separation threshold of about 19: water drops of these sizes would separate or "
+                 "shatter, and at 0.5 m/s (We 0.1-0.4) coalesce; the paper's regimes are its model's, not water's.")
+    L.append("")
+    return L
 
 
 def main(argv=None) -> int:
