@@ -276,3 +276,30 @@ def test_cli_run_with_analyze(tmp_path, capsys):
     s = json.loads((out / "summary.json").read_text())
     assert s["particles"] == 4015 and s["t_end_us"] == pytest.approx(0.01, rel=0.05)
     assert main(["analyze", str(tmp_path / "nothing")]) == 3
+
+
+def test_one_pass_gives_what_separate_runs_give(tmp_path):
+    from lammps_drops.analysis.analyses import AllAnalyses
+
+    A, B = ball(2.0), ball(2.0)
+    frames = []
+    rng = np.random.default_rng(3)
+    for g in (1.5, 0.3, 0.1):
+        x = np.concatenate([A - [2.0 + g / 2, 0, 0], B + [2.0 + g / 2, 0, 0]])
+        frames.append((x, rng.normal(size=x.shape), rng.uniform(size=len(x))))
+    mol = np.repeat([1, 2], [len(A), len(B)])
+    u = open_universe(synthetic_run(tmp_path / "r", frames, mol, (4.0, 4.0)))
+
+    def make():
+        return {"f": Fragments(u, SP, 2, len(A)), "c": ContactSections(u, SP, [2.0, 2.0]),
+                "v": VelocityZones(u, SP, 2.6 * SP), "e": EnergyBudget(u), "d": DropMotion(u, 2)}
+
+    alone, together = make(), make()
+    for a in alone.values():
+        a.run()
+    AllAnalyses(u, together).run()
+    for key in alone:
+        ra, rt = alone[key].results, together[key].results
+        assert set(ra) == set(rt)
+        for name in ra:
+            assert np.array_equal(np.asarray(ra[name]), np.asarray(rt[name]), equal_nan=True), (key, name)

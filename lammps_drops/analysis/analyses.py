@@ -215,3 +215,32 @@ class EnergyBudget(_RunAnalysis):
     def _conclude(self):
         e0 = self.results.total[0]
         self.results.drift_rel = (self.results.total - e0) / e0 if e0 != 0 else np.zeros_like(self.results.total)
+
+
+class AllAnalyses(AnalysisBase):
+    """Several of the analyses above in one pass over the trajectory.
+
+    Reading a text dump costs more than any of the analyses (0.3 s a frame at 26,000
+    particles), so the pipeline reads it once and hands every frame to each part, through
+    the attributes AnalysisBase documents for subclasses (``n_frames``, ``_ts``,
+    ``_frame_index``).  Each part's ``results`` are as if it had been run alone.
+    """
+
+    def __init__(self, universe, parts: dict, **kw):
+        super().__init__(universe.trajectory, **kw)
+        self.parts = parts
+
+    def _prepare(self):
+        for part in self.parts.values():
+            part.n_frames = self.n_frames
+            part._prepare()
+
+    def _single_frame(self):
+        for part in self.parts.values():
+            part._ts = self._ts
+            part._frame_index = self._frame_index
+            part._single_frame()
+
+    def _conclude(self):
+        for part in self.parts.values():
+            part._conclude()

@@ -18,7 +18,7 @@ from ..errors import TrajectoryError
 from ..rundir import read_manifest, update_manifest
 from ..scenario import Scenario
 from . import figures
-from .analyses import ContactSections, DropMotion, EnergyBudget, Fragments, VelocityZones
+from .analyses import AllAnalyses, ContactSections, DropMotion, EnergyBudget, Fragments, VelocityZones
 from .regime import classify
 from .results import write_results_h5, write_summary
 from .trajectory import open_universe
@@ -52,9 +52,8 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "velocity": VelocityZones(u, spacing, scenario.numerics.support_um),
         "energy": EnergyBudget(u),
     }
-    for name, a in ana.items():
-        log.info("%s: %s over %d frames", run_dir.name, name, u.trajectory.n_frames)
-        a.run()
+    log.info("%s: %s over %d frames", run_dir.name, ", ".join(ana), u.trajectory.n_frames)
+    AllAnalyses(u, ana).run()
 
     fr, ct, vz, en = ana["fragments"], ana["contact"], ana["velocity"], ana["energy"]
     last = fr.final_fragments()
