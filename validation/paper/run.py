@@ -77,13 +77,19 @@ def case_scenario(name: str, scale: float, changes: dict | None = None) -> Scena
     return base.with_overrides({"numerics.particles": int(round(PAPER_PARTICLES * scale)), **changes})
 
 
-def run_and_analyze(sc: Scenario, folder: Path, ranks: int) -> dict:
+class NotRun(Exception):
+    """--reuse-only and this run has not finished."""
+
+
+def run_and_analyze(sc: Scenario, folder: Path, ranks: int, reuse_only: bool = False) -> dict:
     """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists)."""
     m = read_manifest(folder)
     if (m.get("status") == "finished" and m.get("scenario_hash") == sc.content_hash()
             and (folder / "summary.json").is_file()):
         log.info("%s: reusing the finished run", folder.name)
         return json.loads((folder / "summary.json").read_text())
+    if reuse_only:
+        raise NotRun(folder.name)
     generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
     try:
         run_folder(folder, ranks=ranks, progress=False)
@@ -131,7 +137,8 @@ def observe(name: str, folder: Path, summary: dict) -> dict:
             "failed": summary.get("failed")}
 
 
-def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: Path, reinit: str) -> dict:
+def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: Path, reinit: str,
+                         reuse_only: bool = False) -> dict | None:
     """sigma_eff = dP R / 2 of a resting drop of the paper's model: dP the mean pressure (kPa) of
     the particles within R/2 of the centre over the second half of the run; kPa um = mN/m.
 
@@ -146,7 +153,10 @@ def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: 
                                                                     table_rho_min=0.25),
                   run=RunControl(end_time_us=end_us))
     folder = work / f"resting-{diameter_um:g}-{reinit}-x{scale:g}"
-    summary = run_and_analyze(sc, folder, 1)
+    try:
+        summary = run_and_analyze(sc, folder, 1, reuse_only)
+    except NotRun:
+        return None
     with h5py.File(folder / "results.h5") as f:
         x = f["observables/x/value"][()], f["observables/y/value"][()], f["observables/z/value"][()]
         p = f["observables/p/value"][()]
@@ -185,6 +195,9 @@ def report(res: dict) -> str:
               "| case | observation | paper | ours | agree |", "|---|---|---|---|---|"]
         for name, pc in PAPER.items():
             o = res["cases"][f"{name}@{scale:g}"]
+            if o is None:
+                L.append(f"| {name} | (all) | - | not run in this study (see its note) | - |")
+                continue
             sp = o["speeds"]
             rows = [("regime", pc.regime, o["regime"] + (f" (run failed: {o['failed']})" if o["failed"] else ""),
                      "yes" if o["regime"] == pc.regime else "no"),
@@ -233,8 +246,11 @@ def discussion(res: dict) -> list[str]:
     """What the measured rows say, written from them: agreement, convergence, what recovers the paper."""
     L = ["## What the rows say", ""]
     scales = sorted(res["scales"])
-    top = scales[-1]
     for name, pc in PAPER.items():
+        done = [s for s in scales if res["cases"][f"{name}@{s:g}"] is not None]
+        if not done:
+            continue
+        top = done[-1]
         o = res["cases"][f"{name}@{top:g}"]
         line = f"- **{name}** at {top:g} x: our regime is {o['regime']}"
         line += " as in the paper." if o["regime"] == pc.regime else f", the paper's is {pc.regime}."
@@ -242,19 +258,27 @@ def discussion(res: dict) -> list[str]:
             fixes = [label for label, row in res["sensitivity"].items() if row[name].startswith(pc.regime)]
             line += (f" At {res['sensitivity_scale']:g} x, the paper's regime is reached with: {', '.join(fixes)}."
                      if fixes else f" None of the sensitivity changes at {res['sensitivity_scale']:g} x gives it.")
-        if len(scales) > 1:
-            vals = [res["cases"][f"{name}@{s:g}"]["speeds"]["interior_mps"] for s in scales]
-            regimes = [res["cases"][f"{name}@{s:g}"]["regime"] for s in scales]
-            line += (f" Interior speed over the scales {', '.join(f'{s:g}' for s in scales)}: "
+        if len(done) > 1:
+            vals = [res["cases"][f"{name}@{s:g}"]["speeds"]["interior_mps"] for s in done]
+            regimes = [res["cases"][f"{name}@{s:g}"]["regime"] for s in done]
+            line += (f" Interior speed over the scales {', '.join(f'{s:g}' for s in done)}: "
                      f"{', '.join(f'{v:.3g}' for v in vals)} m/s; regimes: {', '.join(regimes)}"
                      + ("" if len(set(regimes)) == 1 else " (the regime depends on the resolution: not converged)")
                      + ".")
         L.append(line)
-    gap_note = [s for s in scales if PAPER_PARTICLES * s < 26656 * 0.6]
-    if gap_note:
-        L.append(f"- The presets' gap of 1 um between the closest surfaces is less than one particle spacing below "
-                 f"about 0.6 x the paper's count (scales {', '.join(f'{s:g}' for s in gap_note)}): there the drops "
-                 "touch at t = 0 and the first contact reads 0.")
+    touching = [s for s in scales for n in PAPER if res["cases"].get(f"{n}@{s:g}")
+                and res["cases"][f"{n}@{s:g}"]["contact_us"] == 0.0]
+    if touching:
+        L.append(f"- At the scales {', '.join(sorted({f'{s:g}' for s in touching}))} the presets' 1 um gap is within "
+                 "the contact cutoff (1.1 spacings) at t = 0: the first contact reads 0.")
+    for name, pc in PAPER.items():
+        if pc.contact_us is None:
+            continue
+        v = preset(name).drops[0].speed_mps
+        L.append(f"- **{name}**: our first contact is the first particle pair of two drops within 1.1 spacings; the "
+                 f"paper's {pc.contact_us:g} us is when a flat circular section is seen.  Drops moving to the origin at "
+                 f"{v:g} m/s close at up to {2 * v:g} m/s, so the paper's time implies an initial gap of up to "
+                 f"{2 * v * pc.contact_us:.2g} um, which it does not state; ours is 1 um (the sensitivity rows vary it).")
     t = [x for x in res.get("tension", []) if x["reinit"] == "shepard"]
     if t:
         L.append("- A resting drop of the paper's model with Shepard re-initialisation stays as it was built: "
@@ -277,6 +301,9 @@ def main(argv=None) -> int:
                    help="particle counts as multiples of the paper's 26,656")
     p.add_argument("--tiny", action="store_true", help="one small scale, short runs, two sensitivities")
     p.add_argument("--no-sensitivity", action="store_true")
+    p.add_argument("--no-tension", action="store_true", help="skip the resting drops")
+    p.add_argument("--reuse-only", action="store_true",
+                   help="run nothing: report the finished runs in --work, and mark the others 'not run'")
     p.add_argument("--ranks", type=int, default=2, help="MPI ranks of the runs at scale >= 1")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "paper-study")
     p.add_argument("--out", type=Path, default=HERE)
@@ -296,7 +323,11 @@ def main(argv=None) -> int:
             if end.get(name):
                 sc = sc.with_overrides({"run.end_time_us": end[name]})
             folder = args.work / f"{name}-x{scale:g}"
-            summary = run_and_analyze(sc, folder, args.ranks if scale >= 1 else 1)
+            try:
+                summary = run_and_analyze(sc, folder, args.ranks if scale >= 1 else 1, args.reuse_only)
+            except NotRun:
+                res["cases"][f"{name}@{scale:g}"] = None
+                continue
             res["cases"][f"{name}@{scale:g}"] = observe(name, folder, summary)
             if scale == 1.0:
                 fig = args.out / "figures" / name
@@ -315,11 +346,17 @@ def main(argv=None) -> int:
                 if end.get(name):
                     sc = sc.with_overrides({"run.end_time_us": end[name]})
                 slug = label.replace(" ", "_").replace(".", "p")
-                summary = run_and_analyze(sc, args.work / f"sens-{name}-{slug}-x{s_scale:g}", 1)
+                try:
+                    summary = run_and_analyze(sc, args.work / f"sens-{name}-{slug}-x{s_scale:g}", 1, args.reuse_only)
+                except NotRun:
+                    row[name] = "not run"
+                    continue
                 row[name] = summary["regime"] + (" (failed)" if summary.get("failed") else "")
             res["sensitivity"][label] = row
-    res["tension"] = [resting_drop_tension(d, min(scales) if args.tiny else 1.0, 0.05 if args.tiny else 0.2,
-                                           args.work, reinit) for reinit in ("shepard", "sum") for d in DIAMETERS_UM]
+    res["tension"] = [] if args.no_tension else [resting_drop_tension(d, min(scales) if args.tiny else 1.0, 0.05 if args.tiny else 0.2,
+                                           args.work, reinit, args.reuse_only)
+                                      for reinit in ("shepard", "sum") for d in DIAMETERS_UM]
+    res["tension"] = [t for t in res["tension"] if t is not None]
     res["wall_s"] = time.perf_counter() - t0
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out / "REPORT.md", report(res))
