@@ -226,6 +226,7 @@ def report(res: dict) -> str:
                 L += [f"**{name}**: snapshots as the paper's Fig. {snap}, velocity field as its Fig. {vel}.", "",
                       f"![{name} snapshots](figures/{name}/snapshots.png)", "",
                       f"![{name} velocity](figures/{name}/velocity.png)", ""]
+    L += convergence(res)
     L += discussion(res)
     if res.get("sensitivity"):
         L += [f"## Sensitivity at {res['sensitivity_scale']:g} x the paper's particle count", "",
@@ -254,6 +255,44 @@ def report(res: dict) -> str:
             L.append(f"| {v:g} | {1000 * (2 * v) ** 2 * 10e-6 / 0.072:.3g} | {1000 * (2 * v) ** 2 * 30e-6 / 0.072:.3g} |")
         L.append("")
     return "\n".join(L)
+
+
+def convergence(res: dict) -> list[str]:
+    """Each observable at each scale; 'converged' when the two finest scales agree within 10 %
+    (exactly, for the regime and the counts)."""
+    scales = sorted(res["scales"])
+    if len(scales) < 2:
+        return []
+    getters = {"regime": lambda o: o["regime"], "first contact (us)": lambda o: o["contact_us"],
+               "bridge (us)": lambda o: o["bridge_us"], "interior speed (m/s)": lambda o: o["speeds"]["interior_mps"],
+               "contact-zone speed, mean (m/s)": lambda o: o["speeds"]["contact_mps"],
+               "fragments": lambda o: o["fragments"], "satellites": lambda o: o["satellites"]}
+    L = ["## Resolution study: does each observable converge?", "",
+         "'never': the run did not reach it.  Converged: the two finest scales that ran agree within 10 % "
+         "(exactly for the regime and the counts).", "",
+         "| case | observable | " + " | ".join(f"{s:g} x" for s in scales) + " | converged (two finest) |",
+         "|---|---|" + "---|" * len(scales) + "---|"]
+    for name in PAPER:
+        for label, get in getters.items():
+            runs = [res["cases"].get(f"{name}@{s:g}") for s in scales]
+            vals = [None if o is None else get(o) for o in runs]
+            ran = [k for k, o in enumerate(runs) if o is not None]
+            if len(ran) < 2:
+                verdict = "not known"
+            else:
+                a, b = vals[ran[-2]], vals[ran[-1]]
+                pair = f" ({scales[ran[-2]]:g}, {scales[ran[-1]]:g})" if ran[-1] != len(scales) - 1 else ""
+                if a is None or b is None:
+                    same = a is None and b is None  # 'never' at both
+                elif isinstance(b, (str, int)):
+                    same = a == b
+                else:
+                    same = abs(b - a) <= 0.1 * max(abs(b), 1e-300)
+                verdict = ("yes" if same else "no") + pair
+            cells = [("not run" if o is None else "never" if v is None else v if isinstance(v, str) else _fmt(v))
+                     for o, v in zip(runs, vals)]
+            L.append(f"| {name} | {label} | " + " | ".join(cells) + f" | {verdict} |")
+    return L + [""]
 
 
 def discussion(res: dict) -> list[str]:
