@@ -87,10 +87,13 @@ class NotRun(Exception):
 def run_and_analyze(sc: Scenario, folder: Path, ranks: int, reuse_only: bool = False) -> dict:
     """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists)."""
     m = read_manifest(folder)
-    if (m.get("status") == "finished" and m.get("scenario_hash") == sc.content_hash()
+    if (m.get("status") in ("finished", "failed") and m.get("scenario_hash") == sc.content_hash()
             and (folder / "summary.json").is_file()):
-        log.info("%s: reusing the finished run", folder.name)
-        return json.loads((folder / "summary.json").read_text())
+        log.info("%s: reusing the %s run", folder.name, m["status"])
+        summary = json.loads((folder / "summary.json").read_text())
+        if m["status"] == "failed":  # a run that stopped is a result too: it is not run again
+            summary["failed"] = (m.get("reason") or "failed").splitlines()[0][:300]
+        return summary
     if reuse_only:
         raise NotRun(folder.name)
     generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
@@ -307,16 +310,17 @@ def discussion(res: dict) -> list[str]:
         o = res["cases"][f"{name}@{top:g}"]
         line = f"- **{name}** at {top:g} x: our regime is {o['regime']}"
         line += " as in the paper." if o["regime"] == pc.regime else f", the paper's is {pc.regime}."
-        if o["regime"] != pc.regime and res.get("sensitivity"):
-            fixes = [label for label, row in res["sensitivity"].items() if row[name].startswith(pc.regime)]
-            line += (f" At {res['sensitivity_scale']:g} x, the paper's regime is reached with: {', '.join(fixes)}."
-                     if fixes else f" None of the sensitivity changes at {res['sensitivity_scale']:g} x gives it.")
-        lower = [s for s in done if res["cases"][f"{name}@{s:g}"]["regime"] != pc.regime]
-        if o["regime"] == pc.regime and lower and res.get("sensitivity"):
-            fixes = [label for label, row in res["sensitivity"].items() if row[name].startswith(pc.regime)]
-            line += (f" At {', '.join(f'{s:g}' for s in lower)} x it is not; there the paper's regime is reached with: "
-                     f"{', '.join(fixes) or 'none of the changes'}.  Why is not established here; a likely reason is "
-                     "that the 10 um drop is then only about 5 particles across, too few to resolve a ligament.")
+        if res.get("sensitivity"):
+            sens = res["sensitivity"]
+            base = sens.get("presets as they are", {}).get(name, "?")
+            moved = [f"{label} -> {row[name]}" for label, row in sens.items()
+                     if label != "presets as they are" and row[name] != base and row[name] != "not run"]
+            line += (f" At {res['sensitivity_scale']:g} x the presets give {base}; "
+                     + (f"these changes give another regime: {'; '.join(moved)}." if moved
+                        else "no single change gives another regime."))
+            if o["regime"] != pc.regime:
+                line += (f" No sensitivity runs were made at {top:g} x, so which setting would recover the paper's "
+                         "regime there is not known.")
         if len(done) > 1:
             vals = [res["cases"][f"{name}@{s:g}"]["speeds"]["interior_mps"] for s in done]
             regimes = [res["cases"][f"{name}@{s:g}"]["regime"] for s in done]
