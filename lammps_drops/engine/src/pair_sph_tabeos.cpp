@@ -90,8 +90,56 @@ PairSPHTabEOS::~PairSPHTabEOS()
 }
 
 /* ----------------------------------------------------------------------
+   kernel W and F = (1/r) dW/dr together, for a kernel known at compile time;
+   iH = 1/H, s = r/H < 1 (the caller checked r < H)
+------------------------------------------------------------------------- */
+
+namespace {
+template <int KERNEL> struct Kernel;
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
+  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -315.0 / (4.0 * PI) * iH5 * t * t; }
+  static inline double w(double s, double iH3)
+  {
+    const double t = 1.0 - s;
+    return 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t * t * t;
+  }
+};
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
+  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -210.0 / PI * iH5 * t * t * t; }
+  static inline double w(double s, double iH3)
+  {
+    const double t = 1.0 - s;
+    const double t2 = t * t;
+    return 21.0 / (2.0 * PI) * iH3 * t2 * t2 * (1.0 + 4.0 * s);
+  }
+};
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
+  // q = 2s; sigma = 8/(pi H^3); F = sigma 4/H^2 (-3 + 2.25 q) (q < 1), -sigma 3/H^2 (2 - q)^2 / q
+  static inline double f(double s, double iH5)
+  {
+    const double q = 2.0 * s;
+    const double c = 8.0 / PI * iH5;
+    if (q < 1.0) return c * 4.0 * (-3.0 + 2.25 * q);
+    const double u = 2.0 - q;
+    return -c * 3.0 * u * u / q;
+  }
+  static inline double w(double s, double iH3)
+  {
+    const double q = 2.0 * s;
+    const double sigma = 8.0 / PI * iH3;
+    if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double u = 2.0 - q;
+    return sigma * 0.25 * u * u * u;
+  }
+};
+}    // namespace
+
+/* ----------------------------------------------------------------------
    kernels; H is the support radius (the LAMMPS cutoff), s = r/H.
-   kernel_wfd returns (dW/dr)/r, finite at r = 0 for all three kernels.
+   (the pair loop calls Kernel<>::f and ::w directly; F = (dW/dr)/r is finite at r = 0)
 ------------------------------------------------------------------------- */
 
 double PairSPHTabEOS::smoothing_length(double H) const
@@ -106,41 +154,13 @@ double PairSPHTabEOS::kernel_w(double r, double H) const
   const double s = r / H;
   if (s >= 1.0) return 0.0;
   const double iH3 = 1.0 / (H * H * H);
-  const double t = 1.0 - s;
   switch (kernel) {
     case KERNEL_LUCY:
-      return 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t * t * t;
+      return Kernel<KERNEL_LUCY>::w(s, iH3);
     case KERNEL_WENDLAND:
-      return 21.0 / (2.0 * PI) * iH3 * t * t * t * t * (1.0 + 4.0 * s);
-    default: {
-      const double q = 2.0 * s;
-      const double sigma = 8.0 / PI * iH3;
-      if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-      const double u = 2.0 - q;
-      return sigma * 0.25 * u * u * u;
-    }
-  }
-}
-
-double PairSPHTabEOS::kernel_wfd(double r, double H) const
-{
-  const double s = r / H;
-  if (s >= 1.0) return 0.0;
-  const double iH2 = 1.0 / (H * H);
-  const double iH5 = iH2 * iH2 / H;
-  const double t = 1.0 - s;
-  switch (kernel) {
-    case KERNEL_LUCY:
-      return -315.0 / (4.0 * PI) * iH5 * t * t;
-    case KERNEL_WENDLAND:
-      return -210.0 / PI * iH5 * t * t * t;
-    default: {
-      const double q = 2.0 * s;
-      const double sigma = 8.0 / PI / (H * H * H);
-      if (q < 1.0) return sigma * 4.0 * iH2 * (-3.0 + 2.25 * q);
-      const double u = 2.0 - q;
-      return -sigma * 3.0 * iH2 * u * u / q;
-    }
+      return Kernel<KERNEL_WENDLAND>::w(s, iH3);
+    default:
+      return Kernel<KERNEL_CUBIC>::w(s, iH3);
   }
 }
 
@@ -352,53 +372,6 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   }
 }
 
-/* ----------------------------------------------------------------------
-   kernel W and F = (1/r) dW/dr together, for a kernel known at compile time;
-   iH = 1/H, s = r/H < 1 (the caller checked r < H)
-------------------------------------------------------------------------- */
-
-namespace {
-template <int KERNEL> struct Kernel;
-
-template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
-  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -315.0 / (4.0 * PI) * iH5 * t * t; }
-  static inline double w(double s, double iH3)
-  {
-    const double t = 1.0 - s;
-    return 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t * t * t;
-  }
-};
-
-template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
-  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -210.0 / PI * iH5 * t * t * t; }
-  static inline double w(double s, double iH3)
-  {
-    const double t = 1.0 - s;
-    const double t2 = t * t;
-    return 21.0 / (2.0 * PI) * iH3 * t2 * t2 * (1.0 + 4.0 * s);
-  }
-};
-
-template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
-  // q = 2s; sigma = 8/(pi H^3); F = sigma 4/H^2 (-3 + 2.25 q) (q < 1), -sigma 3/H^2 (2 - q)^2 / q
-  static inline double f(double s, double iH5)
-  {
-    const double q = 2.0 * s;
-    const double c = 8.0 / PI * iH5;
-    if (q < 1.0) return c * 4.0 * (-3.0 + 2.25 * q);
-    const double u = 2.0 - q;
-    return -c * 3.0 * u * u / q;
-  }
-  static inline double w(double s, double iH3)
-  {
-    const double q = 2.0 * s;
-    const double sigma = 8.0 / PI * iH3;
-    if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double u = 2.0 - q;
-    return sigma * 0.25 * u * u * u;
-  }
-};
-}    // namespace
 
 /* ----------------------------------------------------------------------
    the pair loop (docs/equations.md, "Rates"), one instance per kernel

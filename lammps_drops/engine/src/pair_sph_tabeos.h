@@ -99,7 +99,6 @@ class PairSPHTabEOS : public Pair {
   void store_evaluated_state();
   void swap_in_stored_state(int nall, std::vector<double> &saved);
   double kernel_w(double r, double h) const;
-  double kernel_wfd(double r, double h) const;
   double smoothing_length(double H) const;
 };
 
