@@ -183,23 +183,22 @@ def run_both(scenario, workdir: Path, ranks: int = 1, progress: bool = False) ->
 
 
 def compare_dumps(lammps_dir: Path, reference_dir: Path) -> list[dict]:
-    """Per dump frame: step, max |dx| / spacing, max |rho_a / rho_b - 1|, max |dv| / max |v|."""
+    """Per dump frame: step, max |dx| / spacing, max |rho_a / rho_b - 1|, max |dv| / max |v|, and how
+    far the particles have moved since the first frame (max, in spacings)."""
     from .analysis import frames
     from .rundir import read_manifest
 
     spacing = float(read_manifest(lammps_dir)["spacing_um"])
-    rows = []
+    rows, x0 = [], None
     for a, b in zip(frames(lammps_dir), frames(reference_dir), strict=True):
         if a.step != b.step:
             raise ValueError(f"dump steps differ: {a.step} vs {b.step}")
+        x0 = b.x if x0 is None else x0
         rows.append({"step": a.step, "time_us": a.time_us,
                      "dx_spacing": float(np.max(np.abs(a.x - b.x)) / spacing),
                      "drho_rel": float(np.max(np.abs(a.rho / b.rho - 1.0))),
                      "dv_rel": float(np.max(np.abs(a.v - b.v)) / max(np.max(np.abs(b.v)), 1e-300)),
-                     "moved_spacing": 0.0})
-    x0 = next(iter(frames(reference_dir))).x
-    last = list(frames(reference_dir))[-1].x
-    rows[-1]["moved_spacing"] = float(np.max(np.linalg.norm(last - x0, axis=1)) / spacing)
+                     "moved_spacing": float(np.max(np.linalg.norm(b.x - x0, axis=1)) / spacing)})
     return rows
 
 

@@ -28,7 +28,8 @@ def _plt():
     return plt
 
 
-def _save(fig, path) -> None:
+def save_png(fig, path) -> None:
+    """Write a matplotlib figure as PNG atomically (110 dpi, the project's figures' resolution)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     atomic_write_bytes(path, buf.getvalue())
@@ -89,7 +90,7 @@ def snapshots(universe, path, n_drops: int, spacing_um: float, title: str, count
                for k in range(n_drops)]
     fig.legend(handles=handles, loc="outside lower center", ncol=n_drops)
     fig.suptitle(f"{title}: all particles seen from +z (the nearest on top), coloured by drop")
-    _save(fig, path)
+    save_png(fig, path)
     plt.close(fig)
 
 
@@ -120,7 +121,7 @@ def velocity_fields(universe, path, spacing_um: float, title: str, count: int = 
     cb.set_label("in-plane speed (m/s = mm/ms)")
     fig.suptitle(f"{title}: velocity in the slice |z| < {spacing_um:.2g} um, at most {max_arrows} arrows "
                  f"(one 3 spacings long = {vmax:.3g} m/s)")
-    _save(fig, path)
+    save_png(fig, path)
     plt.close(fig)
 
 
@@ -154,5 +155,5 @@ def time_series(path, contact, fragments, energy, title: str) -> None:
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle(title)
-    _save(fig, path)
+    save_png(fig, path)
     plt.close(fig)

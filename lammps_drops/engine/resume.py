@@ -41,7 +41,6 @@ def restart_files(run_dir: Path) -> list[tuple[int, Path]]:
 
 def readable_restart(path: Path) -> bool:
     """True if LAMMPS reads the restart file (a file cut short by a kill is not)."""
-    from .plugin import load_plugin  # noqa: F401  (the session loads it)
     from .session import open_lammps, run_commands
 
     lmp = open_lammps()

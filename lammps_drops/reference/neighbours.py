@@ -36,7 +36,8 @@ class PairList:
     def update(self, x_um: np.ndarray) -> bool:
         """Rebuild if needed; returns True when it rebuilt."""
         if self._x0 is not None and len(self._x0) == len(x_um):
-            d2 = np.einsum("ij,ij->i", x_um - self._x0, x_um - self._x0)
+            d = x_um - self._x0
+            d2 = np.einsum("ij,ij->i", d, d)
             if d2.max(initial=0.0) <= (0.5 * self.skin_um) ** 2:
                 return False
         self.build(x_um)

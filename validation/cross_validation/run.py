@@ -26,7 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from lammps_drops import crossval as cv
-from lammps_drops.io import atomic_write_bytes, atomic_write_text
+from lammps_drops.analysis.figures import save_png
+from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import preset
 
 log = logging.getLogger("cross_validation")
@@ -107,9 +108,8 @@ def _figure_b(rows_by_ranks: dict, path: Path) -> None:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
     fig.suptitle("Head-on two-drop collision: LAMMPS sph/tabeos against the reference solver")
-    buf = _png(fig)
+    save_png(fig, path)
     plt.close(fig)
-    atomic_write_bytes(path, buf)
 
 
 def _figure_c(c: dict, path: Path) -> None:
@@ -143,17 +143,8 @@ def _figure_c(c: dict, path: Path) -> None:
         ax.grid(alpha=0.3)
     fig.suptitle(f"Coalescence preset, {c['particles']} particles, {c['steps']} steps: "
                  "thick = reference, dashed = LAMMPS")
-    buf = _png(fig)
+    save_png(fig, path)
     plt.close(fig)
-    atomic_write_bytes(path, buf)
-
-
-def _png(fig) -> bytes:
-    import io
-
-    b = io.BytesIO()
-    fig.savefig(b, format="png", dpi=110)
-    return b.getvalue()
 
 
 # ----------------------------------------------------------------------------- report

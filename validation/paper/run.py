@@ -28,7 +28,7 @@ from lammps_drops.engine.runner import run_folder
 from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import DIAMETERS_UM, PAPER_PARTICLES, paper_case, preset
 from lammps_drops.rundir import generate, read_manifest
-from lammps_drops.scenario import Drop, RunControl, Scenario
+from lammps_drops.scenario import Drop, Numerics, RunControl, Scenario
 
 log = logging.getLogger("paper")
 HERE = Path(__file__).resolve().parent
@@ -157,8 +157,8 @@ def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: 
 
     n = int(round(PAPER_PARTICLES * scale * (diameter_um**3 / sum(d**3 for d in DIAMETERS_UM))))
     sc = Scenario(name=f"resting-{diameter_um:g}", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=diameter_um),),
-                  numerics=preset("coalescence").numerics.__class__(particles=max(n, 200), reinit_mode=reinit,
-                                                                    table_rho_min=0.25),
+                  numerics=Numerics(particles=max(n, 200), reinit_mode=reinit,
+                                    table_rho_min=0.25),
                   run=RunControl(end_time_us=end_us))
     folder = work / f"resting-{diameter_um:g}-{reinit}-x{scale:g}"
     try:

@@ -15,7 +15,6 @@ import argparse
 import json
 import logging
 import platform
-import resource
 import statistics
 import subprocess
 import sys
@@ -28,7 +27,8 @@ import numpy as np
 from lammps_drops.engine.datafile import system_commands, write_data_file
 from lammps_drops.engine.session import open_lammps, run_commands
 from lammps_drops.eos import TableGrid, make_eos, write_table
-from lammps_drops.io import atomic_write_bytes, atomic_write_text
+from lammps_drops.analysis.figures import save_png
+from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import preset
 from lammps_drops.rundir import make_particles
 
@@ -244,12 +244,8 @@ def _figure(scaling: list[dict], path: Path) -> None:
         a.grid(alpha=0.3, which="both")
     ax[0].legend(fontsize=8)
     fig.suptitle("sph/tabeos with the presets' options, two drops, 2.6-spacing support; two ranks with rcb balance")
-    import io
-
-    b = io.BytesIO()
-    fig.savefig(b, format="png", dpi=110)
+    save_png(fig, path)
     plt.close(fig)
-    atomic_write_bytes(path, b.getvalue())
 
 
 def report(res: dict) -> str:
