@@ -69,6 +69,8 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["astress", repr(opt.astress_eps), repr(opt.astress_n), repr(opt.astress_dp_um)]
     if opt.delta:
         words += ["delta", repr(opt.delta)]
+    if opt.tension:
+        words += ["tension", repr(opt.tension)]
     if opt.reinit_every:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
     return " ".join(words) + f"\npair_coeff 1 1 {opt.support_um!r}\n"
@@ -100,7 +102,9 @@ fix integrate all sph
 timestep {dt_us!r}
 run {steps}
 """)
-        return {k: _sorted(lmp, k) for k in ("f", "drho", "desph", "x", "v", "rho", "esph")}
+        out = {k: _sorted(lmp, k) for k in ("f", "drho", "desph", "x", "v", "rho", "esph")}
+        out["pe"] = float(lmp.get_thermo("pe"))
+        return out
     finally:
         lmp.close()
 
@@ -110,8 +114,9 @@ def reference_evaluation(particles: ParticleSet, opt: PairOptions, eos, skin_um:
     s = State.from_particles(particles)
     pairs = PairList(opt.support_um, skin_um)
     pairs.build(s.x)
-    f, drho, desph, _ = Rates(opt, eos).evaluate(s.x, s.v, s.rho, s.esph, s.mass, pairs, s.ids)
-    return {"f": f, "drho": drho, "desph": desph}
+    rates = Rates(opt, eos)
+    f, drho, desph, _ = rates.evaluate(s.x, s.v, s.rho, s.esph, s.mass, pairs, s.ids)
+    return {"f": f, "drho": drho, "desph": desph, "pe": rates.pair_energy}
 
 
 @dataclass(frozen=True)
@@ -122,13 +127,14 @@ class EvalCase:
 
     def options(self, spacing_um: float, support_spacings: float = 2.6) -> PairOptions:
         """Every option switched on that the case allows: astress and delta with both viscosities,
-        beta with artificial viscosity, physical viscosity 1 mPa s with Morris."""
+        beta with artificial viscosity; with Morris, physical water's viscosity 1 mPa s and
+        surface tension 72 mN/m (the CSF surface force)."""
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
                            astress_dp_um=spacing_um, delta=0.1, rho_min=0.5, rho_max=1.5)
         if self.viscosity == "artificial":
             return replace(base, alpha=0.1, beta=0.2)
-        return replace(base, mu=1.0)
+        return replace(base, mu=1.0, tension=72.0)
 
 
 def evaluation_cases() -> list[EvalCase]:
@@ -144,6 +150,8 @@ def compare_one_evaluation(case: EvalCase, particles: ParticleSet, workdir: Path
     lam = lammps_state(particles, opt, eos, workdir)
     ref = reference_evaluation(particles, opt, eos)
     out = {k: rel_error(lam[k], ref[k]) for k in ("f", "drho", "desph")}
+    # the surface energy sigma A (zero without tension): relative difference of the totals
+    out["pe"] = abs(lam["pe"] - ref["pe"]) / abs(ref["pe"]) if ref["pe"] else abs(lam["pe"])
     out["rms_f"] = float(np.sqrt(np.mean(ref["f"] ** 2)))
     out["tension_fraction"] = float(np.mean(particles.rho < eos.rho0))
     return out

@@ -14,6 +14,8 @@ particles of different drops are closer than a spacing.
 """
 from __future__ import annotations
 
+import math
+
 from .errors import ScenarioError
 from .geometry import three_drop_layout
 from .scenario import Drop, Material, Numerics, RunControl, Scenario
@@ -30,24 +32,64 @@ PAPER_CASES = {
 }
 
 
+#: physical water at 20 C: viscosity 1.0 mPa s, surface tension 0.072 N/m
+WATER_VISCOSITY_MPAS = 1.0
+WATER_SURFACE_TENSION_NPM = 0.072
+#: the water family runs this long (us): capillary times of these drops are 1-7 us
+WATER_END_TIME_US = 4.0
+#: CSF curvature needs the wider support (capillary study: the curvature's scatter on a lattice
+#: sphere is 0.3-0.4 of 2/R at 3.0 spacings, 0.5-0.7 at 2.6)
+WATER_SUPPORT_SPACINGS = 3.0
+
+
 def paper_case(name: str, speed_mps: float, end_time_us: float, description: str = "",
-               particles: int = PAPER_PARTICLES, gap_um: float = GAP_UM) -> Scenario:
+               particles: int = PAPER_PARTICLES, gap_um: float = GAP_UM, water: bool = False) -> Scenario:
+    """One of the paper's cases: the paper's model, or (``water``) physical water, Tait with a
+    reduced sound speed, 1 mPa s and 0.072 N/m (:func:`water_material`)."""
     centres = three_drop_layout(DIAMETERS_UM, gap_um)
     drops = tuple(Drop(centre_um=tuple(float(v) for v in c), diameter_um=d,
                        towards_um=(0.0, 0.0, 0.0), speed_mps=speed_mps)
                   for c, d in zip(centres, DIAMETERS_UM))
+    if water:
+        return Scenario(name=name, description=description, drops=drops,
+                        material=water_material(speed_mps, min(DIAMETERS_UM)),
+                        numerics=Numerics(particles=particles, support_spacings=WATER_SUPPORT_SPACINGS),
+                        run=RunControl(end_time_us=end_time_us))
     return Scenario(name=name, description=description, drops=drops, material=Material(eos="paper"),
                     numerics=Numerics(particles=particles), run=RunControl(end_time_us=end_time_us))
 
 
+def water_sound_speed_mps(speed_mps: float, smallest_diameter_um: float,
+                          sigma_npm: float = WATER_SURFACE_TENSION_NPM) -> float:
+    """The reduced sound speed (m/s): MACH_FACTOR times the larger of the impact speed and the
+    capillary speed sqrt(2 sigma / (rho0 R)) of the smallest drop, rounded up to 10 m/s."""
+    from .scenario import MACH_FACTOR
+
+    v_cap = math.sqrt(2.0 * sigma_npm * 1e3 / (smallest_diameter_um / 2))  # pg/us^2 / (pg/um^3 um)
+    return 10.0 * math.ceil(MACH_FACTOR * max(speed_mps, v_cap) / 10.0 - 1e-9)
+
+
+def water_material(speed_mps: float, smallest_diameter_um: float) -> Material:
+    return Material(eos="tait", viscosity_mpas=WATER_VISCOSITY_MPAS, surface_tension_npm=WATER_SURFACE_TENSION_NPM,
+                    sound_speed_mps=water_sound_speed_mps(speed_mps, smallest_diameter_um))
+
+
 def preset(name: str) -> Scenario:
-    """A preset scenario by name; ScenarioError lists the names if unknown."""
+    """A preset scenario by name; ScenarioError lists the names if unknown.
+
+    The paper's model: "coalescence", "fragmentation", "flocculation".  The same drops and
+    speeds as physical water: "water-coalescence", "water-fragmentation", "water-flocculation"."""
+    water = name.startswith("water-")
     try:
-        speed, end, text = PAPER_CASES[name]
+        speed, end, text = PAPER_CASES[name.removeprefix("water-")]
     except KeyError:
-        raise ScenarioError(f"unknown preset {name!r}; allowed: {', '.join(PAPER_CASES)}") from None
+        raise ScenarioError(f"unknown preset {name!r}; allowed: {', '.join(preset_names())}") from None
+    if water:
+        text = (f"physical water (1 mPa s, 0.072 N/m, reduced sound speed), V_col = {speed:g} m/s, "
+                f"the paper's drops; to {WATER_END_TIME_US:g} us")
+        return paper_case(name, speed, WATER_END_TIME_US, text, water=True)
     return paper_case(name, speed, end, text)
 
 
 def preset_names() -> tuple[str, ...]:
-    return tuple(PAPER_CASES)
+    return tuple(PAPER_CASES) + tuple(f"water-{n}" for n in PAPER_CASES)

@@ -28,6 +28,7 @@ from .eos import EOS_NAMES, make_eos
 from .eos.models import EOS
 from .eos.table import TableGrid, check_stable
 from .geometry import LATTICES, spacing_for_count
+from .units import convert
 
 KERNELS = ("cubic", "lucy", "wendland")
 #: "sum": rho_i = sum_j m_j W_ij (paper Eq. 5); "shepard": divided by sum_j (m_j/rho_j) W_ij,
@@ -37,6 +38,8 @@ PAIR_STYLES = ("tabeos", "sph/taitwater", "sph/taitwater/morris", "sdpd/taitwate
 #: the built-in styles hard-code Tait with gamma = 7 and the Lucy kernel
 BUILTIN_STYLES = PAIR_STYLES[1:]
 MIN_PARTICLES_PER_DROP = 100
+#: a reduced sound speed must exceed the largest expected speed this many times (Mach <= 0.1)
+MACH_FACTOR = 10.0
 #: about 2 KB a particle in LAMMPS and the dumps' buffers: refuse what cannot fit in memory
 MAX_PARTICLES = 5_000_000
 
@@ -94,7 +97,9 @@ class Drop:
 
     The velocity is either ``velocity_mps`` (a vector) or ``speed_mps`` towards the
     point ``towards_um``; ``angular_velocity_rad_per_us`` adds a rigid rotation about
-    the centre, and ``velocity_field`` (Python only: a callable of the positions
+    the centre, ``extension_rate_per_us`` an axisymmetric straining flow about the centre,
+    v = rate (-x/2, -y/2, z) (1/us x um = m/s; divergence-free: the velocity field of the
+    l = 2 shape mode, which sets a resting drop oscillating), and ``velocity_field`` (Python only: a callable of the positions
     relative to the centre, in um, returning m/s, or an (n,3) array) adds any field.
     """
 
@@ -104,12 +109,14 @@ class Drop:
     towards_um: tuple | None = None
     speed_mps: float | None = None
     angular_velocity_rad_per_us: tuple = (0.0, 0.0, 0.0)
+    extension_rate_per_us: float = 0.0
     velocity_field: Callable | np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def _validate(self, path: str) -> "Drop":
         centre = _vec3(f"{path}.centre_um", self.centre_um)
         diameter = _num(f"{path}.diameter_um", self.diameter_um, gt=0)
         omega = _vec3(f"{path}.angular_velocity_rad_per_us", self.angular_velocity_rad_per_us)
+        rate = _num(f"{path}.extension_rate_per_us", self.extension_rate_per_us)
         towards, speed = self.towards_um, self.speed_mps
         if towards is not None or speed is not None:
             if self.velocity_mps is not None and towards is not None:
@@ -132,7 +139,7 @@ class Drop:
             vf = np.asarray(vf, dtype=float)
             if vf.ndim != 2 or vf.shape[1] != 3 or not np.all(np.isfinite(vf)):
                 _fail(f"{path}.velocity_field", f"array of shape {vf.shape}", "must be a finite (n, 3) array")
-        return Drop(centre, diameter, velocity, towards, speed, omega, vf)
+        return Drop(centre, diameter, velocity, towards, speed, omega, rate, vf)
 
     @property
     def radius_um(self) -> float:
@@ -143,6 +150,8 @@ class Drop:
         rel = x_um - np.asarray(self.centre_um)
         v = np.tile(np.asarray(self.velocity_mps, dtype=float), (len(x_um), 1))
         v += np.cross(np.asarray(self.angular_velocity_rad_per_us), rel)  # rad/us * um = m/s
+        if self.extension_rate_per_us:
+            v += self.extension_rate_per_us * rel * np.array([-0.5, -0.5, 1.0])
         if self.velocity_field is not None:
             extra = self.velocity_field(rel) if callable(self.velocity_field) else self.velocity_field
             extra = np.asarray(extra, dtype=float)
@@ -153,6 +162,7 @@ class Drop:
 
     def max_speed_mps(self) -> float:
         s = float(np.linalg.norm(self.velocity_mps)) + float(np.linalg.norm(self.angular_velocity_rad_per_us)) * self.radius_um
+        s += abs(self.extension_rate_per_us) * self.radius_um
         if self.velocity_field is not None and not callable(self.velocity_field):
             s += float(np.max(np.linalg.norm(self.velocity_field, axis=1)))
         return s
@@ -166,11 +176,19 @@ class Material:
     EOS with its water constants); ``eos_params`` overrides its parameters
     (kPa, pg/um^3, um/us); ``viscosity_mpas`` is the dynamic viscosity in mPa s
     (the micro unit; water about 1.0) used by the Morris viscous term (0 = off).
+    ``surface_tension_npm``: the surface tension (N/m; water 0.072) of the pairwise
+    continuum surface force (docs/equations.md, "Surface tension"; 0 = off, the paper's model).
+    ``sound_speed_mps``: a reduced sound speed (m/s) for long capillary runs, replacing
+    the Tait EOS's c0 (tait only); it must be at least ``MACH_FACTOR`` times the
+    largest speed expected (the initial speeds and the capillary speed sqrt(2 sigma /
+    (rho0 R)) of the smallest drop), so that density changes stay below 1 %.
     """
 
     eos: str = "paper"
     eos_params: dict = field(default_factory=dict)
     viscosity_mpas: float = 0.0
+    surface_tension_npm: float = 0.0
+    sound_speed_mps: float | None = None
 
     def _validate(self, path: str) -> "Material":
         _choice(f"{path}.eos", self.eos, EOS_NAMES)
@@ -182,10 +200,27 @@ class Material:
         except EOSError as exc:
             raise ScenarioError(f"{path}.eos_params: {exc}") from None
         visc = _num(f"{path}.viscosity_mpas", self.viscosity_mpas, ge=0)
-        return Material(self.eos, params, visc)
+        sigma = _num(f"{path}.surface_tension_npm", self.surface_tension_npm, ge=0, le=10.0)
+        c = self.sound_speed_mps
+        if c is not None:
+            c = _num(f"{path}.sound_speed_mps", c, gt=0)
+            if self.eos != "tait":
+                _fail(f"{path}.sound_speed_mps", c, f"is implemented for eos 'tait' only (sets its c0_ref), "
+                      f"not {self.eos!r}: leave it out or use eos = 'tait'")
+            if "c0_ref" in params:
+                _fail(f"{path}.eos_params.c0_ref", params["c0_ref"], "give either it or material.sound_speed_mps")
+        return Material(self.eos, params, visc, sigma, c)
+
+    @property
+    def surface_tension(self) -> float:
+        """The surface tension in micro units, pg/us^2 (= mN/m)."""
+        return convert(self.surface_tension_npm, "surface_tension", "pg/us^2", frm="N/m")
 
     def make_eos(self) -> EOS:
-        return make_eos(self.eos, **self.eos_params)
+        params = dict(self.eos_params)
+        if self.sound_speed_mps is not None:
+            params["c0_ref"] = self.sound_speed_mps
+        return make_eos(self.eos, **params)
 
 
 @dataclass(frozen=True)
@@ -312,6 +347,7 @@ class TimeStep:
     c_max_mps: float
     v_max_mps: float
     reason: str
+    capillary_us: float = math.inf
 
 
 # --------------------------------------------------------------------------- scenario
@@ -357,8 +393,17 @@ class Scenario:
         run = run._validate("run", self.name)
         if num.pair_style in BUILTIN_STYLES and mat.eos != "tait":
             _fail("material.eos", mat.eos, f"must be tait with numerics.pair_style = {num.pair_style} (it hard-codes Tait)")
+        if num.pair_style in BUILTIN_STYLES and mat.surface_tension_npm:
+            _fail("material.surface_tension_npm", mat.surface_tension_npm,
+                  f"must be 0 with numerics.pair_style = {num.pair_style} (only tabeos has surface tension)")
         if num.pair_style == "sph/taitwater" and mat.viscosity_mpas:
             _fail("material.viscosity_mpas", mat.viscosity_mpas, "must be 0 with sph/taitwater (use sph/taitwater/morris)")
+        if mat.sound_speed_mps is not None:
+            v_ref, why = self._largest_speed(resolved, mat)
+            if mat.sound_speed_mps < MACH_FACTOR * v_ref:
+                _fail("material.sound_speed_mps", mat.sound_speed_mps,
+                      f"must be >= {MACH_FACTOR:g} x the largest expected speed, {v_ref:.4g} m/s ({why}), "
+                      f"i.e. >= {MACH_FACTOR * v_ref:.4g} m/s")
         for i, d in enumerate(resolved):
             est = math.pi / 6 * d.diameter_um**3 / num.spacing_um**3
             if est < MIN_PARTICLES_PER_DROP:
@@ -392,6 +437,18 @@ class Scenario:
             _fail("numerics.dt_us", num.dt_us, f"must be <= the stability limit {ts.dt_us:.4g} us ({ts.reason})")
 
     @staticmethod
+    def _largest_speed(drops, mat) -> tuple[float, str]:
+        """(m/s, reason): the largest initial particle speed, or the capillary speed
+        sqrt(2 sigma / (rho0 R_min)) of the smallest drop if larger."""
+        v_init = max(d.max_speed_mps() for d in drops)
+        rho0 = make_eos(mat.eos, **mat.eos_params).rho0
+        r_min = min(d.radius_um for d in drops)
+        v_cap = math.sqrt(2.0 * mat.surface_tension / (rho0 * r_min)) if mat.surface_tension else 0.0
+        if v_cap > v_init:
+            return v_cap, f"capillary speed sqrt(2 sigma/(rho0 R)) of the {2 * r_min:g} um drop"
+        return v_init, "the fastest initial particle speed"
+
+    @staticmethod
     def _part(name, data, cls):
         if not isinstance(data, dict):
             _fail(name, data, "must be a table")
@@ -407,12 +464,13 @@ class Scenario:
         return self._timestep
 
     def _compute_timestep(self) -> TimeStep:
-        """dt = min(cfl * spacing / (c_max + v_max), 0.125 spacing^2 rho0 / mu).
+        """dt = min(cfl * spacing / (c_max + v_max), 0.125 spacing^2 rho0 / mu,
+        0.25 sqrt(rho0 spacing^3 / (2 pi sigma))).
 
         c_max is the largest sound speed on the reference curve for 0.98..1.02 rho0
         (the water-hammer compression rho c v of a 30 m/s impact is about 2 %);
         v_max the largest initial particle speed.  The viscous limit applies only with
-        a physical viscosity.  An explicit numerics.dt_us is used if below the limit.
+        a physical viscosity, the capillary one with surface tension.  An explicit numerics.dt_us is used if below the limit.
         """
         eos = self.eos()
         rho = eos.rho0 * np.linspace(0.98, 1.02, 41)
@@ -422,13 +480,20 @@ class Scenario:
         acoustic = self.numerics.cfl * s / (c_max + v_max)
         mu = self.material.viscosity_mpas
         viscous = 0.125 * s * s * eos.rho0 / mu if mu > 0 else math.inf
-        limit = min(acoustic, viscous)
-        reason = (f"acoustic: {self.numerics.cfl} x spacing {s:.4g} um / (c_max {c_max:.5g} + v_max {v_max:.4g} m/s)"
-                  if acoustic <= viscous else f"viscous: 0.125 spacing^2 rho0/mu, mu = {mu} mPa s")
+        sigma = self.material.surface_tension
+        # capillary waves of the spacing's wavelength (Brackbill et al. 1992; Morris 2000)
+        capillary = 0.25 * math.sqrt(eos.rho0 * s**3 / (2.0 * math.pi * sigma)) if sigma > 0 else math.inf
+        limit = min(acoustic, viscous, capillary)
+        if limit == acoustic:
+            reason = f"acoustic: {self.numerics.cfl} x spacing {s:.4g} um / (c_max {c_max:.5g} + v_max {v_max:.4g} m/s)"
+        elif limit == viscous:
+            reason = f"viscous: 0.125 spacing^2 rho0/mu, mu = {mu} mPa s"
+        else:
+            reason = f"capillary: 0.25 sqrt(rho0 spacing^3 / (2 pi sigma)), sigma = {self.material.surface_tension_npm} N/m"
         dt = limit if self.numerics.dt_us is None else min(self.numerics.dt_us, limit)
         if self.numerics.dt_us is not None and self.numerics.dt_us <= limit:
             reason = f"numerics.dt_us given, below the limit {limit:.4g} us ({reason})"
-        return TimeStep(dt, acoustic, viscous, c_max, v_max, reason)
+        return TimeStep(dt, acoustic, viscous, c_max, v_max, reason, capillary)
 
     def steps(self) -> dict:
         """Step counts: total, dump and thermo intervals (at least 1)."""
@@ -513,6 +578,11 @@ class Scenario:
         d["run"].pop("dump_digits", None)  # output precision, not physics
         d["run"].pop("restart_interval_us", None)
         d["numerics"].pop("courant_limit", None)  # a check that stops a run, not a change to it
+        for drop in d["drops"]:
+            if not drop.get("extension_rate_per_us"):
+                drop.pop("extension_rate_per_us", None)  # absent before it existed
+        if not d["material"].get("surface_tension_npm"):
+            d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
         d.pop("description", None)
         return d
 

@@ -196,21 +196,36 @@ class VelocityZones(_RunAnalysis):
 
 
 class EnergyBudget(_RunAnalysis):
-    """Kinetic energy sum m v^2/2, internal energy sum esph and their total (pg um^2/us^2 =
-    1e-15 J) per frame: ``kinetic``, ``internal``, ``total``; ``drift_rel`` = (E(t) - E(0)) / E(0)."""
+    """Kinetic energy sum m v^2/2, internal energy sum esph, the surface energy sigma A
+    and their total (pg um^2/us^2 = 1e-15 J) per frame: ``kinetic``, ``internal``, ``pair``,
+    ``total``; ``drift_rel`` = (E(t) - E(0)) / E(0); and ``max_speed_mps``, the fastest
+    particle of each frame (m/s).
+
+    The dumps carry no pair energy; ``pair_energy`` = (times_us, values) from the thermo
+    output (its PotEng column) is interpolated linearly to the frame times (exact where a
+    frame falls on a thermo step).  Without it (no surface tension) the pair energy is 0."""
+
+    def __init__(self, universe, pair_energy=None, **kwargs):
+        super().__init__(universe, **kwargs)
+        self._pair = None if pair_energy is None else (np.asarray(pair_energy[0], float),
+                                                       np.asarray(pair_energy[1], float))
 
     def _prepare(self):
         self._prepare_times()
-        for k in ("kinetic", "internal", "total"):
+        for k in ("kinetic", "internal", "pair", "total", "max_speed_mps"):
             self.results[k] = np.zeros(self.n_frames)
 
     def _single_frame(self):
         self._record_time()
         _, v, _ = self._frame()
-        i = self._frame_index
-        self.results.kinetic[i] = 0.5 * float(np.dot(self.mass_pg, np.einsum("ij,ij->i", v, v)))
-        self.results.internal[i] = float(np.sum(self._ts.data["esph"]))
-        self.results.total[i] = self.results.kinetic[i] + self.results.internal[i]
+        i, r = self._frame_index, self.results
+        v2 = np.einsum("ij,ij->i", v, v)
+        r.kinetic[i] = 0.5 * float(np.dot(self.mass_pg, v2))
+        r.max_speed_mps[i] = float(np.sqrt(v2.max()))
+        r.internal[i] = float(np.sum(self._ts.data["esph"]))
+        if self._pair is not None:
+            r.pair[i] = float(np.interp(self._ts.time, *self._pair))
+        r.total[i] = r.kinetic[i] + r.internal[i] + r.pair[i]
 
     def _conclude(self):
         e0 = self.results.total[0]

@@ -149,6 +149,8 @@ def time_series(path, contact, fragments, energy, title: str) -> None:
     e = energy.results
     ax.plot(e.time_us, e.kinetic, label="kinetic")
     ax.plot(e.time_us, e.internal, label="internal")
+    if np.any(e.pair != 0):
+        ax.plot(e.time_us, e.pair, label="surface (sigma A)")
     ax.plot(e.time_us, e.total, "k--", label=f"total (drift {e.drift_rel[-1]:.1e})")
     ax.set(xlabel="time (us)", ylabel="energy (pg um$^2$/us$^2$ = 1e-15 J)", title="energy budget")
     ax.legend(fontsize=8)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import TrajectoryError
+from ..io import read_thermo_csv
 from ..rundir import read_manifest, update_manifest
 from ..scenario import Scenario
 from . import figures
@@ -26,6 +27,17 @@ from .trajectory import open_universe
 log = logging.getLogger(__name__)
 
 MIN_FRAGMENT_PARTICLES = 5
+
+
+def _pair_energy(run_dir: Path):
+    """(times_us, PotEng) from thermo.csv where the run has a pair energy (surface tension), else None."""
+    path = run_dir / "thermo.csv"
+    if not path.is_file():
+        return None
+    rows = read_thermo_csv(path)
+    if not rows or not any(r.get("PotEng", 0.0) for r in rows):
+        return None
+    return [r["Time"] for r in rows], [r["PotEng"] for r in rows]
 
 
 def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
@@ -50,7 +62,7 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "drops": DropMotion(u, n_drops),
         "contact": ContactSections(u, spacing, [d.radius_um for d in scenario.drops]),
         "velocity": VelocityZones(u, spacing, scenario.numerics.support_um),
-        "energy": EnergyBudget(u),
+        "energy": EnergyBudget(u, pair_energy=_pair_energy(run_dir)),
     }
     log.info("%s: %s over %d frames", run_dir.name, ", ".join(ana), u.trajectory.n_frames)
     AllAnalyses(u, ana).run()
@@ -87,6 +99,10 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "mean_speed_contact_mps": finite(vz.results.contact_mean_mps[-1]),
         "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
         "energy_drift_rel": float(en.results.drift_rel[-1]),
+        # the fastest particle over the reference sound speed: the weak-compressibility check
+        "max_speed_mps": float(np.max(en.results.max_speed_mps)),
+        "mach_max": float(np.max(en.results.max_speed_mps)) / scenario.eos().c0,
+        "sound_speed_mps": scenario.eos().c0,
         "particles": int(u.atoms.n_atoms),
         "frames": int(u.trajectory.n_frames),
         "dump_interval_us": float(manifest["dt_us"]) * int(manifest["steps"]["dump"]),

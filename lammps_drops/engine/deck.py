@@ -69,6 +69,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "astress_eps": repr(num.astress_eps) if num.astress_eps else 0,
         "astress_n": repr(num.astress_n),
         "delta": repr(num.delta) if num.delta else 0,
+        "tension": repr(mat.surface_tension) if mat.surface_tension else 0,
         "reinit_every": num.reinit_every,
         "reinit_mode": num.reinit_mode,
         "rho0": repr(eos.rho0),

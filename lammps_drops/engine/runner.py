@@ -37,7 +37,7 @@ class RunRecord:
     steps: int
     wall_s: float
     ranks: int
-    thermo: list  # rows of dicts (Step, Time, KinEng, c_ie, v_etot, c_rhomin, c_rhomax)
+    thermo: list  # rows of dicts (lammps_drops.io.THERMO_COLUMNS)
 
 
 @contextlib.contextmanager

@@ -18,6 +18,7 @@ class PairOptions:
     csound_mps       None: local EOS sound speed; a number: that constant (m/s)
     astress_eps, astress_n, astress_dp_um   artificial stress (``astress``)
     delta            delta-SPH coefficient (``delta``)
+    tension          CSF surface tension (``tension``), pg/us^2 = mN/m
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard
     rho_min, rho_max the EOS table range (pg/um^3); a density outside stops the run, as in LAMMPS
     """
@@ -32,6 +33,7 @@ class PairOptions:
     astress_n: float = 4.0
     astress_dp_um: float = 0.0
     delta: float = 0.0
+    tension: float = 0.0
     reinit_every: int = 0
     reinit_mode: str = "shepard"
     rho_min: float = 0.0
@@ -45,7 +47,7 @@ class PairOptions:
             bad("support_um", self.support_um, "must be > 0")
         if self.kernel not in KERNELS:
             bad("kernel", self.kernel, f"allowed: {', '.join(KERNELS)}")
-        for name in ("alpha", "beta", "mu", "astress_eps", "delta"):
+        for name in ("alpha", "beta", "mu", "astress_eps", "delta", "tension"):
             if not getattr(self, name) >= 0:
                 bad(name, getattr(self, name), "must be >= 0")
         if self.csound_mps is not None and not self.csound_mps > 0:
@@ -66,7 +68,7 @@ class PairOptions:
         if num.pair_style == "tabeos":
             return cls(support_um=num.support_um, kernel=num.kernel, alpha=num.alpha, beta=num.beta,
                        mu=mat.viscosity_mpas, astress_eps=num.astress_eps, astress_n=num.astress_n,
-                       astress_dp_um=num.spacing_um, delta=num.delta, reinit_every=num.reinit_every,
+                       astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, **table)
         if num.pair_style == "sph/taitwater":
             # LAMMPS's style: Lucy kernel, Tait EOS, artificial viscosity with the constant c0, nothing else

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ReferenceRunError
+from .tension import csf
 from .kernels import make_kernel
 from .neighbours import PairList
 from .options import PairOptions
@@ -41,6 +42,8 @@ class Rates:
         self.w0 = float(self.kernel.w(0.0, H))
         # delta-SPH's reference sound speed: c at rho0 on the reference curve, or the constant
         self.c_ref = options.csound_mps if options.csound_mps is not None else eos.c0
+        #: the surface energy sigma A at the last evaluation (pg um^2/us^2; LAMMPS's pe)
+        self.pair_energy = 0.0
 
     # ------------------------------------------------------------------ per atom
     def per_atom_eos(self, rho, esph, mass, ids=None) -> PerAtomEOS:
@@ -135,4 +138,9 @@ class Rates:
             on_j[:, 3] -= k * mi / rhoi
 
         sums = pairs.scatter(buf)
-        return sums[:, :3], sums[:, 3], sums[:, 4], at
+        f = sums[:, :3]
+        if opt.tension:
+            # CSF acts on each particle, not on pairs: added after the pair sums, as in the plugin
+            fs, self.pair_energy, _ = csf(x, rho, mass, pairs, self.kernel, self.H, opt.tension)
+            f = f + fs
+        return f, sums[:, 3], sums[:, 4], at

@@ -44,9 +44,10 @@ def make_solver(scenario: Scenario) -> Solver:
                   skin_um=num.skin_spacings * num.spacing_um)
 
 
-def _thermo_row(state: State, dt_us: float) -> dict:
+def _thermo_row(state: State, dt_us: float, pe: float) -> dict:
     ke, ie = state.kinetic_energy(), state.internal_energy()
-    row = {"Step": state.step, "Time": state.step * dt_us, "KinEng": ke, "c_ie": ie, "v_etot": ke + ie,
+    row = {"Step": state.step, "Time": state.step * dt_us, "KinEng": ke, "c_ie": ie, "PotEng": pe,
+           "v_etot": ke + ie + pe,
            "c_rhomin": float(state.rho.min()), "c_rhomax": float(state.rho.max())}
     return {k: float(f"{v:.10g}") for k, v in row.items()}  # the deck's thermo format, %.10g
 
@@ -95,7 +96,7 @@ def run_reference(run_dir: str | Path, progress: bool = True) -> ReferenceRecord
             if s.step % every_dump == 0:
                 writer.write(s.step, box.update(s.x), _columns(s))
             if s.step % every_thermo == 0 or s.step == total:
-                rows.append(_thermo_row(s, dt))
+                rows.append(_thermo_row(s, dt, solver.rates.pair_energy))
             update(s.step, time.perf_counter() - t0)
 
         solver.run(total, callback=output)

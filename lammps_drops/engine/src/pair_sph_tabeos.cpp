@@ -22,7 +22,11 @@
 using namespace LAMMPS_NS;
 
 namespace {
-enum { COMM_SETUP = 0, COMM_RHO = 1 };
+// forward: SETUP (rho, esph, vest), RHO, NHAT (unit normals); reverse: DENSITY (the two
+// re-initialisation sums), NORMAL (colour gradient), CURV (B and G of the curvature)
+enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5 };
+constexpr double NORMAL_EPS = 0.1;           // normals with |n| h below this are not used
+constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
 constexpr double PI = 3.14159265358979323846;
 constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
 }    // namespace
@@ -40,7 +44,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   restartinfo = 0;    // the deck re-issues pair_style and pair_coeff after read_restart
   single_enable = 0;
   comm_forward = 5;
-  comm_reverse = 2;
+  comm_reverse = 15;
 
   kernel = KERNEL_CUBIC;
   alpha = beta = 0.0;
@@ -51,6 +55,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   astress_n = 4.0;
   astress_dp = 0.0;
   delta_coeff = 0.0;
+  tension_sigma = 0.0;
   reinit_every = 0;
   reinit_shepard = 0;
   store_state = 0;
@@ -64,7 +69,8 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  p_over_rho2 = csound = astress = pressure = rho_sum = vol_sum = pmass = pvol = nullptr;
+  p_over_rho2 = csound = astress = pressure = rho_sum = vol_sum = pmass = pvol = curv = nullptr;
+  cgrad = nhat = bmat = gmat = nullptr;
   comm_mode = COMM_SETUP;
 }
 
@@ -87,6 +93,11 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(vol_sum);
   memory->destroy(pmass);
   memory->destroy(pvol);
+  memory->destroy(cgrad);
+  memory->destroy(nhat);
+  memory->destroy(bmat);
+  memory->destroy(gmat);
+  memory->destroy(curv);
 }
 
 /* ----------------------------------------------------------------------
@@ -186,6 +197,18 @@ void PairSPHTabEOS::grow_peratom()
   memory->create(pressure, nmax, "sph/tabeos:pressure");
   memory->create(rho_sum, nmax, "sph/tabeos:rho_sum");
   memory->create(vol_sum, nmax, "sph/tabeos:vol_sum");
+  if (tension_sigma > 0.0) {
+    memory->destroy(cgrad);
+    memory->destroy(nhat);
+    memory->destroy(bmat);
+    memory->destroy(gmat);
+    memory->destroy(curv);
+    memory->create(cgrad, nmax, 3, "sph/tabeos:cgrad");
+    memory->create(nhat, nmax, 3, "sph/tabeos:nhat");
+    memory->create(bmat, nmax, 6, "sph/tabeos:bmat");
+    memory->create(gmat, nmax, 9, "sph/tabeos:gmat");
+    memory->create(curv, nmax, "sph/tabeos:curv");
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -312,6 +335,7 @@ void PairSPHTabEOS::reinit_density()
       }
     }
   }
+  comm_mode = REV_DENSITY;
   if (newton_pair) comm->reverse_comm(this, 2);
   if (reinit_shepard)
     for (int i = 0; i < nlocal; i++) rho[i] = rho_sum[i] / vol_sum[i];
@@ -350,14 +374,27 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 
   switch (kernel) {
     case KERNEL_LUCY:
+      if (tension_sigma > 0.0) {
+        surface_normals<KERNEL_LUCY>();
+        surface_curvature<KERNEL_LUCY>();
+      }
       pair_loop<KERNEL_LUCY>();
       break;
     case KERNEL_WENDLAND:
+      if (tension_sigma > 0.0) {
+        surface_normals<KERNEL_WENDLAND>();
+        surface_curvature<KERNEL_WENDLAND>();
+      }
       pair_loop<KERNEL_WENDLAND>();
       break;
     default:
+      if (tension_sigma > 0.0) {
+        surface_normals<KERNEL_CUBIC>();
+        surface_curvature<KERNEL_CUBIC>();
+      }
       pair_loop<KERNEL_CUBIC>();
   }
+  if (tension_sigma > 0.0) surface_force();
 
   if (vflag_fdotr) virial_fdotr_compute();
 
@@ -372,6 +409,161 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   }
 }
 
+
+/* ----------------------------------------------------------------------
+   surface tension: the continuum surface force (Brackbill et al. 1992; Morris 2000)
+   at a free surface, docs/equations.md "Surface tension"; three steps:
+   normals (colour gradient, reverse comm; unit normals, forward comm), curvature
+   (first-order consistent divergence of the unit normals, reverse comm), force.
+------------------------------------------------------------------------- */
+
+template <int KERNEL> void PairSPHTabEOS::surface_normals()
+{
+  using K = Kernel<KERNEL>;
+  double **x = atom->x;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const double *vol = pvol;
+
+  for (int i = 0; i < nall; i++) cgrad[i][0] = cgrad[i][1] = cgrad[i][2] = 0.0;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0];
+      const double dy = x[i][1] - x[j][1];
+      const double dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const double iH = inv_cut[itype][jtype];
+      const double iH2 = iH * iH;
+      const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
+      // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
+      const double ai = vol[j] * F;
+      cgrad[i][0] += ai * dx;
+      cgrad[i][1] += ai * dy;
+      cgrad[i][2] += ai * dz;
+      if (newton_pair || j < nlocal) {
+        const double aj = vol[i] * F;
+        cgrad[j][0] -= aj * dx;
+        cgrad[j][1] -= aj * dy;
+        cgrad[j][2] -= aj * dz;
+      }
+    }
+  }
+  comm_mode = REV_NORMAL;
+  if (newton_pair) comm->reverse_comm(this, 3);
+  for (int i = 0; i < nlocal; i++) {
+    const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    const double h = hsmooth[type[i]][type[i]];
+    const double inv = (mag * h > NORMAL_EPS) ? 1.0 / mag : 0.0;
+    for (int k = 0; k < 3; k++) nhat[i][k] = cgrad[i][k] * inv;
+  }
+  comm_mode = COMM_NHAT;
+  comm->forward_comm(this, 3);
+}
+
+template <int KERNEL> void PairSPHTabEOS::surface_curvature()
+{
+  using K = Kernel<KERNEL>;
+  double **x = atom->x;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const double *vol = pvol;
+
+  for (int i = 0; i < nall; i++) {
+    for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
+    for (int k = 0; k < 9; k++) gmat[i][k] = 0.0;
+  }
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (nhat[i][0] == 0.0 && nhat[i][1] == 0.0 && nhat[i][2] == 0.0) continue;    // not reliable
+    const int itype = type[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (nhat[j][0] == 0.0 && nhat[j][1] == 0.0 && nhat[j][2] == 0.0) continue;
+      const int jtype = type[j];
+      const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const double iH = inv_cut[itype][jtype];
+      const double iH2 = iH * iH;
+      const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
+      const double dn[3] = {nhat[j][0] - nhat[i][0], nhat[j][1] - nhat[i][1], nhat[j][2] - nhat[i][2]};
+      // both ends: B += V_other (-F) r r^T, G += V_other F r (nh_j - nh_i)^T
+      const double b[6] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
+                           -F * d[1] * d[1], -F * d[1] * d[2], -F * d[2] * d[2]};
+      double g[9];
+      for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) g[3 * a + c] = F * d[a] * dn[c];
+      const double vj = vol[j];
+      for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
+      for (int k = 0; k < 9; k++) gmat[i][k] += vj * g[k];
+      if (newton_pair || j < nlocal) {
+        const double vi = vol[i];
+        for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
+        for (int k = 0; k < 9; k++) gmat[j][k] += vi * g[k];
+      }
+    }
+  }
+  comm_mode = REV_CURV;
+  if (newton_pair) comm->reverse_comm(this, 15);
+  for (int i = 0; i < nlocal; i++) {
+    curv[i] = 0.0;
+    if (nhat[i][0] == 0.0 && nhat[i][1] == 0.0 && nhat[i][2] == 0.0) continue;
+    const double *B = bmat[i];    // xx xy xz yy yz zz
+    const double c00 = B[3] * B[5] - B[4] * B[4];
+    const double c01 = B[2] * B[4] - B[1] * B[5];
+    const double c02 = B[1] * B[4] - B[2] * B[3];
+    const double c11 = B[0] * B[5] - B[2] * B[2];
+    const double c12 = B[1] * B[2] - B[0] * B[4];
+    const double c22 = B[0] * B[3] - B[1] * B[1];
+    const double det = B[0] * c00 + B[1] * c01 + B[2] * c02;
+    const double tr = B[0] + B[3] + B[5];
+    if (!(std::fabs(det) > 1e-12 * tr * tr * tr)) continue;    // neighbours do not span 3-D
+    // div = tr(B^-1 G) = sum_ab Binv_ab G_ba, Binv = adj(B) / det (symmetric)
+    const double *G = gmat[i];
+    const double div = (c00 * G[0] + c11 * G[4] + c22 * G[8] + c01 * (G[1] + G[3]) +
+                        c02 * (G[2] + G[6]) + c12 * (G[5] + G[7])) / det;
+    curv[i] = -div;
+  }
+}
+
+void PairSPHTabEOS::surface_force()
+{
+  double **f = atom->f;
+  const int nlocal = atom->nlocal;
+  const double k = FREE_SURFACE_FACTOR * tension_sigma;
+  double energy = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    const double a = k * pvol[i] * curv[i];
+    f[i][0] += a * cgrad[i][0];
+    f[i][1] += a * cgrad[i][1];
+    f[i][2] += a * cgrad[i][2];
+    const double e = k * pvol[i] * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
+    if (eflag_atom) eatom[i] += e;
+  }
+  if (eflag_global) eng_vdwl += energy;
+}
 
 /* ----------------------------------------------------------------------
    the pair loop (docs/equations.md, "Rates"), one instance per kernel
@@ -469,8 +661,8 @@ template <int KERNEL> void PairSPHTabEOS::pair_loop()
 
       const double mimj = mi * mj;
       const double fpair = -mimj * pterm * wfd;
-      double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
       double deltaE = fpair * dvdr;
+      double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
       if (do_morris) {
         const double fvisc = two_mu * voli * vol[j] * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
         fx += dvx * fvisc;
@@ -598,7 +790,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [reinit N sum|shepard]
+     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA] [reinit N sum|shepard]
      [courant LIMIT DX] [store | resume]
 ------------------------------------------------------------------------- */
 
@@ -655,6 +847,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       delta_coeff = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (delta_coeff < 0.0) error->all(FLERR, "pair_style sph/tabeos: delta must be >= 0");
       iarg += 2;
+    } else if (kw == "tension") {
+      need(1, "tension");
+      tension_sigma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (tension_sigma < 0.0) error->all(FLERR, "pair_style sph/tabeos: tension SIGMA must be >= 0 (pg/us^2 = mN/m)");
+      iarg += 2;
     } else if (kw == "reinit") {
       need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -680,7 +877,7 @@ void PairSPHTabEOS::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
-                 "csound, astress, delta, reinit, courant, store, resume",
+                 "csound, astress, delta, tension, reinit, courant, store, resume",
                  kw);
     }
   }
@@ -811,6 +1008,7 @@ void PairSPHTabEOS::allocate()
   memory->create(inv_wdp, n + 1, n + 1, "pair:inv_wdp");
   memory->create(inv_cut, n + 1, n + 1, "pair:inv_cut");
   memory->create(delta_pre, n + 1, n + 1, "pair:delta_pre");
+
 }
 
 /* pair_coeff I J H   (H = kernel support radius, um) */
@@ -866,6 +1064,9 @@ int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_f
   const double *rho = atom->rho;
   if (comm_mode == COMM_RHO) {
     for (int ii = 0; ii < n; ii++) buf[m++] = rho[list_[ii]];
+  } else if (comm_mode == COMM_NHAT) {
+    for (int ii = 0; ii < n; ii++)
+      for (int k = 0; k < 3; k++) buf[m++] = nhat[list_[ii]][k];
   } else {
     const double *esph = atom->esph;
     double **vest = atom->vest;
@@ -888,6 +1089,9 @@ void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
   double *rho = atom->rho;
   if (comm_mode == COMM_RHO) {
     for (int i = first; i < last; i++) rho[i] = buf[m++];
+  } else if (comm_mode == COMM_NHAT) {
+    for (int i = first; i < last; i++)
+      for (int k = 0; k < 3; k++) nhat[i][k] = buf[m++];
   } else {
     double *esph = atom->esph;
     double **vest = atom->vest;
@@ -906,8 +1110,15 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
   int m = 0;
   const int last = first + n;
   for (int i = first; i < last; i++) {
-    buf[m++] = rho_sum[i];
-    buf[m++] = vol_sum[i];
+    if (comm_mode == REV_NORMAL) {
+      for (int k = 0; k < 3; k++) buf[m++] = cgrad[i][k];
+    } else if (comm_mode == REV_CURV) {
+      for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
+      for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
+    } else {
+      buf[m++] = rho_sum[i];
+      buf[m++] = vol_sum[i];
+    }
   }
   return m;
 }
@@ -916,8 +1127,16 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   int m = 0;
   for (int ii = 0; ii < n; ii++) {
-    rho_sum[list_[ii]] += buf[m++];
-    vol_sum[list_[ii]] += buf[m++];
+    const int j = list_[ii];
+    if (comm_mode == REV_NORMAL) {
+      for (int k = 0; k < 3; k++) cgrad[j][k] += buf[m++];
+    } else if (comm_mode == REV_CURV) {
+      for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
+      for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
+    } else {
+      rho_sum[j] += buf[m++];
+      vol_sum[j] += buf[m++];
+    }
   }
 }
 

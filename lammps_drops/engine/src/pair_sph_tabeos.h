@@ -47,6 +47,7 @@ class PairSPHTabEOS : public Pair {
   double astress_n;        // exponent n
   double astress_dp;       // initial particle spacing (um) for W(dp)
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
+  double tension_sigma;    // CSF surface tension (pg/us^2 = mN/m), 0 = off
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_shepard;      // 0: rho = sum m W (paper Eq. 5); 1: Shepard-normalised
   double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
@@ -79,6 +80,11 @@ class PairSPHTabEOS : public Pair {
   double *vol_sum;        // Shepard denominator sum_j (m_j/rho_j) W_ij
   double *pmass;          // m_i (pg), per type or per atom
   double *pvol;           // m_i / rho_i (um^3)
+  double **cgrad;         // colour gradient n_i (1/um), CSF
+  double **nhat;          // unit normal n_i/|n_i| where reliable, else 0
+  double **bmat;          // first-moment matrix B_i (6 components, symmetric)
+  double **gmat;          // normal-difference tensor G_i (9 components)
+  double *curv;           // curvature kappa_i (1/um)
   int comm_mode;
 
   struct TableValues {
@@ -92,6 +98,9 @@ class PairSPHTabEOS : public Pair {
   void grow_peratom();
   void eos_peratom(int nall);
   void reinit_density();
+  template <int KERNEL> void surface_normals();
+  template <int KERNEL> void surface_curvature();
+  void surface_force();
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();
   void check_courant(int nlocal);

@@ -1,0 +1,77 @@
+"""Surface tension at a free surface: the continuum surface force (CSF) of Brackbill, Kothe &
+Zemach (1992) in Morris's (2000) SPH form, as docs/equations.md ("Surface tension") writes it.
+
+With V_j = m_j / rho_j, F_ij the kernel gradient factor (grad_i W_ij = r_ij F_ij), h the
+smoothing length:
+
+    n_i     = sum_j V_j r_ij F_ij                  colour gradient (points into the liquid)
+    N_i     = 1 if |n_i| h > 0.1, else 0           reliable normals only (Morris's threshold idea)
+    nh_i    = n_i / |n_i| where N_i = 1, else 0
+    B_i     = -sum_{j: N_j=1} V_j F_ij r_ij r_ij^T       first moment of the reliable neighbours
+    G_i     = sum_{j: N_j=1} V_j F_ij r_ij (nh_j - nh_i)^T
+    kappa_i = -tr(B_i^-1 G_i)                      curvature, first-order consistent even where
+                                                   the neighbours lie on one side (2/R on a sphere)
+    f_i     = lambda sigma V_i kappa_i n_i         the force, lambda = 2 at a free surface
+
+(kappa_i = 0 where N_i = 0 or det B_i <= 1e-12 tr(B_i)^3.)  lambda = 2: particles fill only the
+liquid side of the smoothed interface, on which the colour falls from 1 to 1/2, so |n|
+integrates across it to 1/2, not 1; with the symmetric SPH pressure gradient, which at a free
+surface gives 2 P n_i, a resting drop then balances where P = sigma kappa.  The surface energy
+sigma A, the area A = lambda sum_i V_i |n_i|, is reported as the pair energy (LAMMPS's pe).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: normals with |n| h below this are not used (Morris 2000 used 0.01; 0.1 keeps the noisy
+#: normals of interior particles out of the curvature)
+NORMAL_EPS = 0.1
+#: the free-surface factor lambda
+FREE_SURFACE_FACTOR = 2.0
+
+
+def csf(x, rho, mass, pairs, kernel, H: float, sigma: float) -> tuple[np.ndarray, float, dict]:
+    """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) for positions x."""
+    i, j = pairs.i, pairs.j
+    d = x[i] - x[j]
+    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    F = kernel.f(r, H)
+    V = mass / rho
+    n = len(x)
+    # colour gradient: grad_j W_ji = -r_ij F_ij
+    buf, on_i, on_j = pairs.buffer(3)
+    np.multiply(d, (V[j] * F)[:, None], out=on_i)
+    np.multiply(d, (-V[i] * F)[:, None], out=on_j)
+    cn = pairs.scatter(buf).copy()
+    mag = np.sqrt(np.einsum("ij,ij->i", cn, cn))
+    h = kernel.smoothing_length(H)
+    flag = mag > NORMAL_EPS / h
+    nh = np.zeros_like(cn)
+    nh[flag] = cn[flag] / mag[flag, None]
+    # divergence of the unit normal, first-order consistent over the reliable neighbours:
+    # div_i = tr(B_i^-1 G_i), B_i = -sum_j V_j F_ij r_ij r_ij^T, G_i = sum_j V_j F_ij r_ij (nh_j - nh_i)^T;
+    # both ends of a pair get the same outer products, weighted by the other's volume
+    both = (flag[i] & flag[j]).astype(float)
+    Fb = F * both
+    dn = nh[j] - nh[i]
+    buf, on_i, on_j = pairs.buffer(15)
+    upper = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+    for k, (a, c) in enumerate(upper):
+        on_i[:, k] = -Fb * d[:, a] * d[:, c]
+    for a in range(3):
+        for c in range(3):
+            on_i[:, 6 + 3 * a + c] = Fb * d[:, a] * dn[:, c]
+    on_j[:] = on_i * V[i][:, None]
+    on_i *= V[j][:, None]
+    sums = pairs.scatter(buf)
+    B = np.empty((n, 3, 3))
+    for k, (a, c) in enumerate(upper):
+        B[:, a, c] = B[:, c, a] = sums[:, k]
+    G = sums[:, 6:].reshape(n, 3, 3)
+    kappa = np.zeros(n)
+    trace = np.einsum("kii->k", B)
+    ok = flag & (np.abs(np.linalg.det(B)) > 1e-12 * trace**3)
+    kappa[ok] = -np.einsum("kii->k", np.linalg.solve(B[ok], G[ok]))
+    force = (FREE_SURFACE_FACTOR * sigma * V * kappa)[:, None] * cn
+    energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(V * mag))
+    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag}

@@ -1,0 +1,175 @@
+"""Surface tension: the continuum surface force (docs/equations.md, "Surface tension") in both
+engines and by hand, and the scenario fields that switch it on (physical water, a reduced sound speed)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lammps_drops import crossval as cv
+from lammps_drops.eos import make_eos
+from lammps_drops.errors import ScenarioError
+from lammps_drops.geometry import ParticleSet
+from lammps_drops.presets import preset
+from lammps_drops.reference import PairList, PairOptions, make_kernel, tension
+from lammps_drops.scenario import Drop, Material, Numerics, RunControl, Scenario
+
+
+def _at_rest(x, spacing_um=1.0):
+    """Particles of spacing^3 pg at rest at rho0 = 1 with e = 0: the paper's EOS gives P = 0,
+    so the surface force is the only force."""
+    n = len(x)
+    return ParticleSet(x_um=np.asarray(x, float), v_mps=np.zeros((n, 3)), drop=np.zeros(n, dtype=int),
+                       mass_pg=spacing_um**3, rho=np.ones(n), e=np.zeros(n), spacing_um=spacing_um)
+
+
+def _by_hand(x, V, H, sigma):
+    """The equations of docs/equations.md ("Surface tension") with plain loops over all pairs."""
+    k = make_kernel("cubic")
+    n = len(x)
+    h = H / 2
+    cn = np.zeros((n, 3))
+    for i in range(n):
+        for j in range(n):
+            if i != j:
+                d = x[i] - x[j]
+                cn[i] += V[j] * d * float(k.f(np.array([np.linalg.norm(d)]), H)[0])
+    mag = np.linalg.norm(cn, axis=1)
+    reliable = mag * h > 0.1
+    nh = np.where(reliable[:, None], cn / np.where(mag > 0, mag, 1)[:, None], 0.0)
+    force, energy = np.zeros((n, 3)), 0.0
+    for i in range(n):
+        energy += 2 * sigma * V[i] * mag[i]
+        if not reliable[i]:
+            continue
+        B, G = np.zeros((3, 3)), np.zeros((3, 3))
+        for j in range(n):
+            if j == i or not reliable[j]:
+                continue
+            d = x[i] - x[j]
+            F = float(k.f(np.array([np.linalg.norm(d)]), H)[0])
+            B += V[j] * (-F) * np.outer(d, d)
+            G += V[j] * F * np.outer(d, nh[j] - nh[i])
+        kappa = -np.trace(np.linalg.solve(B, G))
+        force[i] = 2 * sigma * V[i] * kappa * cn[i]
+    return force, energy
+
+
+@pytest.fixture(scope="module")
+def cap():
+    """A half-ball cap of 60-odd jittered lattice particles: curved surfaces, every particle near one."""
+    from lammps_drops.geometry.lattice import lattice_points
+
+    rng = np.random.default_rng(3)
+    x = lattice_points("sc", 1.0, 4.0)
+    x = x[(np.linalg.norm(x, axis=1) <= 3.0) & (x[:, 2] >= 0)]
+    return x + rng.uniform(-0.1, 0.1, x.shape)
+
+
+def test_csf_force_by_hand_in_both_engines(tmp_path, cap):
+    H, sigma = 2.6, 72.0
+    p = _at_rest(cap)
+    opt = PairOptions(support_um=H, kernel="cubic", tension=sigma, rho_min=0.5, rho_max=1.5)
+    force, energy = _by_hand(cap, np.ones(len(cap)), H, sigma)
+    assert np.abs(force).max() > 10.0 and energy > 0  # a real force on a curved cap
+    lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
+    ref = cv.reference_evaluation(p, opt, make_eos("paper"))
+    scale = np.abs(force).max()
+    for got in (lam, ref):
+        # summation order only: 1e-12 of the largest force
+        assert np.abs(got["f"] - force).max() < 1e-12 * scale
+        assert got["pe"] == pytest.approx(energy, rel=1e-12)
+        assert np.all(got["desph"] == 0.0) and np.all(got["drho"] == 0.0)  # at rest
+
+
+def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():
+    """Consistency at 24 particles per diameter: the area lambda sum V |n| within 7 % of 4 pi R^2 and the
+    |n|-weighted curvature within 25 % of 2/R (the one-sided band's first-order bias, which the
+    capillary study measures against resolution)."""
+    from lammps_drops.geometry.lattice import lattice_points
+
+    R, dx = 5.0, 10.0 / 24
+    x = lattice_points("sc", dx, R + dx)
+    x = x[np.linalg.norm(x, axis=1) <= R]
+    pairs = PairList(2.6 * dx, 0.0)
+    pairs.build(x)
+    V = np.full(len(x), dx**3)
+    force, energy, diag = tension.csf(x, np.ones(len(x)), V, pairs, make_kernel("cubic"), 2.6 * dx, 1.0)
+    assert energy == pytest.approx(4 * math.pi * R**2, rel=0.07)
+    w = V * np.linalg.norm(diag["normal"], axis=1)
+    assert np.sum(w * diag["curvature"]) / np.sum(w) == pytest.approx(2 / R, rel=0.25)
+    # inward everywhere it acts, and momentum nearly balanced by symmetry
+    radial = np.einsum("ij,ij->i", force, x)
+    assert np.all(radial[np.abs(radial) > 1e-9] < 0)
+    assert np.linalg.norm(force.sum(axis=0)) < 1e-9 * np.abs(force).sum()
+
+
+@pytest.mark.mpi
+def test_one_and_two_ranks_agree_with_surface_tension(tmp_path):
+    """The colour gradients and curvature matrices cross rank boundaries (reverse comm) and the
+    unit normals go to the ghosts (forward comm): 1 and 2 ranks differ by summation order only."""
+    from lammps_drops.engine.runner import run_folder
+    from lammps_drops.rundir import generate
+    from tests.test_mpi import read_dump
+
+    drops = (Drop(centre_um=(-3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(3.0, 0.0, 0.0)),
+             Drop(centre_um=(3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(-3.0, 0.0, 0.0)))
+    sc = Scenario(name="csf-mpi", drops=drops,
+                  material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=80.0),
+                  numerics=Numerics(spacing_um=0.5, alpha=0.05), run=RunControl(end_time_us=0.2))
+    a, b = generate(sc, tmp_path / "np1"), generate(sc, tmp_path / "np2")
+    run_folder(a, ranks=1, progress=False)
+    run_folder(b, ranks=2, progress=False)
+    da, db = read_dump(a / "final.dump"), read_dump(b / "final.dump")
+    for k in ("x", "y", "z"):
+        assert np.max(np.abs(da[k] - db[k])) / sc.numerics.spacing_um < 1e-10, k
+    # the surface energy sigma A was there: about 2 x 4 pi (3 um)^2 x 72 pg/us^2
+    from lammps_drops.io import read_thermo_csv
+
+    pe = read_thermo_csv(a / "thermo.csv")[-1]["PotEng"]
+    assert pe == pytest.approx(2 * 4 * math.pi * 9.0 * 72.0, rel=0.15)
+
+
+# ----------------------------------------------------------------------------- scenario fields
+
+def _one_drop(**material):
+    return Scenario(name="t", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=10.0),),
+                    material=Material(**material), numerics=Numerics(spacing_um=1.0), run=RunControl(end_time_us=0.1))
+
+
+def test_reduced_sound_speed_is_checked_against_the_largest_speed():
+    sc = _one_drop(eos="tait", surface_tension_npm=0.072, viscosity_mpas=1.0, sound_speed_mps=60.0)
+    assert sc.eos().c0 == pytest.approx(60.0)
+    with pytest.raises(ScenarioError, match="sound_speed_mps.*capillary speed"):
+        _one_drop(eos="tait", surface_tension_npm=0.072, sound_speed_mps=40.0)  # 10 x 5.4 m/s needed
+    with pytest.raises(ScenarioError, match="sound_speed_mps.*'tait' only"):
+        _one_drop(eos="paper", sound_speed_mps=100.0)
+    with pytest.raises(ScenarioError, match="c0_ref"):
+        _one_drop(eos="tait", eos_params={"c0_ref": 100.0}, sound_speed_mps=100.0)
+    with pytest.raises(ScenarioError, match="surface_tension_npm"):
+        _one_drop(surface_tension_npm=-0.1)
+
+
+def test_surface_tension_sets_a_capillary_time_step_limit():
+    sc = _one_drop(eos="tait", surface_tension_npm=0.072, sound_speed_mps=100.0)
+    ts = sc.timestep()
+    # 0.25 sqrt(rho0 dx^3 / (2 pi sigma)), sigma = 72 pg/us^2
+    assert ts.capillary_us == pytest.approx(0.25 * math.sqrt(1.0 / (2 * math.pi * 72.0)))
+    assert ts.dt_us <= ts.capillary_us
+    assert _one_drop().timestep().capillary_us == math.inf
+
+
+def test_builtin_styles_refuse_surface_tension():
+    with pytest.raises(ScenarioError, match="surface_tension_npm.*only tabeos"):
+        Scenario(name="t", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=10.0),),
+                 material=Material(eos="tait", surface_tension_npm=0.072),
+                 numerics=Numerics(spacing_um=1.0, pair_style="sph/taitwater", kernel="lucy"))
+
+
+def test_paper_model_hash_is_unchanged_by_the_new_field():
+    """surface_tension_npm = 0 is left out of the hash, so runs made before it existed are reused."""
+    sc = preset("coalescence")
+    assert "surface_tension_npm" not in sc.to_dict_for_hash()["material"]
+    assert sc.content_hash() != _one_drop(surface_tension_npm=0.01).content_hash()
