@@ -242,7 +242,6 @@ def compare_histories(a: dict, b: dict, diameters_um) -> dict:
 
 def speeds(scenario, workdir: Path, lammps_steps: int = 200, reference_steps: int = 20) -> dict:
     """Particle-steps/s of LAMMPS (one rank, in this process) and of the reference on one scenario."""
-    import time
 
     from .engine.runner import run_in_process
     from .rundir import generate

@@ -400,7 +400,7 @@ class Scenario:
             _fail("material.viscosity_mpas", mat.viscosity_mpas, "must be 0 with sph/taitwater (use sph/taitwater/morris)")
         if mat.sound_speed_mps is not None:
             v_ref, why = self._largest_speed(resolved, mat)
-            if mat.sound_speed_mps < MACH_FACTOR * v_ref:
+            if mat.sound_speed_mps < MACH_FACTOR * v_ref * (1 - 1e-9):  # round-off of |v|
                 _fail("material.sound_speed_mps", mat.sound_speed_mps,
                       f"must be >= {MACH_FACTOR:g} x the largest expected speed, {v_ref:.4g} m/s ({why}), "
                       f"i.e. >= {MACH_FACTOR * v_ref:.4g} m/s")

@@ -2,10 +2,8 @@
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +12,7 @@ import pytest
 from lammps_drops import crossval as cv
 from lammps_drops.errors import ReferenceRunError
 from lammps_drops.eos import make_eos
-from lammps_drops.reference import KERNELS, PairList, PairOptions, Rates, Solver, State, make_kernel
+from lammps_drops.reference import KERNELS, PairList, PairOptions, Solver, State, make_kernel
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -3,7 +3,6 @@ engines and by hand, and the scenario fields that switch it on (physical water, 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -9,7 +9,7 @@ the particles' own extent, so a single touching pair has a contact radius of hal
 spacing).
 
 Neck (bridge): the narrowest cross-section of drops a and b together between their
-centres of mass: slabs one spacing thick across n, each particle standing for a
+centres of mass: whole slabs one spacing thick across n, centred between the centres, each particle standing for a
 volume spacing^3, so a slab holding N particles has a cross-section N spacing^2;
 the neck radius is sqrt(min area / pi).  It is 0 without contact.  Two spheres
 touching at a point still show a neck of about sqrt(R h) (h = half a spacing): the
@@ -76,9 +76,11 @@ def contact_section(x_um, mol, a: int, b: int, cutoff_um: float, spacing_um: flo
     pts = np.concatenate([xa[near_a], xb[near_b]])
     centre = pts.mean(axis=0)
     radius = _disk_radius(pts, centre, axis) + 0.5 * spacing_um
-    s = (np.concatenate([xa, xb]) - ca) @ axis
-    s = s[(s >= 0) & (s <= dist)]
-    nbins = max(1, int(np.ceil(dist / spacing_um)))
+    # whole slabs only, centred between the centres of mass: a partial slab at one end would hold
+    # fewer particles for its thinness, not for a narrower neck
+    nbins = max(1, int(dist // spacing_um))
+    s = (np.concatenate([xa, xb]) - ca) @ axis - 0.5 * (dist - nbins * spacing_um)
+    s = s[(s >= 0) & (s < nbins * spacing_um)]
     counts = np.bincount(np.minimum((s / spacing_um).astype(int), nbins - 1), minlength=nbins)
     neck = float(np.sqrt(counts.min() * spacing_um**2 / np.pi))
     return ContactSection(na, nb, radius, neck, centre, axis, dist)

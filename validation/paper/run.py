@@ -23,11 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from lammps_drops.analysis.pipeline import analyze
-from lammps_drops.engine.runner import run_folder
 from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import DIAMETERS_UM, PAPER_PARTICLES, paper_case, preset
-from lammps_drops.rundir import generate, read_manifest
+from lammps_drops.rundir import read_manifest
+from lammps_drops.study import NotRun, run_and_analyze
 from lammps_drops.scenario import Drop, Numerics, RunControl, Scenario
 
 log = logging.getLogger("paper")
@@ -78,34 +77,6 @@ def case_scenario(name: str, scale: float, changes: dict | None = None) -> Scena
         speed = base.drops[0].speed_mps
         base = paper_case(name, speed, base.run.end_time_us, base.description, gap_um=gap)
     return base.with_overrides({"numerics.particles": int(round(PAPER_PARTICLES * scale)), **changes})
-
-
-class NotRun(Exception):
-    """--reuse-only and this run has not finished."""
-
-
-def run_and_analyze(sc: Scenario, folder: Path, ranks: int, reuse_only: bool = False) -> dict:
-    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists)."""
-    m = read_manifest(folder)
-    if (m.get("status") in ("finished", "failed") and m.get("scenario_hash") == sc.content_hash()
-            and (folder / "summary.json").is_file()):
-        log.info("%s: reusing the %s run", folder.name, m["status"])
-        summary = json.loads((folder / "summary.json").read_text())
-        if m["status"] == "failed":  # a run that stopped is a result too: it is not run again
-            summary["failed"] = (m.get("reason") or "failed").splitlines()[0][:300]
-        return summary
-    if reuse_only:
-        raise NotRun(folder.name)
-    generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
-    try:
-        run_folder(folder, ranks=ranks, progress=False)
-    except Exception as exc:  # a run that blows up is a result of the study, not its end
-        log.warning("%s failed: %s", folder.name, exc)
-        analyze(folder, figures_too=False)
-        s = json.loads((folder / "summary.json").read_text())
-        s["failed"] = str(exc).splitlines()[0][:300]
-        return s
-    return analyze(folder)
 
 
 def _velocity_at(folder: Path, t_us: float) -> dict:

@@ -29,7 +29,6 @@ from lammps_drops.engine.session import open_lammps, run_commands
 from lammps_drops.eos import TableGrid, make_eos, write_table
 from lammps_drops.analysis.figures import save_png
 from lammps_drops.io import atomic_write_text
-from lammps_drops.presets import preset
 from lammps_drops.rundir import make_particles
 
 log = logging.getLogger("performance")

@@ -1,0 +1,62 @@
+"""Runs for validation studies: run a scenario in a folder, or reuse the folder's finished run.
+
+A study (validation/*/run.py) is many runs; an interrupted study must continue where it
+stopped, and a run that failed is a result of the study, not its end.
+"""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+from .analysis.pipeline import analyze
+from .engine.runner import run_folder
+from .rundir import generate, read_manifest
+from .scenario import Scenario
+
+log = logging.getLogger(__name__)
+
+
+class NotRun(Exception):
+    """``reuse_only`` was asked and this run has not finished."""
+
+
+def finished_run(sc: Scenario, folder: Path) -> dict | None:
+    """The manifest of a finished or failed run of exactly ``sc`` in ``folder``, else None."""
+    m = read_manifest(folder)
+    if m.get("status") in ("finished", "failed") and m.get("scenario_hash") == sc.content_hash():
+        return m
+    return None
+
+
+def run_only(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False) -> dict:
+    """Run ``sc`` in ``folder`` unless a finished run of it is there; returns the manifest.
+    A failed run is not repeated; its manifest says why (``reason``)."""
+    m = finished_run(sc, folder)
+    if m is not None:
+        log.info("%s: reusing the %s run", folder.name, m["status"])
+        return m
+    if reuse_only:
+        raise NotRun(folder.name)
+    generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
+    try:
+        run_folder(folder, ranks=ranks, progress=False)
+    except Exception as exc:  # noqa: BLE001 - the failure is recorded in the manifest
+        log.warning("%s failed: %s", folder.name, exc)
+    return read_manifest(folder)
+
+
+def run_and_analyze(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False,
+                    figures_too: bool = True) -> dict:
+    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists);
+    a failed run's summary carries ``failed`` (the first line of the reason)."""
+    m = finished_run(sc, folder)
+    if m is not None and (folder / "summary.json").is_file():
+        log.info("%s: reusing the %s run", folder.name, m["status"])
+        summary = json.loads((folder / "summary.json").read_text())
+    else:
+        m = run_only(sc, folder, ranks, reuse_only)
+        summary = analyze(folder, figures_too=figures_too and m.get("status") == "finished")
+    if m.get("status") == "failed":
+        summary["failed"] = (m.get("reason") or "failed").splitlines()[0][:300]
+    return summary

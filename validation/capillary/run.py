@@ -1,0 +1,648 @@
+#!/usr/bin/env python
+"""Capillary physics of physical water in lammps-drops: Laplace pressure, Rayleigh-Lamb
+oscillation, neck growth, the Weber threshold of reflexive separation, the paper's cases as water.
+
+    python validation/capillary/run.py                     # the whole study (about an hour, 2 cores)
+    python validation/capillary/run.py --parts laplace     # one part: laplace oscillation neck weber paper
+    python validation/capillary/run.py --tiny              # minutes: checks the study runs, not its physics
+
+Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).  Runs live in
+--work (default runs/capillary-study, not in git); a finished or failed run of the same scenario
+is reused, so an interrupted study continues where it stopped.  Water: Tait EOS with a reduced
+sound speed (material.sound_speed_mps), 1 mPa s, 0.072 N/m, the CSF surface force
+(docs/equations.md), kernel support 3 spacings.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from lammps_drops.analysis import frames
+from lammps_drops.io import atomic_write_text
+from lammps_drops.presets import (DIAMETERS_UM, PAPER_PARTICLES, WATER_SUPPORT_SPACINGS, WATER_SURFACE_TENSION_NPM,
+                                  preset, water_sound_speed_mps)
+from lammps_drops.rundir import read_manifest
+from lammps_drops.scenario import Drop, Material, Numerics, RunControl, Scenario
+from lammps_drops.study import NotRun, run_and_analyze, run_only
+
+log = logging.getLogger("capillary")
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+
+SIGMA = WATER_SURFACE_TENSION_NPM * 1e3   # pg/us^2 (= mN/m)
+RHO0 = 1.0                                # pg/um^3
+MU_WATER = 1.0                            # mPa s = pg/(um us); nu = 1 um^2/us
+#: targets of the issue
+LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
+ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation threshold, equal drops (1990)
+NECK_PREFACTOR = (1.0, 1.6)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
+
+
+def water(sound_mps: float, mu: float = MU_WATER) -> Material:
+    return Material(eos="tait", viscosity_mpas=mu, surface_tension_npm=WATER_SURFACE_TENSION_NPM, sound_speed_mps=sound_mps)
+
+
+def numerics(spacing_um: float, alpha: float) -> Numerics:
+    return Numerics(spacing_um=spacing_um, support_spacings=WATER_SUPPORT_SPACINGS, alpha=alpha)
+
+
+def _wall(folder: Path) -> float | None:
+    return read_manifest(folder).get("lammps_wall_s")
+
+
+def _commit(folder: Path) -> str:
+    return (read_manifest(folder).get("versions", {}).get("git_commit") or "")[:7]
+
+
+# ----------------------------------------------------------------------------- 1. Laplace
+
+LAPLACE_MU = 10.0  # mPa s: damps the relaxation 10x faster; a resting drop's pressure does not depend on it
+
+
+def laplace_scenario(diameter_um: float, ppd: float) -> Scenario:
+    """A resting drop of ``ppd`` particles per diameter.  End: 2 viscous l = 2 decay times
+    R^2 / (5 nu) with nu = 10 um^2/us, at least 2 us."""
+    R = diameter_um / 2
+    end = max(2.0, 2 * R * R / (5 * LAPLACE_MU / RHO0))
+    return Scenario(name=f"laplace-{diameter_um:g}", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=diameter_um),),
+                    material=water(60.0, LAPLACE_MU), numerics=numerics(diameter_um / ppd, 0.1),
+                    run=RunControl(end_time_us=end, dump_interval_us=end / 30))
+
+
+def laplace(diameter_um: float, ppd: float, work: Path, reuse_only: bool) -> dict:
+    """dP = mean pressure within R/2 of the centre over the second half of the dumps, against
+    2 sigma / R with R from the drop's volume (sum of m/rho)."""
+    sc = laplace_scenario(diameter_um, ppd)
+    folder = work / f"laplace-d{diameter_um:g}-ppd{ppd:g}"
+    m = run_only(sc, folder, 1, reuse_only)
+    if m.get("status") != "finished":
+        return {"diameter_um": diameter_um, "ppd": ppd, "failed": (m.get("reason") or "")[:200]}
+    fr = list(frames(folder))
+    p_in, r_vol = [], []
+    for f in fr[len(fr) // 2:]:
+        c = f.x.mean(axis=0)
+        r = np.linalg.norm(f.x - c, axis=1)
+        vol = np.sum(sc.numerics.spacing_um**3 * RHO0 / f.rho)
+        R = (3 * vol / (4 * math.pi)) ** (1 / 3)
+        p_in.append(float(f.p[r < R / 2].mean()))
+        r_vol.append(R)
+    R = float(np.mean(r_vol))
+    dp, target = float(np.mean(p_in)), 2 * SIGMA / R
+    return {"diameter_um": diameter_um, "ppd": ppd, "particles": m["particles"], "dp_kpa": dp,
+            "dp_sem_kpa": float(np.std(p_in) / math.sqrt(len(p_in))), "laplace_kpa": target, "radius_um": R,
+            "rel_error": dp / target - 1, "sigma_eff_npm": dp * R / 2 / 1e3, "wall_s": _wall(folder),
+            "commit": _commit(folder)}
+
+
+# ----------------------------------------------------------------------------- 2. oscillation
+
+OSC_DIAMETER_UM = 10.0
+OSC_SPEED_MPS = 0.5   # largest initial speed of the l = 2 straining flow (about 5 % deformation)
+
+
+def oscillation_scenario(ppd: float, periods: float = 3.0) -> Scenario:
+    R = OSC_DIAMETER_UM / 2
+    omega = math.sqrt(8 * SIGMA / (RHO0 * R**3))
+    end = periods * 2 * math.pi / omega
+    drop = Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=OSC_DIAMETER_UM, extension_rate_per_us=OSC_SPEED_MPS / R)
+    # alpha = 0: artificial viscosity would add its own damping to Lamb's
+    return Scenario(name="oscillation", drops=(drop,), material=water(60.0), numerics=numerics(OSC_DIAMETER_UM / ppd, 0.0),
+                    run=RunControl(end_time_us=end, dump_interval_us=end / 150))
+
+
+def _deformation(folder: Path):
+    """(t us, d) with d = (<z^2> - (<x^2> + <y^2>)/2) / <r^2> about the centre of mass: the l = 2 amplitude."""
+    t, d = [], []
+    for f in frames(folder):
+        y = f.x - f.x.mean(axis=0)
+        m2 = np.mean(y * y, axis=0)
+        t.append(f.time_us)
+        d.append((m2[2] - 0.5 * (m2[0] + m2[1])) / m2.sum())
+    return np.array(t), np.array(d)
+
+
+def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0) -> dict:
+    """Fit d(t) = a exp(-t/tau) sin(omega_d t + phi) + b; omega_0^2 = omega_d^2 + 1/tau^2 against
+    Rayleigh's 8 sigma / (rho R^3), 1/tau against Lamb's 5 nu / R^2."""
+    from scipy.optimize import curve_fit
+
+    sc = oscillation_scenario(ppd, periods)
+    folder = work / f"oscillation-ppd{ppd:g}"
+    m = run_only(sc, folder, 1, reuse_only)
+    if m.get("status") != "finished":
+        return {"ppd": ppd, "failed": (m.get("reason") or "")[:200]}
+    t, d = _deformation(folder)
+    R = OSC_DIAMETER_UM / 2
+    w_ray = math.sqrt(8 * SIGMA / (RHO0 * R**3))
+    g_lamb = 5 * MU_WATER / RHO0 / R**2
+
+    def model(tt, a, g, w, ph, b):
+        return a * np.exp(-g * tt) * np.sin(w * tt + ph) + b
+
+    p0 = [float(np.max(np.abs(d))), g_lamb, w_ray, 0.0, 0.0]
+    popt, pcov = curve_fit(model, t, d, p0=p0, maxfev=20000)
+    a, g, w, ph, b = popt
+    err = np.sqrt(np.diag(pcov))
+    w0 = math.sqrt(w * w + g * g)
+    return {"ppd": ppd, "particles": m["particles"], "omega_fit_rad_per_us": float(w), "omega_0_rad_per_us": w0,
+            "omega_rayleigh_rad_per_us": w_ray, "omega_rel_error": w0 / w_ray - 1,
+            "damping_per_us": float(g), "damping_sd_per_us": float(err[1]), "damping_lamb_per_us": g_lamb,
+            "damping_rel_error": float(g) / g_lamb - 1, "amplitude": float(a),
+            "fit_rms": float(np.sqrt(np.mean((model(t, *popt) - d) ** 2))),
+            "series": {"t_us": t.tolist(), "d": d.tolist()}, "fit": [float(v) for v in popt],
+            "wall_s": _wall(folder), "commit": _commit(folder)}
+
+
+# ----------------------------------------------------------------------------- 3. neck growth
+
+NECK_DIAMETER_UM = 10.0
+
+
+def neck_scenario(ppd: float, end_us: float = 1.5) -> Scenario:
+    """Two equal drops at rest, their surfaces one spacing apart (their kernels overlap)."""
+    dx = NECK_DIAMETER_UM / ppd
+    x = 0.5 * (NECK_DIAMETER_UM + dx)
+    drops = (Drop(centre_um=(-x, 0.0, 0.0), diameter_um=NECK_DIAMETER_UM),
+             Drop(centre_um=(x, 0.0, 0.0), diameter_um=NECK_DIAMETER_UM))
+    return Scenario(name="neck", drops=drops, material=water(60.0), numerics=numerics(dx, 0.02),
+                    run=RunControl(end_time_us=end_us, dump_interval_us=end_us / 75))
+
+
+def neck(ppd: float, work: Path, reuse_only: bool, end_us: float = 1.5) -> dict:
+    """Neck radius (analysis: the smallest cross-section between the centres) against time.
+    Fit r = A (t - t0)^b over 2 spacings < r < 0.6 R, and r^2 = C^2 (sigma R/rho)^(1/2) (t - t0)
+    with b = 1/2 for the prefactor C."""
+    import h5py
+    from scipy.optimize import curve_fit
+
+    sc = neck_scenario(ppd, end_us)
+    folder = work / f"neck-ppd{ppd:g}"
+    s = run_and_analyze(sc, folder, 1, reuse_only)
+    if s.get("failed"):
+        return {"ppd": ppd, "failed": s["failed"]}
+    with h5py.File(folder / "results.h5") as f:
+        t = f["analysis/contact/time_us"][()]
+        r = f["analysis/contact/neck_radius_um"][()][:, 0]
+    R, dx = NECK_DIAMETER_UM / 2, sc.numerics.spacing_um
+    use = (r > 2 * dx) & (r < 0.6 * R) & (t > 0)
+    out = {"ppd": ppd, "particles": s["particles"], "series": {"t_us": t.tolist(), "neck_um": r.tolist()},
+           "wall_s": _wall(folder), "commit": _commit(folder), "fit_points": int(use.sum())}
+    if use.sum() < 4:
+        out["failed"] = f"only {int(use.sum())} frames with 2 spacings < neck < 0.6 R"
+        return out
+    tt, rr = t[use], r[use]
+    scale = (SIGMA * R / RHO0) ** 0.25
+    # b = 1/2: r^2 linear in t
+    k, c0 = np.polyfit(tt, rr * rr, 1)
+    t0_half = -c0 / k
+    C = math.sqrt(k) / scale
+    # free exponent, t0 bounded below the first fitted frame
+    popt, _ = curve_fit(lambda x, A, t0, b: A * np.clip(x - t0, 1e-9, None) ** b, tt, rr,
+                        p0=[math.sqrt(k), t0_half, 0.5], bounds=([0, -1.0, 0.1], [100, float(tt[0]) - 1e-6, 1.5]))
+    out.update({"prefactor_C": C, "t0_us": float(t0_half), "exponent": float(popt[2]), "t0_free_us": float(popt[1]),
+                "t_range_us": [float(tt[0]), float(tt[-1])], "neck_range_um": [float(rr[0]), float(rr[-1])]})
+    return out
+
+
+# ----------------------------------------------------------------------------- 4. Weber threshold
+
+def weber_scenario(we: float, ppd: float, d_small_um: float = 10.0, d_large_um: float = 10.0,
+                   end_us: float = 6.0) -> Scenario:
+    """Head-on collision, We = rho U^2 d_small / sigma with U the relative speed; the drops move
+    at speeds inversely proportional to their masses (centre of mass at rest)."""
+    U = math.sqrt(we * SIGMA / (RHO0 * d_small_um))
+    ms, ml = d_small_um**3, d_large_um**3
+    us, ul = U * ml / (ms + ml), U * ms / (ms + ml)
+    dx = d_small_um / ppd
+    xs, xl = -(0.5 * d_small_um + 0.5 * dx), 0.5 * d_large_um + 0.5 * dx
+    drops = (Drop(centre_um=(xs, 0.0, 0.0), diameter_um=d_small_um, velocity_mps=(us, 0.0, 0.0)),
+             Drop(centre_um=(xl, 0.0, 0.0), diameter_um=d_large_um, velocity_mps=(-ul, 0.0, 0.0)))
+    return Scenario(name=f"weber-{we:g}", drops=drops, material=water(water_sound_speed_mps(max(us, ul), d_small_um)),
+                    numerics=numerics(dx, 0.02), run=RunControl(end_time_us=end_us, dump_interval_us=end_us / 40))
+
+
+def ashgriz_poo_threshold(ratio: float) -> float:
+    """Ashgriz & Poo (1990), reflexive separation of a head-on collision (impact parameter 0):
+    We_c = 3 [7 (1 + D^3)^(2/3) - 4 (1 + D^2)] D (1 + D^3)^2 / (D^6 eta1 + eta2) with
+    D = d_small/d_large and, at zero impact parameter, eta1 = 1, eta2 = D^3.
+    18.7 for equal drops, 24.2 for D = 0.625."""
+    D = ratio
+    return 3 * (7 * (1 + D**3) ** (2 / 3) - 4 * (1 + D * D)) * D * (1 + D**3) ** 2 / (D**6 + D**3)
+
+
+def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.0, ranks: int = 1,
+          end_us: float = 6.0) -> dict:
+    d_s = 10.0
+    sc = weber_scenario(we, ppd, d_s, d_s / ratio, end_us)
+    folder = work / f"weber-r{ratio:g}-we{we:g}-ppd{ppd:g}"
+    s = run_and_analyze(sc, folder, ranks, reuse_only)
+    big = s["fragments"]
+    outcome = "failed" if s.get("failed") else ("coalescence" if big == 1 else "reflexive separation")
+    return {"we": we, "ratio": ratio, "ppd": ppd, "particles": s["particles"], "fragments": big,
+            "satellites": s["satellites"], "regime": s["regime"], "outcome": outcome, "mach_max": s.get("mach_max"),
+            "speed_rel_mps": math.sqrt(we * SIGMA / (RHO0 * d_s)), "sound_speed_mps": sc.material.sound_speed_mps,
+            "wall_s": _wall(folder), "commit": _commit(folder), "failed": s.get("failed"),
+            "snapshots": str(folder / "figures" / "snapshots.png")}
+
+
+def threshold(rows: list[dict]) -> tuple[float | None, float | None]:
+    """(largest We that coalesced below the first separation, smallest We that separated)."""
+    rows = sorted((r for r in rows if r["outcome"] != "failed"), key=lambda r: r["we"])
+    sep = [r["we"] for r in rows if r["outcome"] == "reflexive separation"]
+    lo = [r["we"] for r in rows if r["outcome"] == "coalescence" and (not sep or r["we"] < sep[0])]
+    return (max(lo) if lo else None), (min(sep) if sep else None)
+
+
+# ----------------------------------------------------------------------------- 5. the paper's cases as water
+
+PAPER_MODEL = {"coalescence": "coalescence", "fragmentation": "fragmentation", "flocculation": "flocculation"}
+
+
+def paper_as_water(name: str, scale: float, work: Path, reuse_only: bool, ranks: int, end_us: float | None) -> dict:
+    sc = preset(f"water-{name}").with_overrides({"numerics.particles": int(round(PAPER_PARTICLES * scale)),
+                                                 **({"run.end_time_us": end_us} if end_us else {})})
+    folder = work / f"water-{name}-x{scale:g}"
+    s = run_and_analyze(sc, folder, ranks, reuse_only)
+    ours_paper = _paper_model_result(name)
+    return {"case": name, "speed_mps": sc.drops[0].speed_mps, "particles": s["particles"], "regime": s["regime"],
+            "reason": s["regime_reason"], "fragments": s["fragments"], "satellites": s["satellites"],
+            "mach_max": s.get("mach_max"), "sound_speed_mps": sc.material.sound_speed_mps, "end_us": sc.run.end_time_us,
+            "weber_small": RHO0 * sc.drops[0].speed_mps ** 2 * 4 * min(DIAMETERS_UM) / SIGMA,
+            "paper_model_regime": ours_paper, "failed": s.get("failed"), "wall_s": _wall(folder),
+            "commit": _commit(folder), "snapshots": str(folder / "figures" / "snapshots.png")}
+
+
+def _paper_model_result(name: str) -> str | None:
+    """Our paper-model outcome at the paper's resolution (validation/paper/results.json)."""
+    p = ROOT / "validation" / "paper" / "results.json"
+    if not p.is_file():
+        return None
+    res = json.loads(p.read_text())
+    case = res.get("cases", {}).get(f"{name}@1") or {}
+    return case.get("regime")
+
+
+# ----------------------------------------------------------------------------- figures
+
+def figures(res: dict, out: Path) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lammps_drops.analysis.figures import save_png
+
+    out.mkdir(parents=True, exist_ok=True)
+    made = {}
+    lap = [r for r in res.get("laplace", []) if "dp_kpa" in r]
+    if lap:
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+        for d in sorted({r["diameter_um"] for r in lap}):
+            rows = sorted((r for r in lap if r["diameter_um"] == d), key=lambda r: r["ppd"])
+            axes[0].errorbar([r["ppd"] for r in rows], [r["dp_kpa"] / r["laplace_kpa"] for r in rows],
+                             yerr=[r["dp_sem_kpa"] / r["laplace_kpa"] for r in rows], marker="o", capsize=3,
+                             label=f"D = {d:g} um (2 sigma/R = {rows[0]['laplace_kpa']:.1f} kPa)")
+        axes[0].axhspan(1 - LAPLACE_TOL, 1 + LAPLACE_TOL, color="0.85", label="within 5 %")
+        axes[0].axhline(1.0, color="k", lw=0.8)
+        axes[0].set(xlabel="particles per diameter", ylabel="dP / (2 sigma / R)", title="Laplace pressure against resolution")
+        axes[0].legend(fontsize=8)
+        finest = max(r["ppd"] for r in lap)
+        rows = sorted((r for r in lap if r["ppd"] == finest), key=lambda r: r["radius_um"])
+        x = np.array([1 / r["radius_um"] for r in rows])
+        axes[1].errorbar(x, [r["dp_kpa"] for r in rows], yerr=[r["dp_sem_kpa"] for r in rows], fmt="o", capsize=3,
+                         label=f"measured, {finest:g} particles per diameter")
+        xx = np.linspace(0, x.max() * 1.1, 10)
+        axes[1].plot(xx, 2 * SIGMA * xx, "k--", label="2 sigma / R, sigma = 0.072 N/m")
+        axes[1].set(xlabel="1 / R (1/um)", ylabel="dP (kPa)", title="Laplace's law", xlim=(0, None), ylim=(0, None))
+        axes[1].legend(fontsize=8)
+        for ax in axes:
+            ax.grid(alpha=0.3)
+        made["laplace"] = save_png(fig, out / "laplace.png")
+        plt.close(fig)
+    osc = [r for r in res.get("oscillation", []) if "series" in r]
+    if osc:
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for r in osc:
+            t, d = np.array(r["series"]["t_us"]), np.array(r["series"]["d"])
+            a, g, w, ph, b = r["fit"]
+            line, = ax.plot(t, d, ".", ms=3, label=f"{r['ppd']:g} per diameter: omega0 {r['omega_0_rad_per_us']:.3f}, "
+                                                   f"1/tau {r['damping_per_us']:.3f} /us")
+            ax.plot(t, a * np.exp(-g * t) * np.sin(w * t + ph) + b, "-", color=line.get_color(), lw=0.8)
+        r0 = osc[0]
+        ax.set(xlabel="time (us)", ylabel="l = 2 deformation (<z^2> - <x^2+y^2>/2) / <r^2>",
+               title=f"D = 10 um drop: Rayleigh omega0 = {r0['omega_rayleigh_rad_per_us']:.3f} rad/us, "
+                     f"Lamb 1/tau = {r0['damping_lamb_per_us']:.3f} /us (points: run, lines: fit)")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        made["oscillation"] = save_png(fig, out / "oscillation.png")
+        plt.close(fig)
+    nk = [r for r in res.get("neck", []) if "series" in r]
+    if nk:
+        fig, ax = plt.subplots(figsize=(7, 5))
+        for r in nk:
+            t, n = np.array(r["series"]["t_us"]), np.array(r["series"]["neck_um"])
+            t0 = r.get("t0_us", 0.0)
+            ok = (t - t0 > 0) & (n > 0)
+            ax.loglog(t[ok] - t0, n[ok], "o-", ms=3, label=f"{r['ppd']:g} per diameter"
+                      + (f": slope {r['exponent']:.2f}, C {r['prefactor_C']:.2f}" if "exponent" in r else ""))
+        R = NECK_DIAMETER_UM / 2
+        tt = np.logspace(-2.5, 0.3, 20)
+        for C in NECK_PREFACTOR:
+            ax.loglog(tt, C * (SIGMA * R / RHO0) ** 0.25 * tt**0.5, "k--" if C == NECK_PREFACTOR[0] else "k:",
+                      lw=0.8, label=f"C (sigma R/rho)^1/4 t^1/2, C = {C:g}")
+        ax.set(xlabel="t - t0 (us)", ylabel="neck radius (um)", title="neck growth of two 10 um drops")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+        made["neck"] = save_png(fig, out / "neck.png")
+        plt.close(fig)
+    wb = res.get("weber", [])
+    if wb:
+        fig, ax = plt.subplots(figsize=(8, 3))
+        for ratio, y in ((1.0, 1), (0.625, 0)):
+            rows = [r for r in wb if r["ratio"] == ratio]
+            for r in rows:
+                mk = {"coalescence": "o", "reflexive separation": "s", "failed": "x"}[r["outcome"]]
+                ax.plot(r["we"], y, mk, ms=9, color={"o": "tab:blue", "s": "tab:red", "x": "k"}[mk])
+            if rows:
+                ax.axvline(ashgriz_poo_threshold(ratio), ymin=y / 2 + 0.05, ymax=y / 2 + 0.45, color="k", ls="--")
+        ax.plot([], [], "o", color="tab:blue", label="coalescence")
+        ax.plot([], [], "s", color="tab:red", label="reflexive separation")
+        ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold")
+        ax.set(yticks=[0, 1], yticklabels=["d ratio 0.625", "equal drops"], xlabel="We = rho U^2 d_small / sigma",
+               ylim=(-0.6, 1.6), title="head-on collisions of water drops (d_small = 10 um)")
+        ax.legend(fontsize=8, loc="upper left", ncol=3)
+        ax.grid(alpha=0.3)
+        made["weber"] = save_png(fig, out / "weber.png")
+        plt.close(fig)
+    for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)]:
+        src = Path(r["snapshots"])
+        if src.is_file():
+            key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}"
+            shutil.copyfile(src, out / f"{key}-snapshots.png")
+            made[key] = out / f"{key}-snapshots.png"
+    return made
+
+
+def _shown(rows: list[dict]) -> set:
+    """The Weber runs whose snapshots go into the report: each side of the equal-drop threshold."""
+    lo, hi = threshold([r for r in rows if r["ratio"] == 1.0])
+    return {w for w in (lo, hi) if w is not None}
+
+
+# ----------------------------------------------------------------------------- report
+
+def _f(v, digits=3, unit=""):
+    return "-" if v is None else f"{v:.{digits}g}{unit}"
+
+
+def _pct(v):
+    return "-" if v is None else f"{100 * v:+.1f} %"
+
+
+def _wall_f(r):
+    return "-" if r.get("wall_s") is None else f"{r['wall_s']:.0f} s"
+
+
+def report(res: dict, made: dict) -> str:
+    commits = sorted({r["commit"] for part in ("laplace", "oscillation", "neck", "weber", "paper")
+                      for r in res.get(part, []) if r.get("commit")})
+    L = ["# Capillary physics of physical water", "",
+         f"Generated by `python validation/capillary/run.py {res['args']}` at commit `{res['commit']}` on "
+         f"{res['date']}, on this 2-core machine; the runs were made at commit(s) {', '.join(f'`{c}`' for c in commits) or '-'} "
+         "(finished runs are reused).  Wall times are LAMMPS's, one rank unless stated.", "",
+         "Water here: Tait EOS with a reduced sound speed (at least 10 times the largest expected speed, "
+         "the capillary speed sqrt(2 sigma/(rho R)) included; the Mach number reached is in the tables), "
+         "viscosity 1 mPa s (Morris), surface tension 0.072 N/m by the continuum surface force with a "
+         "first-order consistent curvature (docs/equations.md, \"Surface tension\"), cubic kernel with support "
+         "3 spacings, simple cubic lattice drops.", ""]
+    # 1
+    lap = res.get("laplace", [])
+    if lap:
+        L += ["## 1. Laplace pressure of resting drops", "",
+              f"A drop at rest relaxes for two viscous decay times (viscosity raised to {LAPLACE_MU:g} mPa s for this "
+              "test only, so that it settles 10 times sooner: a resting drop's pressure does not depend on it; "
+              "artificial viscosity 0.1 damps the sound waves).  dP = the mean pressure within R/2 of the centre "
+              "over the second half of the run (+- its standard error over the dumps), R from the drop's volume.  "
+              f"Target: within {100 * LAPLACE_TOL:g} % of 2 sigma/R at 30 or more particles per diameter.", "",
+              "| D (um) | particles per diameter | particles | dP (kPa) | 2 sigma/R (kPa) | error | sigma_eff (N/m) | within 5 % | wall |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        for r in sorted(lap, key=lambda r: (r["diameter_um"], r["ppd"])):
+            if "dp_kpa" not in r:
+                L.append(f"| {r['diameter_um']:g} | {r['ppd']:g} | - | failed: {r.get('failed')} | | | | | |")
+                continue
+            ok = "yes" if abs(r["rel_error"]) <= LAPLACE_TOL else "no"
+            L.append(f"| {r['diameter_um']:g} | {r['ppd']:g} | {r['particles']} | {r['dp_kpa']:.2f} +- {r['dp_sem_kpa']:.2f} | "
+                     f"{r['laplace_kpa']:.2f} | {_pct(r['rel_error'])} | {r['sigma_eff_npm']:.4f} | {ok} | {_wall_f(r)} |")
+        if "laplace" in made:
+            L += ["", "![Laplace](figures/laplace.png)"]
+        L += [""]
+    # 2
+    osc = res.get("oscillation", [])
+    if osc:
+        r0 = next((r for r in osc if "omega_rayleigh_rad_per_us" in r), None)
+        L += ["## 2. Oscillation of a deformed drop (l = 2)", "",
+              f"A 10 um drop at rest is given the l = 2 mode's straining flow, v = A (-x/2, -y/2, z) with A R = "
+              f"{OSC_SPEED_MPS:g} m/s (about 5 % deformation), no artificial viscosity.  The deformation "
+              "(<z^2> - <x^2+y^2>/2)/<r^2> is fitted with a exp(-t/tau) sin(omega_d t + phi) + b; "
+              "omega_0 = sqrt(omega_d^2 + 1/tau^2) is set beside Rayleigh's omega^2 = 8 sigma/(rho R^3) and 1/tau "
+              f"beside Lamb's 5 nu/R^2.  Targets: {100 * OMEGA_TOL:g} % and {100 * DAMPING_TOL:g} %.", "",
+              "| particles per diameter | particles | omega_0 (rad/us) | Rayleigh | error | 1/tau (1/us) | Lamb | error | wall |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        for r in osc:
+            if "omega_0_rad_per_us" not in r:
+                L.append(f"| {r['ppd']:g} | - | failed: {r.get('failed')} | | | | | | |")
+                continue
+            L.append(f"| {r['ppd']:g} | {r['particles']} | {r['omega_0_rad_per_us']:.4f} | {r['omega_rayleigh_rad_per_us']:.4f} | "
+                     f"{_pct(r['omega_rel_error'])} | {r['damping_per_us']:.4f} +- {r['damping_sd_per_us']:.4f} | "
+                     f"{r['damping_lamb_per_us']:.4f} | {_pct(r['damping_rel_error'])} | {_wall_f(r)} |")
+        if "oscillation" in made:
+            L += ["", "![oscillation](figures/oscillation.png)"]
+        L += [""]
+        del r0
+    # 3
+    nk = res.get("neck", [])
+    if nk:
+        L += ["## 3. Neck growth after two drops touch", "",
+              "Two 10 um drops at rest, surfaces one spacing apart (their kernels overlap, so they touch at once).  "
+              "Neck radius = the radius of the smallest cross-section between the centres (the analysis's contact "
+              "sections), fitted over 2 spacings < r < 0.6 R: r = A (t - t0)^b with b free, and r^2 = C^2 "
+              "(sigma R/rho)^(1/2) (t - t0) for the prefactor C of the inertial law.  "
+              f"Targets: slope 1/2, C within {NECK_PREFACTOR[0]:g}-{NECK_PREFACTOR[1]:g}.", "",
+              "| particles per diameter | particles | fitted frames | t range (us) | neck range (um) | slope b | C | wall |",
+              "|---|---|---|---|---|---|---|---|"]
+        for r in nk:
+            if "exponent" not in r:
+                L.append(f"| {r['ppd']:g} | {r.get('particles', '-')} | {r.get('fit_points', '-')} | failed: {r.get('failed')} | | | | |")
+                continue
+            L.append(f"| {r['ppd']:g} | {r['particles']} | {r['fit_points']} | {r['t_range_us'][0]:.3f}-{r['t_range_us'][1]:.3f} | "
+                     f"{r['neck_range_um'][0]:.2f}-{r['neck_range_um'][1]:.2f} | {r['exponent']:.3f} | {r['prefactor_C']:.3f} | {_wall_f(r)} |")
+        if "neck" in made:
+            L += ["", "![neck](figures/neck.png)"]
+        L += [""]
+    # 4
+    wb = res.get("weber", [])
+    if wb:
+        L += ["## 4. Head-on collisions: coalescence or reflexive separation", "",
+              "Two drops on a line, centre of mass at rest, surfaces one spacing apart, We = rho U^2 d_small/sigma "
+              "with U the relative speed; outcome at the end of the run: one fragment = coalescence, two or more "
+              "= reflexive separation.  Ashgriz & Poo's threshold is for mm-size water drops (Ohnesorge number "
+              "about 0.003); these 10 um drops have Oh = mu/sqrt(rho sigma d) = 0.037, and viscosity raises the "
+              "threshold.", "",
+              "| d ratio | We | U (m/s) | particles | c0 (m/s) | Mach max | fragments (satellites) | outcome | wall |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"])):
+            L.append(f"| {r['ratio']:g} | {r['we']:g} | {r['speed_rel_mps']:.2f} | {r['particles']} | {r['sound_speed_mps']:g} | "
+                     f"{_f(r['mach_max'], 2)} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
+                     f"{' (' + r['failed'] + ')' if r.get('failed') else ''} | {_wall_f(r)} |")
+        L += [""]
+        for ratio in sorted({r["ratio"] for r in wb}, reverse=True):
+            lo, hi = threshold([r for r in wb if r["ratio"] == ratio])
+            ap = ashgriz_poo_threshold(ratio)
+            if lo is not None and hi is not None:
+                verdict = (f"between We = {lo:g} and {hi:g}; Ashgriz & Poo {ap:.1f} "
+                           + ("lies in it" if lo <= ap <= hi else f"lies outside it ({'below' if ap < lo else 'above'})"))
+            elif hi is None:
+                verdict = f"above We = {lo:g} (no separation seen); Ashgriz & Poo {ap:.1f}"
+            else:
+                verdict = f"below We = {hi:g} (no coalescence seen); Ashgriz & Poo {ap:.1f}"
+            L.append(f"- diameter ratio {ratio:g}: the threshold is {verdict}.")
+        if "weber" in made:
+            L += ["", "![weber](figures/weber.png)"]
+        for k in sorted(k for k in made if k.startswith("weber-r")):
+            L += ["", f"![{k}](figures/{k}-snapshots.png)"]
+        L += [""]
+    # 5
+    pp = res.get("paper", [])
+    if pp:
+        L += ["## 5. The paper's three cases as physical water", "",
+              "The presets `water-coalescence`, `water-fragmentation`, `water-flocculation`: the paper's drops, layout and "
+              "speeds, with water's viscosity and surface tension, run longer than the paper did (capillary times of "
+              "these drops are 1-7 us), beside our paper-model outcome at the paper's resolution "
+              "(validation/paper/REPORT.md).  We_small = rho (2V)^2 d_small/sigma for the 10 um drop.", "",
+              "| case | V (m/s) | We_small | particles | c0 (m/s) | Mach max | end (us) | fragments (satellites) | water | paper's model | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in pp:
+            L.append(f"| {r['case']} | {r['speed_mps']:g} | {r['weber_small']:.2g} | {r['particles']} | {r['sound_speed_mps']:g} | "
+                     f"{_f(r['mach_max'], 2)} | {r['end_us']:g} | {r['fragments']} ({r['satellites']}) | {r['regime']}"
+                     f"{' (failed: ' + r['failed'] + ')' if r.get('failed') else ''} | {r['paper_model_regime'] or '-'} | {_wall_f(r)} |")
+        for r in pp:
+            k = f"water-{r['case']}"
+            if k in made:
+                L += ["", f"![{k}](figures/{k}-snapshots.png)"]
+        L += [""]
+    L += res.get("notes", [])
+    return "\n".join(L) + "\n"
+
+
+# ----------------------------------------------------------------------------- main
+
+PARTS = ("laplace", "oscillation", "neck", "weber", "paper")
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--parts", default=",".join(PARTS), help=f"comma-separated subset of {', '.join(PARTS)}")
+    p.add_argument("--tiny", action="store_true", help="a few coarse, short runs: checks the study, not the physics")
+    p.add_argument("--work", type=Path, default=ROOT / "runs" / "capillary-study")
+    p.add_argument("--out", type=Path, default=HERE)
+    p.add_argument("--ranks", type=int, default=2, help="MPI ranks of the paper-resolution runs")
+    p.add_argument("--reuse-only", action="store_true", help="assemble the report from finished runs only")
+    p.add_argument("--unequal", action="store_true", help="also the 10/16 um pair (d ratio 0.625) in the Weber sweep")
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
+    parts = [x.strip() for x in args.parts.split(",") if x.strip()]
+    bad = set(parts) - set(PARTS)
+    if bad:
+        p.error(f"--parts: unknown {', '.join(sorted(bad))}; allowed: {', '.join(PARTS)}")
+    if args.tiny:  # never over the study's own runs and report
+        args.work = args.work.with_name(args.work.name + "-tiny")
+        if args.out == HERE:
+            args.out = args.work / "report"
+    args.work.mkdir(parents=True, exist_ok=True)
+    res = {}  # this invocation's parts; merged into results.json at the end
+    res.update({"args": " ".join(argv if argv is not None else sys.argv[1:]), "date": time.strftime("%Y-%m-%d"),
+                "commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                                         cwd=HERE, check=False).stdout.strip()})
+    t0 = time.perf_counter()
+
+    def guarded(fn, *a, **kw):
+        try:
+            return fn(*a, **kw)
+        except NotRun as exc:
+            log.info("not run yet: %s", exc)
+            return None
+
+    if "laplace" in parts:
+        grid = [(10.0, 12)] if args.tiny else [(d, n) for d in (10.0, 16.0, 30.0) for n in (16, 24, 32)]
+        res["laplace"] = [r for r in (guarded(laplace, d, n, args.work, args.reuse_only) for d, n in grid) if r]
+    if "oscillation" in parts:
+        ppds = [12] if args.tiny else [16, 24, 32]
+        res["oscillation"] = [r for r in (guarded(oscillation, n, args.work, args.reuse_only, 1.0 if args.tiny else 3.0)
+                                          for n in ppds) if r]
+    if "neck" in parts:
+        ppds = [12] if args.tiny else [16, 24, 32]
+        res["neck"] = [r for r in (guarded(neck, n, args.work, args.reuse_only, 0.6 if args.tiny else 1.5) for n in ppds) if r]
+    if "weber" in parts:
+        if args.tiny:
+            grid = [(1.0, we, 8) for we in (10, 60)]
+        else:
+            grid = [(1.0, we, 20) for we in (5, 10, 15, 20, 30, 45, 60)]
+            if args.unequal:
+                grid += [(0.625, we, 16) for we in (10, 20, 30, 45)]
+        res["weber"] = [r for r in (guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1,
+                                            1.0 if args.tiny else 6.0) for ratio, we, n in grid) if r]
+    if "paper" in parts:
+        scale, end = (0.125, 0.3) if args.tiny else (1.0, None)
+        res["paper"] = [r for r in (guarded(paper_as_water, name, scale, args.work, args.reuse_only, args.ranks, end)
+                                    for name in PAPER_MODEL) if r]
+    res["study_wall_s"] = time.perf_counter() - t0
+    # parts not run now keep their last results (several invocations may build one report)
+    old = args.out / "results.json"
+    if old.is_file() and not args.tiny:
+        res = {**json.loads(old.read_text()), **res}
+    made = figures(res, args.out / "figures")
+    res["notes"] = notes(res)
+    atomic_write_text(args.out / "results.json", json.dumps(res, indent=1, default=float) + "\n")
+    atomic_write_text(args.out / "REPORT.md", report(res, made))
+    log.info("wrote %s (%.0f s)", args.out / "REPORT.md", res["study_wall_s"])
+    return 0
+
+
+def notes(res: dict) -> list[str]:
+    """What the numbers say, written from them (each line names the measurement it rests on)."""
+    L = ["## What this says", ""]
+    lap = [r for r in res.get("laplace", []) if "rel_error" in r]
+    if lap:
+        fine = [r for r in lap if r["ppd"] >= 30]
+        if fine:
+            worst = max(fine, key=lambda r: abs(r["rel_error"]))
+            L.append(f"- Laplace: at {worst['ppd']:g} particles per diameter the largest error is {_pct(worst['rel_error'])} "
+                     f"(D = {worst['diameter_um']:g} um); "
+                     + ("all within 5 %." if abs(worst["rel_error"]) <= LAPLACE_TOL
+                        else f"the 5 % target is missed by {100 * (abs(worst['rel_error']) - LAPLACE_TOL):.1f} points."))
+        for d in sorted({r["diameter_um"] for r in lap}):
+            rows = sorted((r for r in lap if r["diameter_um"] == d), key=lambda r: r["ppd"])
+            errors = " -> ".join(_pct(r["rel_error"]) for r in rows)
+            ppds = ", ".join(f"{r['ppd']:g}" for r in rows)
+            L.append(f"- D = {d:g} um: error {errors} at {ppds} particles per diameter.")
+    osc = [r for r in res.get("oscillation", []) if "omega_rel_error" in r]
+    for r in osc:
+        L.append(f"- Oscillation at {r['ppd']:g} per diameter: frequency {_pct(r['omega_rel_error'])}, damping "
+                 f"{_pct(r['damping_rel_error'])} against Lamb (targets 5 % and 15 %).")
+    nk = [r for r in res.get("neck", []) if "exponent" in r]
+    for r in nk:
+        L.append(f"- Neck at {r['ppd']:g} per diameter: slope {r['exponent']:.2f} (1/2), C = {r['prefactor_C']:.2f} (1.0-1.6).")
+    return L + [""]
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
