@@ -11,7 +11,7 @@ from pathlib import Path
 
 from . import __version__
 from .errors import LammpsDropsError, ScenarioError
-from .presets import PAPER_CASES, preset, preset_names
+from .presets import preset, preset_names
 from .scenario import Scenario, parse_override
 
 log = logging.getLogger("lammps_drops")
@@ -39,8 +39,8 @@ def _is_run_dir(spec: str) -> bool:
 
 
 def cmd_presets(args) -> int:
-    for name, (_, _, text) in PAPER_CASES.items():
-        sys.stdout.write(f"{name:14s} {text}\n")
+    for name in preset_names():
+        sys.stdout.write(f"{name:20s} {preset(name).description}\n")
     return 0
 
 

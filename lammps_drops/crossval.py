@@ -160,15 +160,16 @@ def compare_one_evaluation(case: EvalCase, particles: ParticleSet, workdir: Path
 # ----------------------------------------------------------------------------- trajectories
 
 def head_on_scenario(particles: int = 2000, speed_mps: float = 15.0, steps: int = 500, dump_every: int = 50,
-                     diameter_um: float = 10.0, gap_um: float = 1.0, **numerics):
-    """Two equal drops on the x axis moving towards each other, ``steps`` steps, a dump every ``dump_every``."""
-    from .scenario import Drop, Numerics, RunControl, Scenario
+                     diameter_um: float = 10.0, gap_um: float = 1.0, material=None, **numerics):
+    """Two equal drops on the x axis moving towards each other, ``steps`` steps, a dump every ``dump_every``
+    (the paper's model unless ``material`` is given)."""
+    from .scenario import Drop, Material, Numerics, RunControl, Scenario
 
     x = 0.5 * (diameter_um + gap_um)
     drops = (Drop(centre_um=(-x, 0.0, 0.0), diameter_um=diameter_um, velocity_mps=(speed_mps, 0.0, 0.0)),
              Drop(centre_um=(x, 0.0, 0.0), diameter_um=diameter_um, velocity_mps=(-speed_mps, 0.0, 0.0)))
     sc = Scenario(name="head-on", drops=drops, numerics=Numerics(particles=particles, **numerics),
-                  run=RunControl(end_time_us=1.0))
+                  material=material or Material(), run=RunControl(end_time_us=1.0))
     dt = sc.timestep().dt_us
     # end and dump times as whole multiples of dt (steps() rounds them back to these counts)
     # all 17 digits in the dumps, so that they resolve differences at round-off level

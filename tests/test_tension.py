@@ -172,3 +172,35 @@ def test_paper_model_hash_is_unchanged_by_the_new_field():
     sc = preset("coalescence")
     assert "surface_tension_npm" not in sc.to_dict_for_hash()["material"]
     assert sc.content_hash() != _one_drop(surface_tension_npm=0.01).content_hash()
+
+
+# ----------------------------------------------------------------------------- a tiny Laplace case
+
+def _resting_drop_pressure(tmp_path, sigma_npm: float) -> tuple[float, float]:
+    """(mean pressure within R/2 over the second half of 2 us, 2 sigma/R) of a 10 um drop at 12
+    particles per diameter; the capillary study's Laplace case at its coarsest."""
+    from lammps_drops.analysis import frames
+    from lammps_drops.engine.runner import run_folder
+    from lammps_drops.rundir import generate
+
+    sc = Scenario(name="laplace", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=10.0),),
+                  material=Material(eos="tait", viscosity_mpas=10.0, surface_tension_npm=sigma_npm, sound_speed_mps=60.0),
+                  numerics=Numerics(spacing_um=10.0 / 12, support_spacings=3.0, alpha=0.1),
+                  run=RunControl(end_time_us=2.0, dump_interval_us=0.1))
+    folder = generate(sc, tmp_path / f"sigma{sigma_npm}")
+    run_folder(folder, progress=False)
+    fr = list(frames(folder))
+    p = [f.p[np.linalg.norm(f.x - f.x.mean(axis=0), axis=1) < 2.5].mean() for f in fr[len(fr) // 2:]]
+    return float(np.mean(p)), 2 * sigma_npm * 1e3 / 5.0
+
+
+def test_tiny_laplace_drop(tmp_path):
+    """The pressure inside a resting water drop is 2 sigma/R.  At 12 particles per diameter the
+    curvature of the one-sided surface band is biased high by about 16 % (first order in H/R; the
+    capillary study's table shows it falling to 5 % at 32); the bounds catch a sign error, a
+    missing free-surface factor (0.5x) or a curvature off by 2."""
+    dp, laplace = _resting_drop_pressure(tmp_path, 0.072)
+    assert 1.0 < dp / laplace < 1.3, (dp, laplace)
+    # without surface tension nothing pushes: the drop stays at P = 0 to round-off
+    dp0, _ = _resting_drop_pressure(tmp_path, 0.0)
+    assert abs(dp0) < 1e-6 * laplace

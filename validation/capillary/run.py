@@ -177,22 +177,47 @@ def neck_scenario(ppd: float, end_us: float = 1.5) -> Scenario:
                     run=RunControl(end_time_us=end_us, dump_interval_us=end_us / 75))
 
 
-def neck(ppd: float, work: Path, reuse_only: bool, end_us: float = 1.5) -> dict:
-    """Neck radius (analysis: the smallest cross-section between the centres) against time.
-    Fit r = A (t - t0)^b over 2 spacings < r < 0.6 R, and r^2 = C^2 (sigma R/rho)^(1/2) (t - t0)
-    with b = 1/2 for the prefactor C."""
-    import h5py
-    from scipy.optimize import curve_fit
+def neck_radius(x_um: np.ndarray, mol: np.ndarray, spacing_um: float) -> float:
+    """The bridge's radius in the plane midway between the two drops' centres of mass:
+    sqrt(2 <rho^2>) + spacing/2 of the particles in a slab one spacing thick there, rho their
+    distance from the line of centres (exact for a uniformly filled disk; the half spacing is
+    the particles' own extent); 0 with fewer than 3 particles in the slab.  Continuous, unlike
+    the analysis's slab count, whose steps of one particle are large at small necks."""
+    ca, cb = x_um[mol == 1].mean(axis=0), x_um[mol == 2].mean(axis=0)
+    axis = (cb - ca) / np.linalg.norm(cb - ca)
+    d = x_um - 0.5 * (ca + cb)
+    s = d @ axis
+    slab = np.abs(s) < 0.5 * spacing_um
+    if slab.sum() < 3:
+        return 0.0
+    perp = d[slab] - np.outer(s[slab], axis)
+    return float(np.sqrt(2.0 * np.mean(np.einsum("ij,ij->i", perp, perp))) + 0.5 * spacing_um)
 
+
+def neck(ppd: float, work: Path, reuse_only: bool, end_us: float = 1.5) -> dict:
+    """Neck radius (:func:`neck_radius`) against the time since the bridge appeared (the middle of
+    the dump interval in which it did; the drops start with overlapping kernels but at rest, and
+    the first bridge forms only as their surfaces settle).  Over 2 spacings < r < 0.6 R: the log-log slope b (a straight-line fit of log r on
+    log t), and the prefactor C of r = C (sigma R/rho)^(1/4) t^(1/2) by least squares with the
+    exponent 1/2."""
     sc = neck_scenario(ppd, end_us)
     folder = work / f"neck-ppd{ppd:g}"
-    s = run_and_analyze(sc, folder, 1, reuse_only)
+    s = run_and_analyze(sc, folder, 2 if ppd >= 40 else 1, reuse_only)
     if s.get("failed"):
         return {"ppd": ppd, "failed": s["failed"]}
-    with h5py.File(folder / "results.h5") as f:
-        t = f["analysis/contact/time_us"][()]
-        r = f["analysis/contact/neck_radius_um"][()][:, 0]
-    R, dx = NECK_DIAMETER_UM / 2, sc.numerics.spacing_um
+    dx = sc.numerics.spacing_um
+    t, r = [], []
+    for f in frames(folder):
+        t.append(f.time_us)
+        r.append(neck_radius(f.x, f.mol, dx))
+    t, r = np.array(t), np.array(r)
+    R = NECK_DIAMETER_UM / 2
+    bridged = np.flatnonzero(r > 0)
+    if len(bridged) == 0:
+        return {"ppd": ppd, "particles": s["particles"], "failed": "no bridge formed"}
+    # the bridge appears between the last frame without it and the first with it: take the middle
+    t_on = float(t[bridged[0]] - 0.5 * (t[1] - t[0]))
+    t = t - t_on
     use = (r > 2 * dx) & (r < 0.6 * R) & (t > 0)
     out = {"ppd": ppd, "particles": s["particles"], "series": {"t_us": t.tolist(), "neck_um": r.tolist()},
            "wall_s": _wall(folder), "commit": _commit(folder), "fit_points": int(use.sum())}
@@ -200,15 +225,10 @@ def neck(ppd: float, work: Path, reuse_only: bool, end_us: float = 1.5) -> dict:
         out["failed"] = f"only {int(use.sum())} frames with 2 spacings < neck < 0.6 R"
         return out
     tt, rr = t[use], r[use]
+    b, _ = np.polyfit(np.log(tt), np.log(rr), 1)
     scale = (SIGMA * R / RHO0) ** 0.25
-    # b = 1/2: r^2 linear in t
-    k, c0 = np.polyfit(tt, rr * rr, 1)
-    t0_half = -c0 / k
-    C = math.sqrt(k) / scale
-    # free exponent, t0 bounded below the first fitted frame
-    popt, _ = curve_fit(lambda x, A, t0, b: A * np.clip(x - t0, 1e-9, None) ** b, tt, rr,
-                        p0=[math.sqrt(k), t0_half, 0.5], bounds=([0, -1.0, 0.1], [100, float(tt[0]) - 1e-6, 1.5]))
-    out.update({"prefactor_C": C, "t0_us": float(t0_half), "exponent": float(popt[2]), "t0_free_us": float(popt[1]),
+    C = float(np.sum(rr * np.sqrt(tt)) / (scale * np.sum(tt)))
+    out.update({"prefactor_C": C, "exponent": float(b), "t0_us": 0.0, "onset_us": t_on,
                 "t_range_us": [float(tt[0]), float(tt[-1])], "neck_range_um": [float(rr[0]), float(rr[-1])]})
     return out
 
@@ -352,14 +372,15 @@ def figures(res: dict, out: Path) -> dict:
             t, n = np.array(r["series"]["t_us"]), np.array(r["series"]["neck_um"])
             t0 = r.get("t0_us", 0.0)
             ok = (t - t0 > 0) & (n > 0)
-            ax.loglog(t[ok] - t0, n[ok], "o-", ms=3, label=f"{r['ppd']:g} per diameter"
+            ax.loglog(t[ok] - t0, n[ok], ".-", ms=3, lw=0.8, label=f"{r['ppd']:g} per diameter"
                       + (f": slope {r['exponent']:.2f}, C {r['prefactor_C']:.2f}" if "exponent" in r else ""))
         R = NECK_DIAMETER_UM / 2
         tt = np.logspace(-2.5, 0.3, 20)
         for C in NECK_PREFACTOR:
             ax.loglog(tt, C * (SIGMA * R / RHO0) ** 0.25 * tt**0.5, "k--" if C == NECK_PREFACTOR[0] else "k:",
                       lw=0.8, label=f"C (sigma R/rho)^1/4 t^1/2, C = {C:g}")
-        ax.set(xlabel="t - t0 (us)", ylabel="neck radius (um)", title="neck growth of two 10 um drops")
+        ax.set(xlabel="t (us) since the bridge appeared", ylabel="neck radius (um)",
+               title="neck growth of two 10 um water drops")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3, which="both")
         made["neck"] = save_png(fig, out / "neck.png")
@@ -472,18 +493,19 @@ def report(res: dict, made: dict) -> str:
     nk = res.get("neck", [])
     if nk:
         L += ["## 3. Neck growth after two drops touch", "",
-              "Two 10 um drops at rest, surfaces one spacing apart (their kernels overlap, so they touch at once).  "
-              "Neck radius = the radius of the smallest cross-section between the centres (the analysis's contact "
-              "sections), fitted over 2 spacings < r < 0.6 R: r = A (t - t0)^b with b free, and r^2 = C^2 "
-              "(sigma R/rho)^(1/2) (t - t0) for the prefactor C of the inertial law.  "
+              "Two 10 um drops at rest, surfaces one spacing apart (their kernels overlap); time is counted from the "
+              "dump interval in which a bridge first appears (onset in the table).  "
+              "Neck radius = sqrt(2 <rho^2>) + spacing/2 of the particles in a one-spacing slab midway between the "
+              "centres (rho: distance from the line of centres), fitted over 2 spacings < r < 0.6 R: the log-log "
+              "slope b, and C of r = C (sigma R/rho)^(1/4) t^(1/2) by least squares.  "
               f"Targets: slope 1/2, C within {NECK_PREFACTOR[0]:g}-{NECK_PREFACTOR[1]:g}.", "",
-              "| particles per diameter | particles | fitted frames | t range (us) | neck range (um) | slope b | C | wall |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| particles per diameter | particles | onset (us) | fitted frames | t range (us) | neck range (um) | slope b | C | wall |",
+              "|---|---|---|---|---|---|---|---|---|"]
         for r in nk:
             if "exponent" not in r:
-                L.append(f"| {r['ppd']:g} | {r.get('particles', '-')} | {r.get('fit_points', '-')} | failed: {r.get('failed')} | | | | |")
+                L.append(f"| {r['ppd']:g} | {r.get('particles', '-')} | - | {r.get('fit_points', '-')} | failed: {r.get('failed')} | | | | |")
                 continue
-            L.append(f"| {r['ppd']:g} | {r['particles']} | {r['fit_points']} | {r['t_range_us'][0]:.3f}-{r['t_range_us'][1]:.3f} | "
+            L.append(f"| {r['ppd']:g} | {r['particles']} | {r['onset_us']:.3f} | {r['fit_points']} | {r['t_range_us'][0]:.3f}-{r['t_range_us'][1]:.3f} | "
                      f"{r['neck_range_um'][0]:.2f}-{r['neck_range_um'][1]:.2f} | {r['exponent']:.3f} | {r['prefactor_C']:.3f} | {_wall_f(r)} |")
         if "neck" in made:
             L += ["", "![neck](figures/neck.png)"]
@@ -589,7 +611,7 @@ def main(argv=None) -> int:
         res["oscillation"] = [r for r in (guarded(oscillation, n, args.work, args.reuse_only, 1.0 if args.tiny else 3.0)
                                           for n in ppds) if r]
     if "neck" in parts:
-        ppds = [12] if args.tiny else [16, 24, 32]
+        ppds = [12] if args.tiny else [16, 24, 32, 48]
         res["neck"] = [r for r in (guarded(neck, n, args.work, args.reuse_only, 0.6 if args.tiny else 1.5) for n in ppds) if r]
     if "weber" in parts:
         if args.tiny:
@@ -641,6 +663,24 @@ def notes(res: dict) -> list[str]:
     nk = [r for r in res.get("neck", []) if "exponent" in r]
     for r in nk:
         L.append(f"- Neck at {r['ppd']:g} per diameter: slope {r['exponent']:.2f} (1/2), C = {r['prefactor_C']:.2f} (1.0-1.6).")
+    L += ["", "## What was tried before this model (measured during development, before commit 474b52e; "
+          "the scratch scripts are not kept)", "",
+          "- A pairwise cohesion force (Tartakovsky & Panchenko 2016 style: repulsive below 5/8 of the support, "
+          "attractive above, shaped so that its bulk virial vanishes in the continuum), coefficient from the "
+          "continuum surface-energy integral.  On a resting 10 um drop its mechanical pressure (EOS pressure plus "
+          "the pair virial, within R/2) was 13.2 +- 1.1 kPa at support 2.6 spacings and 30 per diameter, "
+          "26.7 +- 0.5 and 22.2 +- 0.6 kPa at support 4 spacings and 20 and 30 per diameter, against 28.8, and "
+          "still drifting after 3 us: the lattice re-arranged under the pair forces and the virial, a small "
+          "difference of large terms, followed the arrangement (the core's EOS pressure fell from 93 to 17 kPa "
+          "while the virial rose from -35 to +3 kPa).  Its outer particle layer also moved outwards by a spacing, "
+          "pushed by the short-range repulsion that a vanishing bulk virial requires.  Dropped.",
+          "- CSF with Morris's (2000) curvature, the divergence of the unit normal divided by sum V_j W_ij over "
+          "reliable neighbours, and his threshold |n| h > 0.01: 54.7 +- 3.1 kPa (support 2.6) and 46.2 +- 2.3 kPa "
+          "(support 3.5) at 16 per diameter against 28.8: the |n|-weighted curvature rose from 1.15 to 1.99 x 2/R "
+          "as the surface particles left the lattice, because the normalisation is not a gradient correction for "
+          "one-sided neighbourhoods and the deep particles' noisy normals entered the divergence.  Replaced by "
+          "the first-order consistent divergence (B^-1) and the threshold 0.1, which hold the weighted curvature "
+          "at 1.15 x 2/R over the same run.", ""]
     return L + [""]
 
 

@@ -9,6 +9,7 @@ Regenerates RESULTS.md, results.json and the PNG figures beside this file (or in
   (b) a 500-step head-on two-drop collision: positions within 1e-7 spacing, densities 1e-8 relative
   (c) the coalescence preset at about 4,000 particles (its 10 um drop needs 100) over the paper's 0.27 us: histories within 1 %
   (d) (b) with LAMMPS on 2 MPI ranks
+  (e) (b) as physical water: Tait, 1 mPa s, surface tension 0.072 N/m (CSF), c0 = 160 m/s
   and the reference solver's speed beside LAMMPS's on the same machine and run.
 """
 from __future__ import annotations
@@ -60,9 +61,15 @@ def part_a(work: Path, n: int) -> list[dict]:
     return rows
 
 
-def part_b(work: Path, n: int, steps: int, ranks: int) -> list[dict]:
-    sc = cv.head_on_scenario(n, steps=steps, dump_every=max(1, steps // 10))
-    lam, ref = cv.run_both(sc, work / f"b-np{ranks}", ranks=ranks)
+def part_b(work: Path, n: int, steps: int, ranks: int, water: bool = False) -> list[dict]:
+    material = None
+    if water:
+        from lammps_drops.scenario import Material
+
+        material = Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=160.0)
+    sc = cv.head_on_scenario(n, steps=steps, dump_every=max(1, steps // 10), material=material,
+                             **({"support_spacings": 3.0} if water else {}))
+    lam, ref = cv.run_both(sc, work / f"{'e' if water else 'b'}-np{ranks}", ranks=ranks)
     return cv.compare_dumps(lam, ref)
 
 
@@ -162,18 +169,22 @@ def report(res: dict, out: Path) -> str:
           "lattice drops, jitter 0.1 spacing, random velocities 5 m/s per component, densities 1 +- 0.005 rho0 "
           f"({100 * a[0]['tension_fraction']:.0f} % in tension), specific energies 0..50 um^2/us^2)", "",
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
-          "(alpha 0.1, beta 0.2) or Morris viscosity (1 mPa s). Tolerance 1e-9.", "",
-          "| kernel | viscosity | EOS | f | drho | desph | RMS f (pg um/us^2) | within 1e-9 |",
-          "|---|---|---|---|---|---|---|---|"]
+          "(alpha 0.1, beta 0.2) or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF; its "
+          "surface energy sigma A is the pe column, relative difference). Tolerance 1e-9.", "",
+          "| kernel | viscosity | EOS | f | drho | desph | pe | RMS f (pg um/us^2) | within 1e-9 |",
+          "|---|---|---|---|---|---|---|---|---|"]
     for r in a:
-        worst = max(r["f"], r["drho"], r["desph"])
-        L.append(f"| {r['kernel']} | {r['viscosity']} | {r['eos']} | {r['f']:.1e} | {r['drho']:.1e} | "
-                 f"{r['desph']:.1e} | {r['rms_f']:.3g} | {_ok(worst, TOL_EVAL)} |")
+        worst = max(r["f"], r["drho"], r["desph"], r.get("pe", 0.0))
+        L.append(f"| {r['kernel']} | {r['viscosity']}{' + tension' if r['viscosity'] == 'morris' else ''} | {r['eos']} | "
+                 f"{r['f']:.1e} | {r['drho']:.1e} | {r['desph']:.1e} | {r.get('pe', 0.0):.1e} | {r['rms_f']:.3g} | "
+                 f"{_ok(worst, TOL_EVAL)} |")
     L += ["", "The paper's EOS is exact in the table (node at rho0, cubic pieces), so its rows show summation "
           "order only (1e-13); Tait and shock Mie-Grueneisen add the table's Hermite interpolation of the "
           "sound speed (1e-11).", ""]
     for key, title in (("b", "(b) Head-on two-drop collision, LAMMPS on 1 rank"),
-                       ("d", "(d) The same collision, LAMMPS on 2 MPI ranks")):
+                       ("d", "(d) The same collision, LAMMPS on 2 MPI ranks"),
+                       ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, 1 mPa s, "
+                             "Tait with c0 = 160 m/s, support 3 spacings), LAMMPS on 1 rank")):
         rows = res[key]
         L += [f"## {title}", "",
               f"{res['b_particles']} particles, two 10 um drops at 15 m/s each, {rows[-1]['step']} steps; "
@@ -237,6 +248,8 @@ def main(argv=None) -> int:
         log.info("(d) head-on collision, 2 ranks")
         res["d"] = part_b(work, cfg["b_n"], cfg["b_steps"], 2)
         res["b_particles"] = int(json.loads((work / "b-np1" / "reference" / "manifest.json").read_text())["particles"])
+        log.info("(e) head-on collision of water drops, 1 rank")
+        res["e"] = part_b(work, cfg["b_n"], cfg["b_steps"], 1, water=True)
         log.info("(c) coalescence preset")
         res["c"] = part_c(work, cfg["c_n"], cfg["c_end"])
         log.info("speed")
@@ -259,7 +272,7 @@ def main(argv=None) -> int:
 def _failures(res: dict) -> list[str]:
     bad = [f"(a) {r['kernel']}/{r['viscosity']}/{r['eos']}" for r in res["a"]
            if max(r["f"], r["drho"], r["desph"]) > TOL_EVAL]
-    for key in ("b", "d"):
+    for key in ("b", "d", "e"):
         bad += [f"({key}) step {r['step']}" for r in res[key]
                 if r["dx_spacing"] > TOL_X_SPACING or r["drho_rel"] > TOL_RHO]
     bad += [f"(c) {k}" for k, v in res["c"]["errors"].items() if v > TOL_HISTORY]
