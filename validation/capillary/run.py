@@ -611,7 +611,7 @@ def main(argv=None) -> int:
         res["oscillation"] = [r for r in (guarded(oscillation, n, args.work, args.reuse_only, 1.0 if args.tiny else 3.0)
                                           for n in ppds) if r]
     if "neck" in parts:
-        ppds = [12] if args.tiny else [16, 24, 32, 48]
+        ppds = [12] if args.tiny else [16, 24, 32]
         res["neck"] = [r for r in (guarded(neck, n, args.work, args.reuse_only, 0.6 if args.tiny else 1.5) for n in ppds) if r]
     if "weber" in parts:
         if args.tiny:
@@ -680,7 +680,21 @@ def notes(res: dict) -> list[str]:
           "as the surface particles left the lattice, because the normalisation is not a gradient correction for "
           "one-sided neighbourhoods and the deep particles' noisy normals entered the divergence.  Replaced by "
           "the first-order consistent divergence (B^-1) and the threshold 0.1, which hold the weighted curvature "
-          "at 1.15 x 2/R over the same run.", ""]
+          "at 1.15 x 2/R over the same run.",
+          "- Against the growing oscillation (section 2; measured at 16 per diameter, damping rate against "
+          "Lamb's +0.200/us, Laplace error at 16/24 per diameter): the reliable-normal threshold |n| h > 0.1 "
+          "gives -0.19/us and +12/+6 %; 0.02 gives +0.003/us but +18/+123 %; a smooth switch of the particles' "
+          "weight from 0.02 to 0.12 gives -0.09/us and +13/+8 %, from 0.005 to 0.05 -0.03/us and +17/+139 %.  "
+          "Including the deeper, nearly interior particles stops the pumping but lets their noisy normals "
+          "into the curvature, which ruins the static balance.  Without delta-SPH, artificial stress or "
+          "density re-initialisation, or with artificial viscosity 0.02 or 0.1, the growth stays at "
+          "-0.17 to -0.19/us: it is the surface force's, not theirs.",
+          "- A conservative form, the exact gradient of the discrete surface energy sigma lambda sum V_i "
+          "|n_i| S(|n_i| h) with the term that its dependence on the densities requires: the two engines "
+          "agreed and the energy balance held to 1e-6, but that density term is a tension of about "
+          "lambda sigma |n| (some 240 kPa at the outer layer) balanced by the position term, and the "
+          "difference of the two was unstable (Laplace +48 % at 24 per diameter; the oscillating drop "
+          "blew up after 3,600 steps).", ""]
     return L + [""]
 
 

@@ -14,6 +14,7 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -27,6 +28,7 @@ namespace {
 enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5 };
 constexpr double NORMAL_EPS = 0.1;           // normals with |n| h below this are not used
 constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
+constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature
 constexpr double PI = 3.14159265358979323846;
 constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
 }    // namespace
@@ -538,12 +540,16 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     const double c22 = B[0] * B[3] - B[1] * B[1];
     const double det = B[0] * c00 + B[1] * c01 + B[2] * c02;
     const double tr = B[0] + B[3] + B[5];
-    if (!(std::fabs(det) > 1e-12 * tr * tr * tr)) continue;    // neighbours do not span 3-D
+    // neighbours that do not span 3-D well (a sheet, a filament, a lone particle) give no
+    // curvature: det/tr^3 is 1/27 for an isotropic neighbourhood, about 1e-2 at a flat surface
+    if (!(std::fabs(det) > CURV_MIN_DET * tr * tr * tr)) continue;
     // div = tr(B^-1 G) = sum_ab Binv_ab G_ba, Binv = adj(B) / det (symmetric)
     const double *G = gmat[i];
     const double div = (c00 * G[0] + c11 * G[4] + c22 * G[8] + c01 * (G[1] + G[3]) +
                         c02 * (G[2] + G[6]) + c12 * (G[5] + G[7])) / det;
-    curv[i] = -div;
+    // no curvature sharper than a sphere of radius h: what the kernel cannot resolve is noise
+    const double kmax = 2.0 / hsmooth[type[i]][type[i]];
+    curv[i] = std::max(-kmax, std::min(kmax, -div));
   }
 }
 
