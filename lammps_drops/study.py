@@ -56,7 +56,7 @@ def run_and_analyze(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool
         summary = json.loads((folder / "summary.json").read_text())
     else:
         m = run_only(sc, folder, ranks, reuse_only)
-        summary = analyze(folder, figures_too=figures_too and m.get("status") == "finished")
+        summary = analyze(folder, figures_too=figures_too)  # a failed run's figures show how it failed
     if m.get("status") == "failed":
         summary["failed"] = (m.get("reason") or "failed").splitlines()[0][:300]
     return summary

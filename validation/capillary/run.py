@@ -265,9 +265,13 @@ def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.
     sc = weber_scenario(we, ppd, d_s, d_s / ratio, end_us)
     folder = work / f"weber-r{ratio:g}-we{we:g}-ppd{ppd:g}"
     s = run_and_analyze(sc, folder, ranks, reuse_only)
-    big = s["fragments"]
-    outcome = "failed" if s.get("failed") else ("coalescence" if big == 1 else "reflexive separation")
-    return {"we": we, "ratio": ratio, "ppd": ppd, "particles": s["particles"], "fragments": big,
+    # drops, not satellites: fragments of at least half the smaller drop (the analysis's satellite line)
+    big = s["fragments"] - s["satellites"]
+    if s.get("failed"):
+        outcome = "failed"
+    else:
+        outcome = {0: "disintegrated", 1: "coalescence"}.get(big, "reflexive separation")
+    return {"we": we, "ratio": ratio, "ppd": ppd, "particles": s["particles"], "fragments": s["fragments"], "drops": big,
             "satellites": s["satellites"], "regime": s["regime"], "outcome": outcome, "mach_max": s.get("mach_max"),
             "speed_rel_mps": math.sqrt(we * SIGMA / (RHO0 * d_s)), "sound_speed_mps": sc.material.sound_speed_mps,
             "wall_s": _wall(folder), "commit": _commit(folder), "failed": s.get("failed"),
@@ -276,7 +280,7 @@ def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.
 
 def threshold(rows: list[dict]) -> tuple[float | None, float | None]:
     """(largest We that coalesced below the first separation, smallest We that separated)."""
-    rows = sorted((r for r in rows if r["outcome"] != "failed"), key=lambda r: r["we"])
+    rows = sorted((r for r in rows if r["outcome"] in ("coalescence", "reflexive separation")), key=lambda r: r["we"])
     sep = [r["we"] for r in rows if r["outcome"] == "reflexive separation"]
     lo = [r["we"] for r in rows if r["outcome"] == "coalescence" and (not sep or r["we"] < sep[0])]
     return (max(lo) if lo else None), (min(sep) if sep else None)
@@ -294,6 +298,7 @@ def paper_as_water(name: str, scale: float, work: Path, reuse_only: bool, ranks:
     s = run_and_analyze(sc, folder, ranks, reuse_only)
     ours_paper = _paper_model_result(name)
     return {"case": name, "speed_mps": sc.drops[0].speed_mps, "particles": s["particles"], "regime": s["regime"],
+            "drops": s["fragments"] - s["satellites"],
             "reason": s["regime_reason"], "fragments": s["fragments"], "satellites": s["satellites"],
             "mach_max": s.get("mach_max"), "sound_speed_mps": sc.material.sound_speed_mps, "end_us": sc.run.end_time_us,
             "weber_small": RHO0 * sc.drops[0].speed_mps ** 2 * 4 * min(DIAMETERS_UM) / SIGMA,
@@ -333,7 +338,8 @@ def figures(res: dict, out: Path) -> dict:
                              label=f"D = {d:g} um (2 sigma/R = {rows[0]['laplace_kpa']:.1f} kPa)")
         axes[0].axhspan(1 - LAPLACE_TOL, 1 + LAPLACE_TOL, color="0.85", label="within 5 %")
         axes[0].axhline(1.0, color="k", lw=0.8)
-        axes[0].set(xlabel="particles per diameter", ylabel="dP / (2 sigma / R)", title="Laplace pressure against resolution")
+        axes[0].set(xlabel="particles per diameter", ylabel="dP / (2 sigma / R)", title="Laplace pressure against resolution",
+                    xticks=sorted({r["ppd"] for r in lap}))
         axes[0].legend(fontsize=8)
         finest = max(r["ppd"] for r in lap)
         rows = sorted((r for r in lap if r["ppd"] == finest), key=lambda r: r["radius_um"])
@@ -350,18 +356,19 @@ def figures(res: dict, out: Path) -> dict:
         plt.close(fig)
     osc = [r for r in res.get("oscillation", []) if "series" in r]
     if osc:
-        fig, ax = plt.subplots(figsize=(8, 4))
+        fig, ax = plt.subplots(figsize=(9, 5))
         for r in osc:
             t, d = np.array(r["series"]["t_us"]), np.array(r["series"]["d"])
             a, g, w, ph, b = r["fit"]
-            line, = ax.plot(t, d, ".", ms=3, label=f"{r['ppd']:g} per diameter: omega0 {r['omega_0_rad_per_us']:.3f}, "
-                                                   f"1/tau {r['damping_per_us']:.3f} /us")
+            line, = ax.plot(t, d, ".", ms=3, label=f"{r['ppd']:g} per diameter: omega0 {r['omega_0_rad_per_us']:.3f} rad/us, "
+                                                   f"decay rate {r['damping_per_us']:+.3f} /us")
             ax.plot(t, a * np.exp(-g * t) * np.sin(w * t + ph) + b, "-", color=line.get_color(), lw=0.8)
         r0 = osc[0]
-        ax.set(xlabel="time (us)", ylabel="l = 2 deformation (<z^2> - <x^2+y^2>/2) / <r^2>",
-               title=f"D = 10 um drop: Rayleigh omega0 = {r0['omega_rayleigh_rad_per_us']:.3f} rad/us, "
-                     f"Lamb 1/tau = {r0['damping_lamb_per_us']:.3f} /us (points: run, lines: fit)")
-        ax.legend(fontsize=8)
+        ax.set(xlabel="time (us)", ylabel="deformation d = (<z^2> - <x^2+y^2>/2) / <r^2>",
+               title=f"l = 2 oscillation of a 10 um water drop (points: runs; lines: fits)\n"
+                     f"Rayleigh omega0 = {r0['omega_rayleigh_rad_per_us']:.3f} rad/us, Lamb's decay rate "
+                     f"+{r0['damping_lamb_per_us']:.3f} /us (a negative rate: the oscillation grows)")
+        ax.legend(fontsize=8, loc="upper left")
         ax.grid(alpha=0.3)
         made["oscillation"] = save_png(fig, out / "oscillation.png")
         plt.close(fig)
@@ -391,16 +398,18 @@ def figures(res: dict, out: Path) -> dict:
         for ratio, y in ((1.0, 1), (0.625, 0)):
             rows = [r for r in wb if r["ratio"] == ratio]
             for r in rows:
-                mk = {"coalescence": "o", "reflexive separation": "s", "failed": "x"}[r["outcome"]]
-                ax.plot(r["we"], y, mk, ms=9, color={"o": "tab:blue", "s": "tab:red", "x": "k"}[mk])
+                mk = {"coalescence": "o", "reflexive separation": "s", "disintegrated": "^", "failed": "x"}[r["outcome"]]
+                ax.plot(r["we"], y, mk, ms=9, color={"o": "tab:blue", "s": "tab:red", "^": "tab:orange", "x": "k"}[mk])
             if rows:
                 ax.axvline(ashgriz_poo_threshold(ratio), ymin=y / 2 + 0.05, ymax=y / 2 + 0.45, color="k", ls="--")
         ax.plot([], [], "o", color="tab:blue", label="coalescence")
         ax.plot([], [], "s", color="tab:red", label="reflexive separation")
+        ax.plot([], [], "^", color="tab:orange", label="disintegrated")
+        ax.plot([], [], "x", color="k", label="stopped (density left the table)")
         ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold")
         ax.set(yticks=[0, 1], yticklabels=["d ratio 0.625", "equal drops"], xlabel="We = rho U^2 d_small / sigma",
                ylim=(-0.6, 1.6), title="head-on collisions of water drops (d_small = 10 um)")
-        ax.legend(fontsize=8, loc="upper left", ncol=3)
+        ax.legend(fontsize=7, loc="upper left", ncol=3)
         ax.grid(alpha=0.3)
         made["weber"] = save_png(fig, out / "weber.png")
         plt.close(fig)
@@ -414,9 +423,12 @@ def figures(res: dict, out: Path) -> dict:
 
 
 def _shown(rows: list[dict]) -> set:
-    """The Weber runs whose snapshots go into the report: each side of the equal-drop threshold."""
-    lo, hi = threshold([r for r in rows if r["ratio"] == 1.0])
-    return {w for w in (lo, hi) if w is not None}
+    """The Weber runs whose snapshots go into the report: each side of the equal-drop threshold,
+    and the slowest collision that stopped (how it failed)."""
+    equal = [r for r in rows if r["ratio"] == 1.0]
+    lo, hi = threshold(equal)
+    failed = [r["we"] for r in equal if r["outcome"] == "failed"]
+    return {w for w in (lo, hi, min(failed) if failed else None) if w is not None}
 
 
 # ----------------------------------------------------------------------------- report
@@ -427,6 +439,18 @@ def _f(v, digits=3, unit=""):
 
 def _pct(v):
     return "-" if v is None else f"{100 * v:+.1f} %"
+
+
+def _short_failure(text: str | None) -> str:
+    """'stopped at t = 2.44 us: density 0.468 left the EOS table' from LAMMPS's message."""
+    import re
+
+    if not text:
+        return ""
+    t = re.search(r"t = ([0-9.eE+-]+) us", text)
+    rho = re.search(r"density ([0-9.eE+-]+)", text)
+    where = f"stopped at t = {float(t.group(1)):.3g} us" if t else "stopped"
+    return f"{where}: density {float(rho.group(1)):.3g} left the EOS table" if rho else f"{where}: {text[:80]}"
 
 
 def _wall_f(r):
@@ -515,16 +539,17 @@ def report(res: dict, made: dict) -> str:
     if wb:
         L += ["## 4. Head-on collisions: coalescence or reflexive separation", "",
               "Two drops on a line, centre of mass at rest, surfaces one spacing apart, We = rho U^2 d_small/sigma "
-              "with U the relative speed; outcome at the end of the run: one fragment = coalescence, two or more "
-              "= reflexive separation.  Ashgriz & Poo's threshold is for mm-size water drops (Ohnesorge number "
+              "with U the relative speed; outcome at the end of the run from the fragments of at least half a "
+              "drop (drops, not satellites): one = coalescence, two or more = reflexive separation, none = "
+              "disintegrated; a run that stopped is 'failed', with its state at the last dump.  Ashgriz & Poo's threshold is for mm-size water drops (Ohnesorge number "
               "about 0.003); these 10 um drops have Oh = mu/sqrt(rho sigma d) = 0.037, and viscosity raises the "
               "threshold.", "",
-              "| d ratio | We | U (m/s) | particles | c0 (m/s) | Mach max | fragments (satellites) | outcome | wall |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "| d ratio | We | U (m/s) | particles | c0 (m/s) | Mach max | drops | fragments (satellites) | outcome | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
         for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"])):
             L.append(f"| {r['ratio']:g} | {r['we']:g} | {r['speed_rel_mps']:.2f} | {r['particles']} | {r['sound_speed_mps']:g} | "
-                     f"{_f(r['mach_max'], 2)} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
-                     f"{' (' + r['failed'] + ')' if r.get('failed') else ''} | {_wall_f(r)} |")
+                     f"{_f(r['mach_max'], 2)} | {r['drops']} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
+                     f"{' (' + _short_failure(r['failed']) + ')' if r.get('failed') else ''} | {_wall_f(r)} |")
         L += [""]
         for ratio in sorted({r["ratio"] for r in wb}, reverse=True):
             lo, hi = threshold([r for r in wb if r["ratio"] == ratio])
@@ -532,8 +557,13 @@ def report(res: dict, made: dict) -> str:
             if lo is not None and hi is not None:
                 verdict = (f"between We = {lo:g} and {hi:g}; Ashgriz & Poo {ap:.1f} "
                            + ("lies in it" if lo <= ap <= hi else f"lies outside it ({'below' if ap < lo else 'above'})"))
+            elif lo is None and hi is None:
+                verdict = f"not measured: no run ended in coalescence or separation; Ashgriz & Poo {ap:.1f}"
             elif hi is None:
-                verdict = f"above We = {lo:g} (no separation seen); Ashgriz & Poo {ap:.1f}"
+                verdict = (f"above We = {lo:g} (no separation seen"
+                           + ("; the faster collisions disintegrated or stopped" if any(
+                               r["outcome"] in ("failed", "disintegrated") and r["we"] > lo for r in wb if r["ratio"] == ratio) else "")
+                           + f"); Ashgriz & Poo {ap:.1f}")
             else:
                 verdict = f"below We = {hi:g} (no coalescence seen); Ashgriz & Poo {ap:.1f}"
             L.append(f"- diameter ratio {ratio:g}: the threshold is {verdict}.")
@@ -550,12 +580,12 @@ def report(res: dict, made: dict) -> str:
               "speeds, with water's viscosity and surface tension, run longer than the paper did (capillary times of "
               "these drops are 1-7 us), beside our paper-model outcome at the paper's resolution "
               "(validation/paper/REPORT.md).  We_small = rho (2V)^2 d_small/sigma for the 10 um drop.", "",
-              "| case | V (m/s) | We_small | particles | c0 (m/s) | Mach max | end (us) | fragments (satellites) | water | paper's model | wall |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "| case | V (m/s) | We_small | particles | c0 (m/s) | Mach max | end (us) | drops | fragments (satellites) | water (analysis regime) | paper's model | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in pp:
-            L.append(f"| {r['case']} | {r['speed_mps']:g} | {r['weber_small']:.2g} | {r['particles']} | {r['sound_speed_mps']:g} | "
-                     f"{_f(r['mach_max'], 2)} | {r['end_us']:g} | {r['fragments']} ({r['satellites']}) | {r['regime']}"
-                     f"{' (failed: ' + r['failed'] + ')' if r.get('failed') else ''} | {r['paper_model_regime'] or '-'} | {_wall_f(r)} |")
+            L.append(f"| {r['case']} | {r['speed_mps']:g} | {r['weber_small']:.3g} | {r['particles']} | {r['sound_speed_mps']:g} | "
+                     f"{_f(r['mach_max'], 2)} | {r['end_us']:g} | {r['drops']} | {r['fragments']} ({r['satellites']}) | {r['regime']}"
+                     f"{' (' + _short_failure(r['failed']) + ')' if r.get('failed') else ''} | {r['paper_model_regime'] or '-'} | {_wall_f(r)} |")
         for r in pp:
             k = f"water-{r['case']}"
             if k in made:
@@ -660,9 +690,30 @@ def notes(res: dict) -> list[str]:
     for r in osc:
         L.append(f"- Oscillation at {r['ppd']:g} per diameter: frequency {_pct(r['omega_rel_error'])}, damping "
                  f"{_pct(r['damping_rel_error'])} against Lamb (targets 5 % and 15 %).")
+    if osc and all(r["damping_per_us"] < 0 for r in osc):
+        L.append("- The oscillation grows instead of decaying, at every resolution: the surface force does net work "
+                 "on the drop (about 0.4/us of growth against Lamb's 0.2/us of viscous decay).  The frequency, a "
+                 "static property of the restoring force, is right; the energy balance is not.  Collisions inherit "
+                 "this: spurious fast particles (the Mach column) and torn sheets.")
     nk = [r for r in res.get("neck", []) if "exponent" in r]
     for r in nk:
         L.append(f"- Neck at {r['ppd']:g} per diameter: slope {r['exponent']:.2f} (1/2), C = {r['prefactor_C']:.2f} (1.0-1.6).")
+    wb = res.get("weber", [])
+    bad = [r for r in wb if r["outcome"] == "failed"]
+    if wb:
+        stopped = ", ".join("We = {:g}".format(r["we"]) for r in bad)
+        L.append(f"- Weber sweep: {len(wb) - len(bad)} of {len(wb)} collisions ran to the end"
+                 + (f"; {stopped} stopped when a density left the EOS table "
+                    "(the snapshots show the merged drop tearing along lattice planes, a tensile instability)"
+                    if bad else "") + ".")
+    pp = res.get("paper", [])
+    if pp:
+        L.append("- The paper's cases as water: " + "; ".join(
+            f"{r['case']} (V = {r['speed_mps']:g} m/s) -> {r['regime']}{' (stopped)' if r.get('failed') else ''}"
+            f", Mach {r['mach_max']:.2f}" for r in pp) + ".  At 0.5 m/s (We = 0.14) water drops of this size "
+            "coalesce; the satellites there are particles flung off by the surface force's spurious work, "
+            "and the paper's resolution gives the 10 um drop only about 12 particles per diameter, where the "
+            "Laplace error is above 10 %.")
     L += ["", "## What was tried before this model (measured during development, before commit 474b52e; "
           "the scratch scripts are not kept)", "",
           "- A pairwise cohesion force (Tartakovsky & Panchenko 2016 style: repulsive below 5/8 of the support, "
