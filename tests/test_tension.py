@@ -51,7 +51,9 @@ def _by_hand(x, V, H, sigma):
             F = float(k.f(np.array([np.linalg.norm(d)]), H)[0])
             B += V[j] * (-F) * np.outer(d, d)
             G += V[j] * F * np.outer(d, nh[j] - nh[i])
-        kappa = -np.trace(np.linalg.solve(B, G))
+        if abs(np.linalg.det(B)) <= 1e-3 * np.trace(B) ** 3:
+            continue  # the neighbours do not span 3-D: no curvature
+        kappa = min(max(-np.trace(np.linalg.solve(B, G)), -2 / h), 2 / h)
         force[i] = 2 * sigma * V[i] * kappa * cn[i]
     return force, energy
 

@@ -13,7 +13,7 @@ smoothing length:
                                                    the neighbours lie on one side (2/R on a sphere)
     f_i     = lambda sigma V_i kappa_i n_i         the force, lambda = 2 at a free surface
 
-(kappa_i = 0 where N_i = 0 or det B_i <= 1e-12 tr(B_i)^3.)  lambda = 2: particles fill only the
+(kappa_i = 0 where N_i = 0 or det B_i <= 1e-3 tr(B_i)^3, and |kappa_i| <= 2/h.)  lambda = 2: particles fill only the
 liquid side of the smoothed interface, on which the colour falls from 1 to 1/2, so |n|
 integrates across it to 1/2, not 1; with the symmetric SPH pressure gradient, which at a free
 surface gives 2 P n_i, a resting drop then balances where P = sigma kappa.  The surface energy
@@ -28,6 +28,8 @@ import numpy as np
 NORMAL_EPS = 0.1
 #: the free-surface factor lambda
 FREE_SURFACE_FACTOR = 2.0
+#: det(B)/tr(B)^3 below this (1/27 for an isotropic neighbourhood, ~1e-2 at a flat surface): no curvature
+CURV_MIN_DET = 1e-3
 
 
 def csf(x, rho, mass, pairs, kernel, H: float, sigma: float) -> tuple[np.ndarray, float, dict]:
@@ -70,8 +72,9 @@ def csf(x, rho, mass, pairs, kernel, H: float, sigma: float) -> tuple[np.ndarray
     G = sums[:, 6:].reshape(n, 3, 3)
     kappa = np.zeros(n)
     trace = np.einsum("kii->k", B)
-    ok = flag & (np.abs(np.linalg.det(B)) > 1e-12 * trace**3)
-    kappa[ok] = -np.einsum("kii->k", np.linalg.solve(B[ok], G[ok]))
+    ok = flag & (np.abs(np.linalg.det(B)) > CURV_MIN_DET * trace**3)
+    kmax = 2.0 / h  # no curvature sharper than a sphere of radius h
+    kappa[ok] = np.clip(-np.einsum("kii->k", np.linalg.solve(B[ok], G[ok])), -kmax, kmax)
     force = (FREE_SURFACE_FACTOR * sigma * V * kappa)[:, None] * cn
     energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(V * mag))
     return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag}

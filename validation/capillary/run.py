@@ -394,23 +394,25 @@ def figures(res: dict, out: Path) -> dict:
         plt.close(fig)
     wb = res.get("weber", [])
     if wb:
-        fig, ax = plt.subplots(figsize=(8, 3))
-        for ratio, y in ((1.0, 1), (0.625, 0)):
+        ratios = sorted({r["ratio"] for r in wb}, reverse=True)
+        fig, ax = plt.subplots(figsize=(8, 2.4 + 0.8 * len(ratios)))
+        for y, ratio in enumerate(ratios):
             rows = [r for r in wb if r["ratio"] == ratio]
             for r in rows:
                 mk = {"coalescence": "o", "reflexive separation": "s", "disintegrated": "^", "failed": "x"}[r["outcome"]]
                 ax.plot(r["we"], y, mk, ms=9, color={"o": "tab:blue", "s": "tab:red", "^": "tab:orange", "x": "k"}[mk])
-            if rows:
-                ax.axvline(ashgriz_poo_threshold(ratio), ymin=y / 2 + 0.05, ymax=y / 2 + 0.45, color="k", ls="--")
+            ax.plot([ashgriz_poo_threshold(ratio)] * 2, [y - 0.3, y + 0.3], "k--")
         ax.plot([], [], "o", color="tab:blue", label="coalescence")
         ax.plot([], [], "s", color="tab:red", label="reflexive separation")
         ax.plot([], [], "^", color="tab:orange", label="disintegrated")
         ax.plot([], [], "x", color="k", label="stopped (density left the table)")
         ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold")
-        ax.set(yticks=[0, 1], yticklabels=["d ratio 0.625", "equal drops"], xlabel="We = rho U^2 d_small / sigma",
-               ylim=(-0.6, 1.6), title="head-on collisions of water drops (d_small = 10 um)")
-        ax.legend(fontsize=7, loc="upper left", ncol=3)
+        ax.set(yticks=range(len(ratios)), yticklabels=["equal drops" if q == 1 else f"d ratio {q:g}" for q in ratios],
+               xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(ratios) + 0.5),
+               title="head-on collisions of water drops (d_small = 10 um)")
+        ax.legend(fontsize=7, loc="upper center", ncol=3)
         ax.grid(alpha=0.3)
+        fig.tight_layout()
         made["weber"] = save_png(fig, out / "weber.png")
         plt.close(fig)
     for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)]:
