@@ -19,10 +19,16 @@ TINY = ["--set", "numerics.particles=3500", "--set", "run.end_time_us=0.01"]
 def test_presets_and_new(capsys):
     assert main(["presets"]) == 0
     out = capsys.readouterr().out
-    assert [line.split()[0] for line in out.splitlines()] == ["flocculation", "coalescence", "fragmentation"]
+    names = ["flocculation", "coalescence", "fragmentation"]
+    assert [line.split()[0] for line in out.splitlines()] == names + [f"water-{n}" for n in names]
     assert main(["new", "fragmentation"]) == 0
     s = Scenario.from_toml(capsys.readouterr().out)
     assert s.name == "fragmentation"
+    # the water family round-trips through TOML with its surface tension and reduced sound speed
+    assert main(["new", "water-coalescence"]) == 0
+    w = Scenario.from_toml(capsys.readouterr().out)
+    assert w.material.surface_tension_npm == 0.072 and w.material.sound_speed_mps == 150.0
+    assert w.eos().c0 == 150.0
 
 
 def test_bad_input_exit_code_2(tmp_path, caplog):
