@@ -111,21 +111,22 @@ def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():
 def test_one_and_two_ranks_agree_with_surface_tension(tmp_path):
     """The colour gradients and curvature matrices cross rank boundaries (reverse comm) and the
     unit normals go to the ghosts (forward comm): 1 and 2 ranks differ by summation order only."""
+    from lammps_drops.analysis import frames
     from lammps_drops.engine.runner import run_folder
     from lammps_drops.rundir import generate
-    from tests.test_mpi import read_dump
 
     drops = (Drop(centre_um=(-3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(3.0, 0.0, 0.0)),
              Drop(centre_um=(3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(-3.0, 0.0, 0.0)))
     sc = Scenario(name="csf-mpi", drops=drops,
                   material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=80.0),
-                  numerics=Numerics(spacing_um=0.5, alpha=0.05), run=RunControl(end_time_us=0.2))
+                  numerics=Numerics(spacing_um=0.5, alpha=0.05), run=RunControl(end_time_us=0.2, dump_digits=17))
     a, b = generate(sc, tmp_path / "np1"), generate(sc, tmp_path / "np2")
     run_folder(a, ranks=1, progress=False)
     run_folder(b, ranks=2, progress=False)
-    da, db = read_dump(a / "final.dump"), read_dump(b / "final.dump")
-    for k in ("x", "y", "z"):
-        assert np.max(np.abs(da[k] - db[k])) / sc.numerics.spacing_um < 1e-10, k
+    fa, fb = list(frames(a))[-1], list(frames(b))[-1]  # the last dumps, 17 digits, sorted by id
+    assert fa.step == fb.step > 0
+    assert np.max(np.abs(fa.x - fb.x)) / sc.numerics.spacing_um < 1e-10
+    assert np.max(np.abs(fa.rho / fb.rho - 1.0)) < 1e-10
     # the surface energy sigma A was there: about 2 x 4 pi (3 um)^2 x 72 pg/us^2
     from lammps_drops.io import read_thermo_csv
 
