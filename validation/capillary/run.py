@@ -696,7 +696,8 @@ def notes(res: dict) -> list[str]:
                  f"{_pct(r['damping_rel_error'])} against Lamb (targets 5 % and 15 %).")
     if osc and all(r["damping_per_us"] < 0 for r in osc):
         L.append("- The oscillation grows instead of decaying, at every resolution: the surface force does net work "
-                 "on the drop (about 0.4/us of growth against Lamb's 0.2/us of viscous decay).  The frequency, a "
+                 "on the drop: the net growth rate (minus the decay rate in the table) plus Lamb's 0.2/us of viscous "
+                 "decay is what it feeds the mode, about 0.4/us.  The frequency, a "
                  "static property of the restoring force, is right; the energy balance is not.  Collisions inherit "
                  "this: spurious fast particles (the Mach column) and torn sheets.")
     nk = [r for r in res.get("neck", []) if "exponent" in r]
