@@ -16,9 +16,10 @@ from __future__ import annotations
 
 import math
 
+from .eos import make_eos
 from .errors import ScenarioError
 from .geometry import three_drop_layout
-from .scenario import Drop, Material, Numerics, RunControl, Scenario
+from .scenario import MACH_FACTOR, Drop, Material, Numerics, RunControl, Scenario, capillary_speed_mps
 
 DIAMETERS_UM = (10.0, 16.0, 30.0)
 PAPER_PARTICLES = 26_656
@@ -63,9 +64,7 @@ def water_sound_speed_mps(speed_mps: float, smallest_diameter_um: float,
                           sigma_npm: float = WATER_SURFACE_TENSION_NPM) -> float:
     """The reduced sound speed (m/s): MACH_FACTOR times the larger of the impact speed and the
     capillary speed sqrt(2 sigma / (rho0 R)) of the smallest drop, rounded up to 10 m/s."""
-    from .scenario import MACH_FACTOR
-
-    v_cap = math.sqrt(2.0 * sigma_npm * 1e3 / (smallest_diameter_um / 2))  # pg/us^2 / (pg/um^3 um)
+    v_cap = capillary_speed_mps(sigma_npm, make_eos("tait").rho0, smallest_diameter_um / 2)
     return 10.0 * math.ceil(MACH_FACTOR * max(speed_mps, v_cap) / 10.0 - 1e-9)
 
 
@@ -85,8 +84,8 @@ def preset(name: str) -> Scenario:
     except KeyError:
         raise ScenarioError(f"unknown preset {name!r}; allowed: {', '.join(preset_names())}") from None
     if water:
-        text = (f"physical water (1 mPa s, 0.072 N/m, reduced sound speed), V_col = {speed:g} m/s, "
-                f"the paper's drops; to {WATER_END_TIME_US:g} us")
+        text = (f"physical water ({WATER_VISCOSITY_MPAS:g} mPa s, {WATER_SURFACE_TENSION_NPM:g} N/m, reduced sound "
+                f"speed), V_col = {speed:g} m/s, the paper's drops; to {WATER_END_TIME_US:g} us")
         return paper_case(name, speed, WATER_END_TIME_US, text, water=True)
     return paper_case(name, speed, end, text)
 

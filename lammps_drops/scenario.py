@@ -46,6 +46,13 @@ MAX_PARTICLES = 5_000_000
 
 # --------------------------------------------------------------------------- helpers
 
+def capillary_speed_mps(sigma_npm: float, rho0: float, radius_um: float) -> float:
+    """sqrt(2 sigma / (rho0 R)) (m/s): the speed whose dynamic pressure equals the Laplace
+    pressure of a drop of radius R; sigma in N/m, rho0 in pg/um^3."""
+    sigma = convert(sigma_npm, "surface_tension", "pg/us^2", frm="N/m")
+    return math.sqrt(2.0 * sigma / (rho0 * radius_um))
+
+
 def _fail(path: str, value, allowed: str):
     raise ScenarioError(f"{path} = {value!r}: {allowed}")
 
@@ -176,7 +183,7 @@ class Material:
     EOS with its water constants); ``eos_params`` overrides its parameters
     (kPa, pg/um^3, um/us); ``viscosity_mpas`` is the dynamic viscosity in mPa s
     (the micro unit; water about 1.0) used by the Morris viscous term (0 = off).
-    ``surface_tension_npm``: the surface tension (N/m; water 0.072) of the pairwise
+    ``surface_tension_npm``: the surface tension (N/m; water 0.072) of the
     continuum surface force (docs/equations.md, "Surface tension"; 0 = off, the paper's model).
     ``sound_speed_mps``: a reduced sound speed (m/s) for long capillary runs, replacing
     the Tait EOS's c0 (tait only); it must be at least ``MACH_FACTOR`` times the
@@ -439,11 +446,10 @@ class Scenario:
     @staticmethod
     def _largest_speed(drops, mat) -> tuple[float, str]:
         """(m/s, reason): the largest initial particle speed, or the capillary speed
-        sqrt(2 sigma / (rho0 R_min)) of the smallest drop if larger."""
+        sqrt(2 sigma / (rho0 R)) of the smallest drop if larger."""
         v_init = max(d.max_speed_mps() for d in drops)
-        rho0 = make_eos(mat.eos, **mat.eos_params).rho0
         r_min = min(d.radius_um for d in drops)
-        v_cap = math.sqrt(2.0 * mat.surface_tension / (rho0 * r_min)) if mat.surface_tension else 0.0
+        v_cap = capillary_speed_mps(mat.surface_tension_npm, mat.make_eos().rho0, r_min)
         if v_cap > v_init:
             return v_cap, f"capillary speed sqrt(2 sigma/(rho0 R)) of the {2 * r_min:g} um drop"
         return v_init, "the fastest initial particle speed"

@@ -27,19 +27,21 @@ from pathlib import Path
 import numpy as np
 
 from lammps_drops.analysis import frames
+from lammps_drops.eos import make_eos
 from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import (DIAMETERS_UM, PAPER_PARTICLES, WATER_SUPPORT_SPACINGS, WATER_SURFACE_TENSION_NPM,
                                   preset, water_sound_speed_mps)
 from lammps_drops.rundir import read_manifest
 from lammps_drops.scenario import Drop, Material, Numerics, RunControl, Scenario
 from lammps_drops.study import NotRun, run_and_analyze, run_only
+from lammps_drops.units import convert
 
 log = logging.getLogger("capillary")
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 
-SIGMA = WATER_SURFACE_TENSION_NPM * 1e3   # pg/us^2 (= mN/m)
-RHO0 = 1.0                                # pg/um^3
+SIGMA = convert(WATER_SURFACE_TENSION_NPM, "surface_tension", "pg/us^2", frm="N/m")  # 72 pg/us^2
+RHO0 = make_eos("tait").rho0              # pg/um^3
 MU_WATER = 1.0                            # mPa s = pg/(um us); nu = 1 um^2/us
 #: targets of the issue
 LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
@@ -99,7 +101,7 @@ def laplace(diameter_um: float, ppd: float, work: Path, reuse_only: bool) -> dic
     dp, target = float(np.mean(p_in)), 2 * SIGMA / R
     return {"diameter_um": diameter_um, "ppd": ppd, "particles": m["particles"], "dp_kpa": dp,
             "dp_sem_kpa": float(np.std(p_in) / math.sqrt(len(p_in))), "laplace_kpa": target, "radius_um": R,
-            "rel_error": dp / target - 1, "sigma_eff_npm": dp * R / 2 / 1e3, "wall_s": _wall(folder),
+            "rel_error": dp / target - 1, "sigma_eff_npm": convert(dp * R / 2, "surface_tension", "N/m"), "wall_s": _wall(folder),
             "commit": _commit(folder)}
 
 
