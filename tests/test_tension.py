@@ -97,7 +97,7 @@ def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():
     pairs = PairList(2.6 * dx, 0.0)
     pairs.build(x)
     V = np.full(len(x), dx**3)
-    force, energy, diag = tension.csf(x, np.ones(len(x)), V, pairs, make_kernel("cubic"), 2.6 * dx, 1.0)
+    force, energy, diag = tension.csf_at(x, np.ones(len(x)), V, pairs, make_kernel("cubic"), 2.6 * dx, 1.0)
     assert energy == pytest.approx(4 * math.pi * R**2, rel=0.07)
     w = V * np.linalg.norm(diag["normal"], axis=1)
     assert np.sum(w * diag["curvature"]) / np.sum(w) == pytest.approx(2 / R, rel=0.25)

@@ -141,6 +141,6 @@ class Rates:
         f = sums[:, :3]
         if opt.tension:
             # CSF acts on each particle, not on pairs: added after the pair sums, as in the plugin
-            fs, self.pair_energy, _ = csf(x, rho, mass, pairs, self.kernel, self.H, opt.tension)
+            fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension)
             f = f + fs
         return f, sums[:, 3], sums[:, 4], at

@@ -32,21 +32,24 @@ FREE_SURFACE_FACTOR = 2.0
 CURV_MIN_DET = 1e-3
 
 
-def csf(x, rho, mass, pairs, kernel, H: float, sigma: float) -> tuple[np.ndarray, float, dict]:
-    """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) for positions x."""
+def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float) -> tuple[np.ndarray, float, dict]:
+    """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
+    d = x[pairs.i] - x[pairs.j]
+    F = kernel.f(np.sqrt(np.einsum("ij,ij->i", d, d)), H)
+    return csf(pairs, d, F, mass / rho, kernel.smoothing_length(H), sigma)
+
+
+def csf(pairs, d, F, V, h: float, sigma: float) -> tuple[np.ndarray, float, dict]:
+    """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
+    geometry the rates already have: d = x_i - x_j and F_ij for each pair, V = m/rho (um^3), h (um)."""
     i, j = pairs.i, pairs.j
-    d = x[i] - x[j]
-    r = np.sqrt(np.einsum("ij,ij->i", d, d))
-    F = kernel.f(r, H)
-    V = mass / rho
-    n = len(x)
+    n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
     buf, on_i, on_j = pairs.buffer(3)
     np.multiply(d, (V[j] * F)[:, None], out=on_i)
     np.multiply(d, (-V[i] * F)[:, None], out=on_j)
     cn = pairs.scatter(buf).copy()
     mag = np.sqrt(np.einsum("ij,ij->i", cn, cn))
-    h = kernel.smoothing_length(H)
     flag = mag > NORMAL_EPS / h
     nh = np.zeros_like(cn)
     nh[flag] = cn[flag] / mag[flag, None]
