@@ -11,6 +11,7 @@ from lammps_drops import crossval as cv
 from lammps_drops.eos import make_eos
 from lammps_drops.errors import ScenarioError
 from lammps_drops.geometry import ParticleSet
+from lammps_drops.io import read_thermo_csv
 from lammps_drops.presets import preset
 from lammps_drops.reference import PairList, PairOptions, make_kernel, tension
 from lammps_drops.scenario import Drop, Material, Numerics, RunControl, Scenario
@@ -127,11 +128,12 @@ def test_one_and_two_ranks_agree_with_surface_tension(tmp_path):
     assert fa.step == fb.step > 0
     assert np.max(np.abs(fa.x - fb.x)) / sc.numerics.spacing_um < 1e-10
     assert np.max(np.abs(fa.rho / fb.rho - 1.0)) < 1e-10
-    # the surface energy sigma A was there: about 2 x 4 pi (3 um)^2 x 72 pg/us^2
-    from lammps_drops.io import read_thermo_csv
-
-    pe = read_thermo_csv(a / "thermo.csv")[-1]["PotEng"]
-    assert pe == pytest.approx(2 * 4 * math.pi * 9.0 * 72.0, rel=0.15)
+    # the surface energy sigma A, the same on both; against 2 x 4 pi (3 um)^2 x 72 pg/us^2 it is
+    # 0.91 at t = 0 (the area estimate at 12 particles per diameter converges from below, as the
+    # lattice-sphere test shows) and 0.88 at the end, the drops having touched: between 0.8 and 0.95
+    ta, tb = read_thermo_csv(a / "thermo.csv"), read_thermo_csv(b / "thermo.csv")
+    assert tb[-1]["PotEng"] == pytest.approx(ta[-1]["PotEng"], rel=1e-9)
+    assert 0.8 < ta[-1]["PotEng"] / (2 * 4 * math.pi * 9.0 * 72.0) < 0.95
 
 
 # ----------------------------------------------------------------------------- scenario fields

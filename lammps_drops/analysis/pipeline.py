@@ -75,6 +75,8 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
                        onset_us=ct.results.onset_us, final_neck_um=ct.results.neck_radius_um[-1],
                        final_penetration=ct.results.penetration[-1])
 
+    v_top, c_ref = float(np.max(en.results.max_speed_mps)), scenario.eos().c0
+
     def finite(x):
         x = float(x)
         return None if math.isnan(x) else x
@@ -100,9 +102,9 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
         "energy_drift_rel": float(en.results.drift_rel[-1]),
         # the fastest particle over the reference sound speed: the weak-compressibility check
-        "max_speed_mps": float(np.max(en.results.max_speed_mps)),
-        "mach_max": float(np.max(en.results.max_speed_mps)) / scenario.eos().c0,
-        "sound_speed_mps": scenario.eos().c0,
+        "max_speed_mps": v_top,
+        "mach_max": v_top / c_ref,
+        "sound_speed_mps": c_ref,
         "particles": int(u.atoms.n_atoms),
         "frames": int(u.trajectory.n_frames),
         "dump_interval_us": float(manifest["dt_us"]) * int(manifest["steps"]["dump"]),

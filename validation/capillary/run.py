@@ -29,7 +29,7 @@ import numpy as np
 from lammps_drops.analysis import frames
 from lammps_drops.eos import make_eos
 from lammps_drops.io import atomic_write_text
-from lammps_drops.presets import (DIAMETERS_UM, PAPER_PARTICLES, WATER_SUPPORT_SPACINGS, WATER_SURFACE_TENSION_NPM,
+from lammps_drops.presets import (DIAMETERS_UM, PAPER_CASES, PAPER_PARTICLES, WATER_SUPPORT_SPACINGS, WATER_SURFACE_TENSION_NPM,
                                   preset, water_sound_speed_mps)
 from lammps_drops.rundir import read_manifest
 from lammps_drops.scenario import Drop, Material, Numerics, RunControl, Scenario
@@ -230,7 +230,7 @@ def neck(ppd: float, work: Path, reuse_only: bool, end_us: float = 1.5) -> dict:
     b, _ = np.polyfit(np.log(tt), np.log(rr), 1)
     scale = (SIGMA * R / RHO0) ** 0.25
     C = float(np.sum(rr * np.sqrt(tt)) / (scale * np.sum(tt)))
-    out.update({"prefactor_C": C, "exponent": float(b), "t0_us": 0.0, "onset_us": t_on,
+    out.update({"prefactor_C": C, "exponent": float(b), "onset_us": t_on,
                 "t_range_us": [float(tt[0]), float(tt[-1])], "neck_range_um": [float(rr[0]), float(rr[-1])]})
     return out
 
@@ -290,7 +290,6 @@ def threshold(rows: list[dict]) -> tuple[float | None, float | None]:
 
 # ----------------------------------------------------------------------------- 5. the paper's cases as water
 
-PAPER_MODEL = {"coalescence": "coalescence", "fragmentation": "fragmentation", "flocculation": "flocculation"}
 
 
 def paper_as_water(name: str, scale: float, work: Path, reuse_only: bool, ranks: int, end_us: float | None) -> dict:
@@ -320,7 +319,8 @@ def _paper_model_result(name: str) -> str | None:
 
 # ----------------------------------------------------------------------------- figures
 
-def figures(res: dict, out: Path) -> dict:
+def figures(res: dict, out: Path) -> set:
+    """Write the report's figures into ``out``; returns the names of those written."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -329,7 +329,7 @@ def figures(res: dict, out: Path) -> dict:
     from lammps_drops.analysis.figures import save_png
 
     out.mkdir(parents=True, exist_ok=True)
-    made = {}
+    made = set()
     lap = [r for r in res.get("laplace", []) if "dp_kpa" in r]
     if lap:
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
@@ -354,7 +354,8 @@ def figures(res: dict, out: Path) -> dict:
         axes[1].legend(fontsize=8)
         for ax in axes:
             ax.grid(alpha=0.3)
-        made["laplace"] = save_png(fig, out / "laplace.png")
+        save_png(fig, out / "laplace.png")
+        made.add("laplace")
         plt.close(fig)
     osc = [r for r in res.get("oscillation", []) if "series" in r]
     if osc:
@@ -372,16 +373,16 @@ def figures(res: dict, out: Path) -> dict:
                      f"+{r0['damping_lamb_per_us']:.3f} /us (a negative rate: the oscillation grows)")
         ax.legend(fontsize=8, loc="upper left")
         ax.grid(alpha=0.3)
-        made["oscillation"] = save_png(fig, out / "oscillation.png")
+        save_png(fig, out / "oscillation.png")
+        made.add("oscillation")
         plt.close(fig)
     nk = [r for r in res.get("neck", []) if "series" in r]
     if nk:
         fig, ax = plt.subplots(figsize=(7, 5))
         for r in nk:
             t, n = np.array(r["series"]["t_us"]), np.array(r["series"]["neck_um"])
-            t0 = r.get("t0_us", 0.0)
-            ok = (t - t0 > 0) & (n > 0)
-            ax.loglog(t[ok] - t0, n[ok], ".-", ms=3, lw=0.8, label=f"{r['ppd']:g} per diameter"
+            ok = (t > 0) & (n > 0)  # t is already counted from the bridge's onset
+            ax.loglog(t[ok], n[ok], ".-", ms=3, lw=0.8, label=f"{r['ppd']:g} per diameter"
                       + (f": slope {r['exponent']:.2f}, C {r['prefactor_C']:.2f}" if "exponent" in r else ""))
         R = NECK_DIAMETER_UM / 2
         tt = np.logspace(-2.5, 0.3, 20)
@@ -392,7 +393,8 @@ def figures(res: dict, out: Path) -> dict:
                title="neck growth of two 10 um water drops")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3, which="both")
-        made["neck"] = save_png(fig, out / "neck.png")
+        save_png(fig, out / "neck.png")
+        made.add("neck")
         plt.close(fig)
     wb = res.get("weber", [])
     if wb:
@@ -415,14 +417,15 @@ def figures(res: dict, out: Path) -> dict:
         ax.legend(fontsize=7, loc="upper center", ncol=3)
         ax.grid(alpha=0.3)
         fig.tight_layout()
-        made["weber"] = save_png(fig, out / "weber.png")
+        save_png(fig, out / "weber.png")
+        made.add("weber")
         plt.close(fig)
     for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)]:
         src = Path(r["snapshots"])
         if src.is_file():
             key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}"
             shutil.copyfile(src, out / f"{key}-snapshots.png")
-            made[key] = out / f"{key}-snapshots.png"
+            made.add(key)
     return made
 
 
@@ -461,7 +464,7 @@ def _wall_f(r):
     return "-" if r.get("wall_s") is None else f"{r['wall_s']:.0f} s"
 
 
-def report(res: dict, made: dict) -> str:
+def report(res: dict, made: set) -> str:
     commits = sorted({r["commit"] for part in ("laplace", "oscillation", "neck", "weber", "paper")
                       for r in res.get(part, []) if r.get("commit")})
     L = ["# Capillary physics of physical water", "",
@@ -499,7 +502,6 @@ def report(res: dict, made: dict) -> str:
     # 2
     osc = res.get("oscillation", [])
     if osc:
-        r0 = next((r for r in osc if "omega_rayleigh_rad_per_us" in r), None)
         L += ["## 2. Oscillation of a deformed drop (l = 2)", "",
               f"A 10 um drop at rest is given the l = 2 mode's straining flow, v = A (-x/2, -y/2, z) with A R = "
               f"{OSC_SPEED_MPS:g} m/s (about 5 % deformation), no artificial viscosity.  The deformation "
@@ -518,7 +520,6 @@ def report(res: dict, made: dict) -> str:
         if "oscillation" in made:
             L += ["", "![oscillation](figures/oscillation.png)"]
         L += [""]
-        del r0
     # 3
     nk = res.get("neck", [])
     if nk:
@@ -661,7 +662,7 @@ def main(argv=None) -> int:
     if "paper" in parts:
         scale, end = (0.125, 0.3) if args.tiny else (1.0, None)
         res["paper"] = [r for r in (guarded(paper_as_water, name, scale, args.work, args.reuse_only, args.ranks, end)
-                                    for name in PAPER_MODEL) if r]
+                                    for name in PAPER_CASES) if r]
     res["study_wall_s"] = time.perf_counter() - t0
     # parts not run now keep their last results (several invocations may build one report)
     old = args.out / "results.json"
