@@ -286,37 +286,26 @@ void PairSPHTabEOS::eos_peratom(int nall)
 }
 
 /* ----------------------------------------------------------------------
-   density re-initialisation by summation (including j = i):
-     sum:     rho_i = sum_j m_j W_ij                                (paper Eq. 5)
-     shepard: rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij       (zeroth-order MLS)
+   the neighbour loop of the passes before the pair loop (density summation, surface
+   normals and curvature): on_atom(i, itype) for each listed atom, false skips its pairs;
+   on_pair(i, j, itype, jtype, dx, dy, dz, rsq, to_j) for each pair within the cutoff, to_j
+   when j's share is accumulated here (newton on, or j owned)
 ------------------------------------------------------------------------- */
 
-void PairSPHTabEOS::reinit_density()
+template <typename PerAtom, typename PerPair> void PairSPHTabEOS::each_pair(PerAtom &&on_atom, PerPair &&on_pair)
 {
   double **x = atom->x;
-  double *rho = atom->rho;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
   const int *type = atom->type;
-  const int use_rmass = atom->rmass_flag;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-
-  for (int i = 0; i < nall; i++) rho_sum[i] = vol_sum[i] = 0.0;
-
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const double mi = use_rmass ? rmass[i] : mass[itype];
-    const double w0 = kernel_w(0.0, cut[itype][itype]);
-    rho_sum[i] += mi * w0;
-    vol_sum[i] += mi / rho[i] * w0;
+    if (!on_atom(i, itype)) continue;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
@@ -327,16 +316,46 @@ void PairSPHTabEOS::reinit_density()
       const double dz = x[i][2] - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype]) continue;
-      const double w = kernel_w(std::sqrt(rsq), cut[itype][jtype]);
-      const double mj = use_rmass ? rmass[j] : mass[jtype];
-      rho_sum[i] += mj * w;
-      vol_sum[i] += mj / rho[j] * w;
-      if (newton_pair || j < nlocal) {
-        rho_sum[j] += mi * w;
-        vol_sum[j] += mi / rho[i] * w;
-      }
+      on_pair(i, j, itype, jtype, dx, dy, dz, rsq, newton_pair || j < nlocal);
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   density re-initialisation by summation (including j = i):
+     sum:     rho_i = sum_j m_j W_ij                                (paper Eq. 5)
+     shepard: rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij       (zeroth-order MLS)
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::reinit_density()
+{
+  double *rho = atom->rho;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  const int use_rmass = atom->rmass_flag;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int *type = atom->type;
+  auto m = [&](int k) { return use_rmass ? rmass[k] : mass[type[k]]; };
+
+  for (int i = 0; i < nall; i++) rho_sum[i] = vol_sum[i] = 0.0;
+  each_pair(
+      [&](int i, int itype) {
+        const double w0 = kernel_w(0.0, cut[itype][itype]);
+        rho_sum[i] += m(i) * w0;
+        vol_sum[i] += m(i) / rho[i] * w0;
+        return true;
+      },
+      [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
+        const double w = kernel_w(std::sqrt(rsq), cut[itype][jtype]);
+        rho_sum[i] += m(j) * w;
+        vol_sum[i] += m(j) / rho[j] * w;
+        if (to_j) {
+          rho_sum[j] += m(i) * w;
+          vol_sum[j] += m(i) / rho[i] * w;
+        }
+      });
   comm_mode = REV_DENSITY;
   if (newton_pair) comm->reverse_comm(this, 2);
   if (reinit_shepard)
@@ -376,24 +395,15 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 
   switch (kernel) {
     case KERNEL_LUCY:
-      if (tension_sigma > 0.0) {
-        surface_normals<KERNEL_LUCY>();
-        surface_curvature<KERNEL_LUCY>();
-      }
+      if (tension_sigma > 0.0) surface_geometry<KERNEL_LUCY>();
       pair_loop<KERNEL_LUCY>();
       break;
     case KERNEL_WENDLAND:
-      if (tension_sigma > 0.0) {
-        surface_normals<KERNEL_WENDLAND>();
-        surface_curvature<KERNEL_WENDLAND>();
-      }
+      if (tension_sigma > 0.0) surface_geometry<KERNEL_WENDLAND>();
       pair_loop<KERNEL_WENDLAND>();
       break;
     default:
-      if (tension_sigma > 0.0) {
-        surface_normals<KERNEL_CUBIC>();
-        surface_curvature<KERNEL_CUBIC>();
-      }
+      if (tension_sigma > 0.0) surface_geometry<KERNEL_CUBIC>();
       pair_loop<KERNEL_CUBIC>();
   }
   if (tension_sigma > 0.0) surface_force();
@@ -419,10 +429,15 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
    (first-order consistent divergence of the unit normals, reverse comm), force.
 ------------------------------------------------------------------------- */
 
+template <int KERNEL> void PairSPHTabEOS::surface_geometry()
+{
+  surface_normals<KERNEL>();
+  surface_curvature<KERNEL>();
+}
+
 template <int KERNEL> void PairSPHTabEOS::surface_normals()
 {
   using K = Kernel<KERNEL>;
-  double **x = atom->x;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
@@ -430,39 +445,23 @@ template <int KERNEL> void PairSPHTabEOS::surface_normals()
   const double *vol = pvol;
 
   for (int i = 0; i < nall; i++) cgrad[i][0] = cgrad[i][1] = cgrad[i][2] = 0.0;
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double dx = x[i][0] - x[j][0];
-      const double dy = x[i][1] - x[j][1];
-      const double dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const double iH = inv_cut[itype][jtype];
-      const double iH2 = iH * iH;
-      const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
-      // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
-      const double ai = vol[j] * F;
-      cgrad[i][0] += ai * dx;
-      cgrad[i][1] += ai * dy;
-      cgrad[i][2] += ai * dz;
-      if (newton_pair || j < nlocal) {
-        const double aj = vol[i] * F;
-        cgrad[j][0] -= aj * dx;
-        cgrad[j][1] -= aj * dy;
-        cgrad[j][2] -= aj * dz;
-      }
-    }
-  }
+  each_pair([](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              const double iH = inv_cut[itype][jtype];
+              const double iH2 = iH * iH;
+              const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
+              // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
+              const double ai = vol[j] * F;
+              cgrad[i][0] += ai * dx;
+              cgrad[i][1] += ai * dy;
+              cgrad[i][2] += ai * dz;
+              if (to_j) {
+                const double aj = vol[i] * F;
+                cgrad[j][0] -= aj * dx;
+                cgrad[j][1] -= aj * dy;
+                cgrad[j][2] -= aj * dz;
+              }
+            });
   comm_mode = REV_NORMAL;
   if (newton_pair) comm->reverse_comm(this, 3);
   for (int i = 0; i < nlocal; i++) {
@@ -478,59 +477,45 @@ template <int KERNEL> void PairSPHTabEOS::surface_normals()
 template <int KERNEL> void PairSPHTabEOS::surface_curvature()
 {
   using K = Kernel<KERNEL>;
-  double **x = atom->x;
-  const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const double *vol = pvol;
+  auto reliable = [&](int k) { return !(nhat[k][0] == 0.0 && nhat[k][1] == 0.0 && nhat[k][2] == 0.0); };
 
   for (int i = 0; i < nall; i++) {
     for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
     for (int k = 0; k < 9; k++) gmat[i][k] = 0.0;
   }
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    if (nhat[i][0] == 0.0 && nhat[i][1] == 0.0 && nhat[i][2] == 0.0) continue;    // not reliable
-    const int itype = type[i];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      if (nhat[j][0] == 0.0 && nhat[j][1] == 0.0 && nhat[j][2] == 0.0) continue;
-      const int jtype = type[j];
-      const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-      const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const double iH = inv_cut[itype][jtype];
-      const double iH2 = iH * iH;
-      const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
-      const double dn[3] = {nhat[j][0] - nhat[i][0], nhat[j][1] - nhat[i][1], nhat[j][2] - nhat[i][2]};
-      // both ends: B += V_other (-F) r r^T, G += V_other F r (nh_j - nh_i)^T
-      const double b[6] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
-                           -F * d[1] * d[1], -F * d[1] * d[2], -F * d[2] * d[2]};
-      double g[9];
-      for (int a = 0; a < 3; a++)
-        for (int c = 0; c < 3; c++) g[3 * a + c] = F * d[a] * dn[c];
-      const double vj = vol[j];
-      for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
-      for (int k = 0; k < 9; k++) gmat[i][k] += vj * g[k];
-      if (newton_pair || j < nlocal) {
-        const double vi = vol[i];
-        for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
-        for (int k = 0; k < 9; k++) gmat[j][k] += vi * g[k];
-      }
-    }
-  }
+  each_pair([&](int i, int) { return reliable(i); },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              if (!reliable(j)) return;
+              const double d[3] = {dx, dy, dz};
+              const double iH = inv_cut[itype][jtype];
+              const double iH2 = iH * iH;
+              const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
+              const double dn[3] = {nhat[j][0] - nhat[i][0], nhat[j][1] - nhat[i][1], nhat[j][2] - nhat[i][2]};
+              // both ends: B += V_other (-F) r r^T, G += V_other F r (nh_j - nh_i)^T
+              const double b[6] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
+                                   -F * d[1] * d[1], -F * d[1] * d[2], -F * d[2] * d[2]};
+              double g[9];
+              for (int a = 0; a < 3; a++)
+                for (int c = 0; c < 3; c++) g[3 * a + c] = F * d[a] * dn[c];
+              const double vj = vol[j];
+              for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
+              for (int k = 0; k < 9; k++) gmat[i][k] += vj * g[k];
+              if (to_j) {
+                const double vi = vol[i];
+                for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
+                for (int k = 0; k < 9; k++) gmat[j][k] += vi * g[k];
+              }
+            });
   comm_mode = REV_CURV;
   if (newton_pair) comm->reverse_comm(this, 15);
+  const int *type = atom->type;
   for (int i = 0; i < nlocal; i++) {
     curv[i] = 0.0;
-    if (nhat[i][0] == 0.0 && nhat[i][1] == 0.0 && nhat[i][2] == 0.0) continue;
+    if (!reliable(i)) continue;
     const double *B = bmat[i];    // xx xy xz yy yz zz
     const double c00 = B[3] * B[5] - B[4] * B[4];
     const double c01 = B[2] * B[4] - B[1] * B[5];

@@ -98,6 +98,8 @@ class PairSPHTabEOS : public Pair {
   void grow_peratom();
   void eos_peratom(int nall);
   void reinit_density();
+  template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
+  template <int KERNEL> void surface_geometry();    // normals, then curvature
   template <int KERNEL> void surface_normals();
   template <int KERNEL> void surface_curvature();
   void surface_force();
