@@ -9,7 +9,7 @@ import json
 import logging
 from pathlib import Path
 
-from .analysis.pipeline import analyze
+from .analysis.pipeline import ANALYSIS_VERSION, analyze
 from .engine.runner import run_folder
 from .rundir import generate, read_manifest
 from .scenario import Scenario
@@ -48,12 +48,17 @@ def run_only(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = Fals
 
 def run_and_analyze(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False,
                     figures_too: bool = True) -> dict:
-    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists);
+    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists; a summary
+    from an older ``ANALYSIS_VERSION`` is re-analysed from the run's dumps, which are not re-run);
     a failed run's summary carries ``failed`` (the first line of the reason)."""
     m = finished_run(sc, folder)
-    if m is not None and (folder / "summary.json").is_file():
+    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").is_file() else {}
+    if m is not None and summary.get("analysis_version") == ANALYSIS_VERSION:
         log.info("%s: reusing the %s run", folder.name, m["status"])
-        summary = json.loads((folder / "summary.json").read_text())
+    elif m is not None:
+        log.info("%s: re-analysing the %s run (analysis version %s -> %d)", folder.name, m["status"],
+                 summary.get("analysis_version", 1), ANALYSIS_VERSION)
+        summary = analyze(folder, figures_too=figures_too)
     else:
         m = run_only(sc, folder, ranks, reuse_only)
         summary = analyze(folder, figures_too=figures_too)  # a failed run's figures show how it failed

@@ -200,6 +200,39 @@ def test_regimes_of_constructed_outcomes(tmp_path):
     assert s["regime"] == "fragmentation" and s["satellites"] == 1 and s["fragments"] == 2
 
 
+def test_drops_pressed_flat_across_a_film_are_a_floc(tmp_path):
+    """The paper's model at 0.5 m/s stops its drops a film of about one spacing apart: two
+    flattened drops 2.4 spacings apart (beyond the 1.1-spacing contact cutoff, inside the
+    2.6-spacing kernel support) are a floc; the same gap between round drops is not."""
+    R = 3.0
+    A = ball(R, (-2.6, 0, 0))
+    A = A[A[:, 0] < -0.375]  # flat face at x = -0.6
+    flat = np.concatenate([A, -A])
+    mol = np.repeat([1, 2], len(A))
+    s = analyze(_one_frame(tmp_path / "flat", flat, mol, (6, 6)), figures_too=False)
+    assert s["final_gap_um"]["1-2"] == pytest.approx(1.2)  # the two faces, exactly on the lattice
+    assert s["contact_onset_us"]["1-2"] is None and s["final_penetration"]["1-2"] > 0
+    assert s["regime"] == "flocculation" and "film" in s["regime_reason"]
+    B = ball(R)
+    round_ = np.concatenate([B - [R + 0.35, 0, 0], B + [R + 0.35, 0, 0]])  # faces 0.7 um apart, not flattened
+    s = analyze(_one_frame(tmp_path / "round", round_, np.repeat([1, 2], len(B)), (6, 6)), figures_too=False)
+    assert s["final_gap_um"]["1-2"] == pytest.approx(0.7) and s["final_penetration"]["1-2"] < 0
+    assert s["regime"] == "no contact"
+
+
+def test_a_stray_particle_does_not_make_drops_touch(tmp_path):
+    """A particle of drop 2 that has crossed to drop 1's surface is part of drop 1's piece: the
+    drops, 3 um apart, have not touched."""
+    R = 2.0
+    A, B = ball(R, (-R - 1.5, 0, 0)), ball(R, (R + 1.5, 0, 0))
+    stray = np.array([[-1.5 + 0.8 * SP, 0.0, 0.0]])  # 0.8 spacings from drop 1's face
+    x = np.concatenate([A, B, stray])
+    mol = np.concatenate([np.full(len(A), 1), np.full(len(B), 2), [2]])
+    s = analyze(_one_frame(tmp_path / "stray", x, mol, (4, 4)), figures_too=False)
+    assert s["contact_onset_us"]["1-2"] is None and s["final_gap_um"]["1-2"] == pytest.approx(3.0)
+    assert s["regime"] == "no contact"
+
+
 def test_classify_prefers_fragmentation_and_names_pairs():
     out = classify(radii_um=[1, 1, 1], final_drop_counts=np.array([[10, 10, 0], [0, 0, 10]]), n_satellites=0,
                    pairs=[(1, 2), (1, 3), (2, 3)], onset_us=[0.1, np.nan, np.nan],

@@ -12,8 +12,8 @@ import itertools
 import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 
-from .clusters import CLUSTER_CUTOFF_SPACINGS, clusters
-from .contact import CONTACT_CUTOFF_SPACINGS, contact_section, zones
+from .clusters import CLUSTER_CUTOFF_SPACINGS, cluster_labels, clusters
+from .contact import CONTACT_CUTOFF_SPACINGS, contact_section, drop_bodies, zones
 
 
 class _RunAnalysis(AnalysisBase):
@@ -122,12 +122,16 @@ class ContactSections(_RunAnalysis):
     """The contact section and neck of each pair of drops per frame
     (:mod:`lammps_drops.analysis.contact`).
 
+    Contact, gap and neck count each drop's body only (the cluster, at the clusters' cutoff,
+    that holds most of the drop; :func:`lammps_drops.analysis.contact.drop_bodies`).
+
     Results, shape (frames, pairs) with ``pairs`` the list of (a, b) drop ids:
     ``contact_particles`` (both sides), ``radius_um`` (contact section), ``neck_radius_um``,
-    ``distance_um`` (between the drops' centres of mass) and ``penetration``
-    (1 - distance / (R_a + R_b), with the initial radii ``radii_um``); and ``onset_us`` per
-    pair: the time of the first analysed frame in contact (NaN if never), i.e. the onset
-    is known to within one dump interval.
+    ``gap_um`` (the smallest distance between the two bodies' particles), ``distance_um``
+    (between the drops' centres of mass) and ``penetration`` (1 - distance / (R_a + R_b),
+    with the initial radii ``radii_um``); and ``onset_us`` per pair: the time of the first
+    analysed frame in contact (NaN if never), i.e. the onset is known to within one dump
+    interval.
     """
 
     def __init__(self, universe, spacing_um: float, radii_um, cutoff_um: float | None = None, **kw):
@@ -136,6 +140,7 @@ class ContactSections(_RunAnalysis):
         self.radii_um = np.asarray(radii_um, float)
         n_drops = len(self.radii_um)
         self.cutoff_um = CONTACT_CUTOFF_SPACINGS * spacing_um if cutoff_um is None else cutoff_um
+        self.cluster_cutoff_um = CLUSTER_CUTOFF_SPACINGS * spacing_um
         self.pairs = list(itertools.combinations(range(1, n_drops + 1), 2))
 
     def _prepare(self):
@@ -144,13 +149,16 @@ class ContactSections(_RunAnalysis):
         self.results.contact_particles = np.zeros(shape, dtype=np.int64)
         self.results.radius_um = np.zeros(shape)
         self.results.neck_radius_um = np.zeros(shape)
+        self.results.gap_um = np.zeros(shape)
         self.results.distance_um = np.zeros(shape)
 
     def _single_frame(self):
         self._record_time()
         x, _, mol = self._frame()
+        body = drop_bodies(cluster_labels(x, self.cluster_cutoff_um), mol)
         for k, (a, b) in enumerate(self.pairs):
-            c = contact_section(x, mol, a, b, self.cutoff_um, self.spacing_um)
+            c = contact_section(x, mol, a, b, self.cutoff_um, self.spacing_um, body)
+            self.results.gap_um[self._frame_index, k] = c.gap_um
             self.results.contact_particles[self._frame_index, k] = c.n_a + c.n_b if c.in_contact else 0
             self.results.radius_um[self._frame_index, k] = c.radius_um
             self.results.neck_radius_um[self._frame_index, k] = c.neck_radius_um

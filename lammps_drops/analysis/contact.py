@@ -1,7 +1,10 @@
 """Contact between drops, and the zones of a velocity field, from positions and drop ids.
 
 Contact: particles of drops a and b closer than ``cutoff_um`` to a particle of the
-other drop (default 1.1 spacings, as for clusters).  The contact section's axis n is
+other drop (default 1.1 spacings, as for clusters), counting only each drop's *body*:
+its particles in the cluster that holds most of it.  A particle that has left its drop
+(a stray that crossed to the other drop, a satellite) does not make the drops touch.
+The gap between two drops is the smallest distance between their bodies' particles.  The contact section's axis n is
 the line between the two drops' centres of mass; its radius is sqrt(2 <rho^2>) +
 spacing/2, rho the distance of the contact particles from their centroid across n
 (sqrt(2 <rho^2>) is exact for points spread uniformly over a disk; the half spacing is
@@ -39,7 +42,8 @@ CONTACT_CUTOFF_SPACINGS = 1.1
 class ContactSection:
     """n_a, n_b: contact particles of each drop; radius_um and neck_radius_um (0 without contact);
     centre_um the contact centroid; axis the unit vector from a's centre of mass to b's;
-    distance_um between the two centres of mass."""
+    distance_um between the two centres of mass; gap_um between the two bodies (inf if one
+    has no particles)."""
 
     n_a: int
     n_b: int
@@ -48,6 +52,7 @@ class ContactSection:
     centre_um: np.ndarray
     axis: np.ndarray
     distance_um: float
+    gap_um: float = float("inf")
 
     @property
     def in_contact(self) -> bool:
@@ -60,19 +65,36 @@ def _disk_radius(points: np.ndarray, centre: np.ndarray, axis: np.ndarray) -> fl
     return float(np.sqrt(2.0 * np.mean(np.einsum("ij,ij->i", perp, perp)))) if len(points) else 0.0
 
 
-def contact_section(x_um, mol, a: int, b: int, cutoff_um: float, spacing_um: float) -> ContactSection:
-    """The contact between drops ``a`` and ``b`` (ids from 1) in one frame."""
+def drop_bodies(labels: np.ndarray, mol: np.ndarray) -> np.ndarray:
+    """True for each particle in its drop's body: the cluster (``labels``, one per particle)
+    holding most of the particles of its drop (``mol``, ids from 1)."""
+    body = np.zeros(len(mol), dtype=bool)
+    for m in np.unique(mol):
+        own = mol == m
+        body[own] = labels[own] == np.bincount(labels[own]).argmax()
+    return body
+
+
+def contact_section(x_um, mol, a: int, b: int, cutoff_um: float, spacing_um: float,
+                    body: np.ndarray | None = None) -> ContactSection:
+    """The contact between drops ``a`` and ``b`` (ids from 1) in one frame; ``body`` (default: every
+    particle) marks the particles that count for contact and gap (:func:`drop_bodies`)."""
     xa, xb = x_um[mol == a], x_um[mol == b]
     ca = xa.mean(axis=0)
     axis = xb.mean(axis=0) - ca
     dist = float(np.linalg.norm(axis))
     axis = axis / dist if dist > 0 else np.array([1.0, 0.0, 0.0])
+    if body is not None:
+        xa, xb = x_um[(mol == a) & body], x_um[(mol == b) & body]
+    if len(xa) == 0 or len(xb) == 0:
+        return ContactSection(0, 0, 0.0, 0.0, np.full(3, np.nan), axis, dist)
     ta, tb = cKDTree(xa), cKDTree(xb)
-    near_a = np.asarray(tb.query(xa, distance_upper_bound=cutoff_um)[0] < np.inf)
-    near_b = np.asarray(ta.query(xb, distance_upper_bound=cutoff_um)[0] < np.inf)
-    na, nb = int(near_a.sum()), int(near_b.sum())
+    da = np.asarray(tb.query(xa)[0])
+    near_a = da < cutoff_um
+    near_b = np.asarray(ta.query(xb, distance_upper_bound=cutoff_um)[0] < cutoff_um)
+    na, nb, gap = int(near_a.sum()), int(near_b.sum()), float(da.min())
     if na == 0 or nb == 0:
-        return ContactSection(na, nb, 0.0, 0.0, np.full(3, np.nan), axis, dist)
+        return ContactSection(na, nb, 0.0, 0.0, np.full(3, np.nan), axis, dist, gap)
     pts = np.concatenate([xa[near_a], xb[near_b]])
     centre = pts.mean(axis=0)
     radius = _disk_radius(pts, centre, axis) + 0.5 * spacing_um
@@ -83,7 +105,7 @@ def contact_section(x_um, mol, a: int, b: int, cutoff_um: float, spacing_um: flo
     s = s[(s >= 0) & (s < nbins * spacing_um)]
     counts = np.bincount(np.minimum((s / spacing_um).astype(int), nbins - 1), minlength=nbins)
     neck = float(np.sqrt(counts.min() * spacing_um**2 / np.pi))
-    return ContactSection(na, nb, radius, neck, centre, axis, dist)
+    return ContactSection(na, nb, radius, neck, centre, axis, dist, gap)
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,9 @@ from .trajectory import open_universe
 log = logging.getLogger(__name__)
 
 MIN_FRAGMENT_PARTICLES = 5
+#: raised whenever what the analysis measures changes, so that a study re-analyses older summaries
+#: (2: contact and gap between the drops' bodies, pressed-together flocs)
+ANALYSIS_VERSION = 2
 
 
 def _pair_energy(run_dir: Path):
@@ -73,7 +76,8 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
                        final_drop_counts=fr.results.fragment_drop_counts[last],
                        n_satellites=int(fr.results.n_satellites[-1]), pairs=ct.pairs,
                        onset_us=ct.results.onset_us, final_neck_um=ct.results.neck_radius_um[-1],
-                       final_penetration=ct.results.penetration[-1])
+                       final_penetration=ct.results.penetration[-1], final_gap_um=ct.results.gap_um[-1],
+                       film_um=scenario.numerics.support_um)
 
     v_top, c_ref = float(np.max(en.results.max_speed_mps)), scenario.eos().c0
 
@@ -97,6 +101,8 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "final_contact_radius_um": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.radius_um[-1])},
         "final_neck_radius_um": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.neck_radius_um[-1])},
         "final_penetration": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.penetration[-1])},
+        "final_gap_um": {f"{a}-{b}": finite(g) if np.isfinite(g) else None
+                         for (a, b), g in zip(ct.pairs, ct.results.gap_um[-1])},
         "max_speed_contact_mps": finite(np.nanmax(vz.results.contact_max_mps)) if np.isfinite(vz.results.contact_max_mps).any() else None,
         "mean_speed_contact_mps": finite(vz.results.contact_mean_mps[-1]),
         "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
@@ -109,8 +115,10 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "frames": int(u.trajectory.n_frames),
         "dump_interval_us": float(manifest["dt_us"]) * int(manifest["steps"]["dump"]),
         "t_end_us": float(fr.results.time_us[-1]),
+        "analysis_version": ANALYSIS_VERSION,
         "notes": {
             "cluster_cutoff_um": fr.cutoff_um,
+            "film_um": scenario.numerics.support_um,
             "contact_cutoff_um": ct.cutoff_um,
             "speeds": "at the last frame, lab frame; max_speed_contact_mps is the largest over all frames",
             "onset": "first dumped frame in contact: known to within one dump interval",

@@ -2,7 +2,8 @@
 
 Criteria, applied in this order to the last analysed frame:
 
-1. ``no contact``: no pair of drops was ever in contact (ContactSections).
+1. ``no contact``: no pair of drops was ever in contact (ContactSections) and none is
+   pressed together at the end (below).
 2. ``fragmentation``: there is at least one satellite (a fragment smaller than half
    the smallest initial drop), or more fragments than initial drops.
 3. A drop *belongs* to the fragment holding most of its particles.  A pair of drops
@@ -12,12 +13,19 @@ Criteria, applied in this order to the last analysed frame:
    liquid joins over a wide bridge and the drops have moved into one another (two
    equal drops merged into one sphere reach 0.53).  Otherwise they are
    *flocculated*: touching, flattened at the contact, each keeping its place.
+   Two drops in different fragments are also *flocculated* when *pressed together*
+   across a film: the gap between their bodies is below the kernel support ``film_um``
+   (their particles still push on one another) and their penetration is above 0 (their
+   centres are closer than R_a + R_b: they have flattened against each other).  The
+   paper's model makes such a film: at 0.5 m/s its drops stop 1.0-1.25 spacings apart
+   at every resolution tried, so whether the 1.1-spacing contact cutoff is crossed is
+   a matter of the last hundredth of a spacing, not of the outcome.
    ``coalescence`` if any pair is coalesced, else ``flocculation`` if any pair is
    flocculated.  (Both, because at a few spacings per radius the neck of two spheres
    touching at a point already measures 0.3-0.5 R, see contact.py, and penetration
    alone cannot tell a flat contact from a merger of unequal drops.)
-4. ``bouncing/separation``: drops touched at some time but no two share a fragment
-   at the end.
+4. ``bouncing/separation``: drops touched at some time but at the end no two share a
+   fragment or are pressed together.
 """
 from __future__ import annotations
 
@@ -38,27 +46,35 @@ class Outcome:
 
 
 def classify(*, radii_um, final_drop_counts: np.ndarray, n_satellites: int, pairs, onset_us,
-             final_neck_um, final_penetration) -> Outcome:
+             final_neck_um, final_penetration, final_gap_um=None, film_um: float = 0.0) -> Outcome:
     """Regime from: drop radii (um); particles of each drop in each final fragment (k, n_drops);
     the number of final satellites; the pair list (a, b) with ids from 1, each pair's contact
-    onset (NaN: never), final neck radius (um) and final penetration."""
+    onset (NaN: never), final neck radius (um), final penetration and final gap between the
+    drops' bodies (um; None: not known, no pair counts as pressed); ``film_um`` the largest gap
+    across which two flattened drops count as pressed together (the kernel support, um)."""
     radii = np.asarray(radii_um, float)
     n_drops = len(radii)
     counts = np.asarray(final_drop_counts).reshape(-1, n_drops)
     onset = np.asarray(onset_us, float)
+    pen = np.asarray(final_penetration, float)
+    gap = np.full(len(pairs), np.inf) if final_gap_um is None else np.asarray(final_gap_um, float)
+    pressed = (gap < film_um) & (pen > 0.0)
     home = counts.argmax(axis=0) if len(counts) else np.full(n_drops, -1)
-    verdict = {}
+    verdict, film = {}, []
     for k, (a, b) in enumerate(pairs):
         key = f"{a}-{b}"
-        if np.isnan(onset[k]):
-            verdict[key] = "never touched"
-        elif home[a - 1] == home[b - 1] and home[a - 1] >= 0:
+        if home[a - 1] == home[b - 1] and home[a - 1] >= 0 and not np.isnan(onset[k]):
             wide = final_neck_um[k] >= NECK_RATIO * min(radii[a - 1], radii[b - 1])
-            verdict[key] = "coalesced" if wide and final_penetration[k] >= PENETRATION else "flocculated"
+            verdict[key] = "coalesced" if wide and pen[k] >= PENETRATION else "flocculated"
+        elif pressed[k]:
+            verdict[key] = "flocculated"
+            film.append(key)
+        elif np.isnan(onset[k]):
+            verdict[key] = "never touched"
         else:
             verdict[key] = "separate"
     n_frag = len(counts)
-    if np.all(np.isnan(onset)):
+    if np.all(np.isnan(onset)) and not pressed.any():
         return Outcome("no contact", "no pair of drops came within the contact cutoff", verdict)
     if n_satellites > 0 or n_frag > n_drops:
         return Outcome("fragmentation", f"{n_frag} fragments from {n_drops} drops, {n_satellites} satellite(s)",
@@ -67,7 +83,10 @@ def classify(*, radii_um, final_drop_counts: np.ndarray, n_satellites: int, pair
         return Outcome("coalescence", f"neck >= {NECK_RATIO} x the smaller radius and penetration >= {PENETRATION} for "
                        + ", ".join(k for k, v in verdict.items() if v == "coalesced"), verdict)
     if "flocculated" in verdict.values():
-        return Outcome("flocculation", f"drops share a fragment, necks below {NECK_RATIO} x the smaller radius "
-                       f"or penetration below {PENETRATION}",
-                       verdict)
-    return Outcome("bouncing/separation", "drops touched, then no two shared a fragment", verdict)
+        shared = [k for k, v in verdict.items() if v == "flocculated" and k not in film]
+        why = ([f"{', '.join(shared)} share a fragment, necks below {NECK_RATIO} x the smaller radius or "
+                f"penetration below {PENETRATION}"] if shared else []) + \
+              ([f"{', '.join(film)} pressed together across a film under {film_um:.3g} um"] if film else [])
+        return Outcome("flocculation", "; ".join(why), verdict)
+    return Outcome("bouncing/separation", "drops touched, then none share a fragment or are pressed together",
+                   verdict)
