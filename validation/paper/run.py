@@ -107,7 +107,13 @@ def _bridge_time(folder: Path) -> float | None:
 
 def observe(name: str, folder: Path, summary: dict) -> dict:
     onsets = [v for v in summary["contact_onset_us"].values() if v is not None]
+    spacing = read_manifest(folder)["spacing_um"]
+    gaps = {k: g for k, g in summary.get("final_gap_um", {}).items() if g is not None}
+    close = min(gaps, key=gaps.get) if gaps else None
     return {"regime": summary["regime"], "contact_us": min(onsets) if onsets else None,
+            "spacing_um": spacing, "closest_pair": close,
+            "gap_sp": gaps[close] / spacing if close else None,
+            "penetration": summary["final_penetration"][close] if close else None,
             "bridge_us": _bridge_time(folder), "speeds": _velocity_at(folder, PAPER[name].speeds_at_us),
             "fragments": summary["fragments"], "satellites": summary["satellites"],
             "particles": summary["particles"], "wall_s": read_manifest(folder).get("lammps_wall_s"),
@@ -189,6 +195,9 @@ def report(res: dict) -> str:
                      _agree(sp["interior_mps"], pc.interior_mps)),
                     (f"{pc.contact_label} speed (mean; max)", _fmt(pc.contact_mps),
                      f"{_fmt(sp['contact_mps'])}; {_fmt(sp['contact_max_mps'])}", _agree(sp["contact_mps"], pc.contact_mps)),
+                    ("closest drops at the end: gap (spacings); penetration", "-",
+                     f"{o['closest_pair']}: {_fmt(o['gap_sp'])}; {_fmt(o['penetration'], digits=2)}"
+                     if o.get("closest_pair") else "-", "-"),
                     ("fragments, satellites at the end", "ligaments, satellites" if name == "fragmentation" else "-",
                      f"{o['fragments']}, {o['satellites']}", "-"),
                     ("particles; LAMMPS wall time (ranks); analysis", f"{PAPER_PARTICLES}",
@@ -243,6 +252,7 @@ def convergence(res: dict) -> list[str]:
     getters = {"regime": lambda o: o["regime"], "first contact (us)": lambda o: o["contact_us"],
                "bridge (us)": lambda o: o["bridge_us"], "interior speed (m/s)": lambda o: o["speeds"]["interior_mps"],
                "contact-zone speed, mean (m/s)": lambda o: o["speeds"]["contact_mps"],
+               "closest drops' gap at the end (spacings)": lambda o: o.get("gap_sp"),
                "fragments": lambda o: o["fragments"], "satellites": lambda o: o["satellites"]}
     L = ["## Resolution study: does each observable converge?", "",
          "'never': the run did not reach it.  Converged: the two finest scales that ran agree within 10 % "
@@ -295,6 +305,13 @@ def discussion(res: dict) -> list[str]:
             if o["regime"] != pc.regime:
                 line += (f" No sensitivity runs were made at {top:g} x, so which setting would recover the paper's "
                          "regime there is not known.")
+        coarse = [s for s in done if res["cases"][f"{name}@{s:g}"]["regime"] != pc.regime]
+        if coarse and len(done) > 2 and all(res["cases"][f"{name}@{s:g}"]["regime"] == pc.regime for s in done[-2:]):
+            across = ", ".join(f"{min(DIAMETERS_UM) / res['cases'][f'{name}@{s:g}']['spacing_um']:.1f} at {s:g} x"
+                               for s in done)
+            line += (f" The presets miss the paper's regime only at {', '.join(f'{s:g}' for s in coarse)} x, where "
+                     f"the drops are least resolved (spacings across the {min(DIAMETERS_UM):g} um drop: {across}): "
+                     "the difference is resolution, and the presets recover the paper's regime from the next scale up.")
         if len(done) > 1:
             vals = [res["cases"][f"{name}@{s:g}"]["speeds"]["interior_mps"] for s in done]
             regimes = [res["cases"][f"{name}@{s:g}"]["regime"] for s in done]
@@ -305,6 +322,18 @@ def discussion(res: dict) -> list[str]:
                         " (the regime still changes with the resolution: not converged)")
                      + ".")
         L.append(line)
+    floc = [(s, res["cases"].get(f"flocculation@{s:g}")) for s in scales]
+    floc = [(s, o) for s, o in floc if o and o.get("gap_sp") is not None]
+    if floc:
+        g = [o["gap_sp"] for _, o in floc]
+        L.append("- **flocculation**: at the end the closest drops are "
+                 + "; ".join(f"{o['gap_sp']:.3g} spacings ({o['gap_sp'] * o['spacing_um']:.2g} um) apart with "
+                             f"penetration {o['penetration']:.2g} at {s:g} x" for s, o in floc)
+                 + f": a film of {min(g):.3g}-{max(g):.3g} spacings, i.e. of the kernel's making, which thins in um as the "
+                 "resolution grows, with the drops flattened against it (penetration > 0: their centres are closer than "
+                 "the sum of their radii).  That film sits at the 1.1-spacing contact cutoff, so whether a pair counts "
+                 "as touching is settled by hundredths of a spacing; the regime rule therefore counts two flattened "
+                 "drops closer than the kernel support as pressed together, a floc (lammps_drops/analysis/regime.py).")
     touching = [s for s in scales for n in PAPER if res["cases"].get(f"{n}@{s:g}")
                 and res["cases"][f"{n}@{s:g}"]["contact_us"] == 0.0]
     if touching:
@@ -314,7 +343,7 @@ def discussion(res: dict) -> list[str]:
         if pc.contact_us is None:
             continue
         v = preset(name).drops[0].speed_mps
-        L.append(f"- **{name}**: our first contact is the first particle pair of two drops within 1.1 spacings; the "
+        L.append(f"- **{name}**: our first contact is the first particle pair of two drops' bodies within 1.1 spacings; the "
                  f"paper's {pc.contact_us:g} us is when a flat circular section is seen.  Drops moving to the origin at "
                  f"{v:g} m/s close at up to {2 * v:g} m/s, so the paper's time implies an initial gap of up to "
                  f"{2 * v * pc.contact_us:.2g} um, which it does not state; ours is 1 um (the sensitivity rows vary it).")
