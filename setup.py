@@ -77,7 +77,7 @@ plugin = Extension(
         "lammps_drops/engine/src/dropsplugin.cpp",
     ],
     language="c++",
-    extra_compile_args=["-std=c++17", "-O3", "-fPIC"] + os.environ.get("LAMMPS_DROPS_CXXFLAGS", "").split(),
+    extra_compile_args=["-std=c++17", "-O3", "-fPIC", "-fno-math-errno", "-fno-trapping-math"] + os.environ.get("LAMMPS_DROPS_CXXFLAGS", "").split(),
     # no liblammps on the link line: its symbols come from the host process
 )
 

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 
@@ -111,6 +112,14 @@ namespace {
 template <int KERNEL> struct Kernel;
 
 template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
+  static inline void fw(double s, double iH, double &f, double &w)
+  {
+    const double t = 1.0 - s;
+    const double iH3 = iH * iH * iH;
+    const double t2 = t * t;
+    f = -315.0 / (4.0 * PI) * iH3 * iH * iH * t2;
+    w = 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t2 * t;
+  }
   static inline double f(double s, double iH5) { const double t = 1.0 - s; return -315.0 / (4.0 * PI) * iH5 * t * t; }
   static inline double w(double s, double iH3)
   {
@@ -120,6 +129,14 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
 };
 
 template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
+  static inline void fw(double s, double iH, double &f, double &w)
+  {
+    const double t = 1.0 - s;
+    const double iH3 = iH * iH * iH;
+    const double t3 = t * t * t;
+    f = -210.0 / PI * iH3 * iH * iH * t3;
+    w = 21.0 / (2.0 * PI) * iH3 * t3 * t * (1.0 + 4.0 * s);
+  }
   static inline double f(double s, double iH5) { const double t = 1.0 - s; return -210.0 / PI * iH5 * t * t * t; }
   static inline double w(double s, double iH3)
   {
@@ -131,6 +148,21 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
 
 template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
   // q = 2s; sigma = 8/(pi H^3); F = sigma 4/H^2 (-3 + 2.25 q) (q < 1), -sigma 3/H^2 (2 - q)^2 / q
+  static inline void fw(double s, double iH, double &f, double &w)
+  {
+    // both pieces, then a select: no branch, so the caller's loop vectorises
+    const double q = 2.0 * s;
+    const double sigma = 8.0 / PI * iH * iH * iH;
+    const double c = sigma * iH * iH;
+    const double u = 2.0 - q;
+    const double f_in = c * 4.0 * (-3.0 + 2.25 * q);
+    const double w_in = sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double f_out = -c * 3.0 * u * u / q;
+    const double w_out = sigma * 0.25 * u * u * u;
+    const bool inner = q < 1.0;
+    f = inner ? f_in : f_out;
+    w = inner ? w_in : w_out;
+  }
   static inline double f(double s, double iH5)
   {
     const double q = 2.0 * s;
@@ -148,6 +180,23 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
     return sigma * 0.25 * u * u * u;
   }
 };
+
+// pass 2 of the pair loop over n neighbour slots of one atom: F = (dW/dr)/r and W, and
+// with av the Monaghan (1992) artificial viscosity term of approaching pairs (mu_ij = 0
+// for dv.dr >= 0, which adds exactly 0).  Plain arrays and no branches: it vectorises.
+template <int KERNEL>
+void kernel_block(int n, const double *__restrict rsq, const double *__restrict dvdr, const double *__restrict csum,
+                  const double *__restrict rhosum, double iH, double hs, bool av, double alpha, double beta,
+                  double *__restrict wfd, double *__restrict w, double *__restrict avterm)
+{
+  for (int k = 0; k < n; k++) Kernel<KERNEL>::fw(std::sqrt(rsq[k]) * iH, iH, wfd[k], w[k]);
+  if (!av) return;
+  const double eps = 0.01 * hs * hs;
+  for (int k = 0; k < n; k++) {
+    const double muij = hs * std::min(dvdr[k], 0.0) / (rsq[k] + eps);
+    avterm[k] = (-alpha * csum[k] * muij + 2.0 * beta * muij * muij) / rhosum[k];
+  }
+}
 }    // namespace
 
 /* ----------------------------------------------------------------------
@@ -390,21 +439,22 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   if (store_state) store_evaluated_state();
 
   const int nall = atom->nlocal + atom->nghost;
+  const bool one_type = (atom->ntypes == 1);    // type-pair constants are loop constants
   eos_peratom(nall);
   if (courant_max > 0.0) check_courant(atom->nlocal);
 
   switch (kernel) {
     case KERNEL_LUCY:
       if (tension_sigma > 0.0) surface_geometry<KERNEL_LUCY>();
-      pair_loop<KERNEL_LUCY>();
+      one_type ? pair_loop<KERNEL_LUCY, true>() : pair_loop<KERNEL_LUCY, false>();
       break;
     case KERNEL_WENDLAND:
       if (tension_sigma > 0.0) surface_geometry<KERNEL_WENDLAND>();
-      pair_loop<KERNEL_WENDLAND>();
+      one_type ? pair_loop<KERNEL_WENDLAND, true>() : pair_loop<KERNEL_WENDLAND, false>();
       break;
     default:
       if (tension_sigma > 0.0) surface_geometry<KERNEL_CUBIC>();
-      pair_loop<KERNEL_CUBIC>();
+      one_type ? pair_loop<KERNEL_CUBIC, true>() : pair_loop<KERNEL_CUBIC, false>();
   }
   if (tension_sigma > 0.0) surface_force();
 
@@ -560,20 +610,20 @@ void PairSPHTabEOS::surface_force()
    the pair loop (docs/equations.md, "Rates"), one instance per kernel
 ------------------------------------------------------------------------- */
 
-template <int KERNEL> void PairSPHTabEOS::pair_loop()
+template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
 {
   using K = Kernel<KERNEL>;
-  double **x = atom->x;
-  double **f = atom->f;
-  double **vest = atom->vest;
-  const double *rho = atom->rho;
-  double *drho = atom->drho;
-  double *desph = atom->desph;
-  const int *type = atom->type;
   const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const double *m = pmass;    // per-atom mass, owned and ghost
-  const double *vol = pvol;   // m / rho
+  const int *type = atom->type;
+
+  // everything the loop reads of atom j in one 96-byte record, and what it adds to j
+  // in one 64-byte record: a neighbour costs two or three cache lines, not eleven
+  // separate arrays (and no x[j] / vest[j] pointer loads)
+  pack_pair_atoms(nall);
+  const PairAtom *pa = patom.data();
+  PairAcc *acc = pacc.data();
 
   const bool do_av = (alpha != 0.0 || beta != 0.0);
   const bool do_morris = (mu_visc != 0.0);
@@ -586,59 +636,50 @@ template <int KERNEL> void PairSPHTabEOS::pair_loop()
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  // per-i scratch: one slot per listed neighbour.  Lists longer than BLOCK_NEIGHBOURS on
+  // average go through the three-pass loop (its vectorised square roots and divisions pay
+  // for the scratch round trip only then: validation/performance/REPORT.md)
+  int maxj = 0;
+  bigint nsum = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    maxj = std::max(maxj, numneigh[ilist[ii]]);
+    nsum += numneigh[ilist[ii]];
+  }
+  const bool blocked = (inum > 0) && (nsum >= static_cast<bigint>(BLOCK_NEIGHBOURS) * inum);
+  if (static_cast<int>(pscratch.size()) < NSCRATCH * maxj) pscratch.resize(NSCRATCH * maxj);
+  if (static_cast<int>(pjidx.size()) < maxj) pjidx.resize(maxj);
+  int *__restrict jl = pjidx.data();
+  double *__restrict sdx = pscratch.data();
+  double *__restrict sdy = sdx + maxj;
+  double *__restrict sdz = sdy + maxj;
+  double *__restrict srsq = sdz + maxj;
+  double *__restrict sdvdr = srsq + maxj;
+  double *__restrict swfd = sdvdr + maxj;
+  double *__restrict sw = swfd + maxj;
+  double *__restrict sav = sw + maxj;
+  double *__restrict scsum = sav + maxj;
+  double *__restrict srhosum = scsum + maxj;
+
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
-    const double vxi = vest[i][0], vyi = vest[i][1], vzi = vest[i][2];
-    const int itype = type[i];
-    const double mi = m[i];
-    const double voli = vol[i];
-    const double rhoi = rho[i];
-    const double pri = p_over_rho2[i];
-    const double ci = csound[i];
-    const double Ri = astress[i];
+    const PairAtom &ai = pa[i];
+    const int itype = ONETYPE ? 1 : type[i];
     const double *cutsqi = cutsq[itype];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
 
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = xi - x[j][0];
-      const double dy = yi - x[j][1];
-      const double dz = zi - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const int jtype = type[j];
-      if (rsq >= cutsqi[jtype]) continue;
-
-      const double iH = inv_cut[itype][jtype];
-      const double iH2 = iH * iH;
-      const double r = std::sqrt(rsq);
-      const double s = r * iH;
-      const double wfd = K::f(s, iH2 * iH2 * iH);
-      const double mj = m[j];
-      const double rhoj = rho[j];
-
-      const double dvx = vxi - vest[j][0];
-      const double dvy = vyi - vest[j][1];
-      const double dvz = vzi - vest[j][2];
-      const double dvdr = dx * dvx + dy * dvy + dz * dvz;
-
-      double pterm = pri + p_over_rho2[j];
-
-      // Monaghan (1992) artificial viscosity, approaching pairs only
-      if (do_av && dvdr < 0.0) {
-        const double hs = hsmooth[itype][jtype];
-        const double muij = hs * dvdr / (rsq + 0.01 * hs * hs);
-        pterm += (-alpha * (ci + csound[j]) * muij + 2.0 * beta * muij * muij) / (rhoi + rhoj);
-      }
+    // the pair's forces, rates and the share of j, given its kernel values and AV term
+    auto interact = [&](int j, int jtype, double dx, double dy, double dz, double dvdr, double wfd, double w,
+                        double av) {
+      const PairAtom &aj = pa[j];
+      double pterm = ai.pr + aj.pr + av;
 
       // Monaghan (2000) artificial stress: (R_i + R_j) (W(r)/W(dp))^n
       if (do_astress) {
-        const double Rij = Ri + astress[j];
+        const double Rij = ai.R + aj.R;
         if (Rij != 0.0) {
-          const double fw = K::w(s, iH2 * iH) * inv_wdp[itype][jtype];
+          const double fw = w * inv_wdp[itype][jtype];
           double fwn;
           if (astress_n == 4.0) {
             const double fw2 = fw * fw;
@@ -650,12 +691,14 @@ template <int KERNEL> void PairSPHTabEOS::pair_loop()
         }
       }
 
-      const double mimj = mi * mj;
-      const double fpair = -mimj * pterm * wfd;
+      const double fpair = -ai.m * aj.m * pterm * wfd;
       double deltaE = fpair * dvdr;
       double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
       if (do_morris) {
-        const double fvisc = two_mu * voli * vol[j] * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
+        const double dvx = ai.vx - aj.vx;
+        const double dvy = ai.vy - aj.vy;
+        const double dvz = ai.vz - aj.vz;
+        const double fvisc = two_mu * ai.vol * aj.vol * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
         fx += dvx * fvisc;
         fy += dvy * fvisc;
         fz += dvz * fvisc;
@@ -667,33 +710,139 @@ template <int KERNEL> void PairSPHTabEOS::pair_loop()
       fyi += fy;
       fzi += fz;
       const double vw = dvdr * wfd;
-      drhoi += mj * vw;
+      drhoi += aj.m * vw;
       desphi += deltaE;
 
       double ddj = 0.0;
       if (do_delta) {
         // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
-        const double k = delta_pre[itype][jtype] * wfd * (rhoi - rhoj);
-        drhoi += k * vol[j];
-        ddj = -k * voli;
+        const double kd = delta_pre[itype][jtype] * wfd * (ai.rho - aj.rho);
+        drhoi += kd * aj.vol;
+        ddj = -kd * ai.vol;
       }
 
       if (newton_pair || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
-        drho[j] += mi * vw + ddj;
-        desph[j] += deltaE;
+        PairAcc &cj = acc[j];
+        cj.fx -= fx;
+        cj.fy -= fy;
+        cj.fz -= fz;
+        cj.drho += ai.m * vw + ddj;
+        cj.desph += deltaE;
       }
 
       if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
+    };
+
+    if (!blocked) {
+      // short lists: each pair in one go
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const PairAtom &aj = pa[j];
+        const double dx = ai.x - aj.x;
+        const double dy = ai.y - aj.y;
+        const double dz = ai.z - aj.z;
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const int jtype = ONETYPE ? 1 : type[j];
+        if (rsq >= cutsqi[jtype]) continue;
+        const double dvdr = dx * (ai.vx - aj.vx) + dy * (ai.vy - aj.vy) + dz * (ai.vz - aj.vz);
+        const double iH = inv_cut[itype][jtype];
+        double wfd, w, av = 0.0;
+        K::fw(std::sqrt(rsq) * iH, iH, wfd, w);
+        if (do_av && dvdr < 0.0) {    // the same term as kernel_block's, for approaching pairs
+          const double hs = hsmooth[itype][jtype];
+          const double muij = hs * dvdr / (rsq + 0.01 * hs * hs);
+          av = (-alpha * (ai.c + aj.c) * muij + 2.0 * beta * muij * muij) / (ai.rho + aj.rho);
+        }
+        interact(j, jtype, dx, dy, dz, dvdr, wfd, w, av);
+      }
+    } else {
+      // long lists in three passes; pass 1: the neighbours inside the cutoff
+      int n = 0;
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const PairAtom &aj = pa[j];
+        const double dx = ai.x - aj.x;
+        const double dy = ai.y - aj.y;
+        const double dz = ai.z - aj.z;
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const int jtype = ONETYPE ? 1 : type[j];
+        if (rsq >= cutsqi[jtype]) continue;
+        jl[n] = j;
+        sdx[n] = dx;
+        sdy[n] = dy;
+        sdz[n] = dz;
+        srsq[n] = rsq;
+        sdvdr[n] = dx * (ai.vx - aj.vx) + dy * (ai.vy - aj.vy) + dz * (ai.vz - aj.vz);
+        scsum[n] = ai.c + aj.c;
+        srhosum[n] = ai.rho + aj.rho;
+        sav[n] = 0.0;
+        n++;
+      }
+      // pass 2: kernel and AV over contiguous slots, vectorised
+      if (ONETYPE) {
+        kernel_block<KERNEL>(n, srsq, sdvdr, scsum, srhosum, inv_cut[itype][1], hsmooth[itype][1], do_av, alpha,
+                             beta, swfd, sw, sav);
+      } else {
+        for (int k = 0; k < n; k++) {
+          const int jt = type[jl[k]];
+          kernel_block<KERNEL>(1, srsq + k, sdvdr + k, scsum + k, srhosum + k, inv_cut[itype][jt],
+                               hsmooth[itype][jt], do_av, alpha, beta, swfd + k, sw + k, sav + k);
+        }
+      }
+      // pass 3: the rest of each pair
+      for (int k = 0; k < n; k++)
+        interact(jl[k], ONETYPE ? 1 : type[jl[k]], sdx[k], sdy[k], sdz[k], sdvdr[k], swfd[k], sw[k], sav[k]);
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
-    drho[i] += drhoi;
-    desph[i] += desphi;
+
+    PairAcc &ci = acc[i];
+    ci.fx += fxi;
+    ci.fy += fyi;
+    ci.fz += fzi;
+    ci.drho += drhoi;
+    ci.desph += desphi;
   }
+
+  double **f = atom->f;
+  double *drho = atom->drho;
+  double *desph = atom->desph;
+  for (int i = 0; i < nall; i++) {
+    f[i][0] += acc[i].fx;
+    f[i][1] += acc[i].fy;
+    f[i][2] += acc[i].fz;
+    drho[i] += acc[i].drho;
+    desph[i] += acc[i].desph;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the pair loop's copy of each atom's state (owned and ghost), zeroed accumulators
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::pack_pair_atoms(int nall)
+{
+  if (static_cast<int>(patom.size()) < nall) {
+    patom.resize(nall);
+    pacc.resize(nall);
+  }
+  double **x = atom->x;
+  double **vest = atom->vest;
+  const double *rho = atom->rho;
+  for (int i = 0; i < nall; i++) {
+    PairAtom &a = patom[i];
+    a.x = x[i][0];
+    a.y = x[i][1];
+    a.z = x[i][2];
+    a.vx = vest[i][0];
+    a.vy = vest[i][1];
+    a.vz = vest[i][2];
+    a.m = pmass[i];
+    a.vol = pvol[i];
+    a.rho = rho[i];
+    a.pr = p_over_rho2[i];
+    a.c = csound[i];
+    a.R = astress[i];
+  }
+  std::memset(static_cast<void *>(pacc.data()), 0, sizeof(PairAcc) * nall);
 }
 
 /* ----------------------------------------------------------------------
@@ -1144,5 +1293,6 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 
 double PairSPHTabEOS::memory_usage()
 {
-  return 8.0 * nmax * sizeof(double) + coef.size() * sizeof(double);
+  return 8.0 * nmax * sizeof(double) + coef.size() * sizeof(double) +
+         patom.capacity() * sizeof(PairAtom) + pacc.capacity() * sizeof(PairAcc);
 }

@@ -106,7 +106,21 @@ class PairSPHTabEOS : public Pair {
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();
   void check_courant(int nlocal);
-  template <int KERNEL> void pair_loop();
+  template <int KERNEL, bool ONETYPE> void pair_loop();
+  // the pair loop's packed per-atom state and accumulators (owned + ghost)
+  struct PairAtom {
+    double x, y, z, vx, vy, vz, m, vol, rho, pr, c, R;    // pr = P/rho^2, R artificial stress
+  };
+  struct alignas(64) PairAcc {
+    double fx, fy, fz, drho, desph;
+  };
+  std::vector<PairAtom> patom;
+  std::vector<PairAcc> pacc;
+  static constexpr int NSCRATCH = 10;    // per-neighbour scratch rows of the pair loop
+  static constexpr int BLOCK_NEIGHBOURS = 32;    // mean half-list length from which it is blocked
+  std::vector<double> pscratch;
+  std::vector<int> pjidx;
+  void pack_pair_atoms(int nall);
   void store_evaluated_state();
   void swap_in_stored_state(int nall, std::vector<double> &saved);
   double kernel_w(double r, double h) const;
