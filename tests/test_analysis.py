@@ -251,6 +251,34 @@ def test_classify_prefers_fragmentation_and_names_pairs():
 
 # ----------------------------------------------------------------------------- files
 
+def test_frame_cache_changes_nothing(tmp_path, monkeypatch):
+    """The parsed-frame cache of open_universe serves the figures' and the results file's
+    passes: the same summary and the same results.h5 arrays as re-reading the dump."""
+    import h5py
+
+    from lammps_drops.analysis import trajectory
+
+    A, B = ball(2.0, (-2.3, 0, 0)), ball(2.0, (2.3, 0, 0))
+    x0 = np.concatenate([A, B])
+    rng = np.random.default_rng(1)
+    frames = [(x0 + 0.05 * k, rng.normal(size=x0.shape), rng.uniform(size=len(x0))) for k in range(4)]
+    mol = np.repeat([1, 2], [len(A), len(B)])
+    cached = analyze(synthetic_run(tmp_path / "cached", frames, mol, (4.0, 4.0)))
+    u = open_universe(tmp_path / "cached")
+    for _ in u.trajectory:
+        pass
+    assert len(u.trajectory._frame_cache) == 4  # every frame parsed once and kept
+    monkeypatch.setattr(trajectory, "CACHE_BYTES", 0)
+    plain = analyze(synthetic_run(tmp_path / "plain", frames, mol, (4.0, 4.0)))
+    assert {k: v for k, v in cached.items() if k != "run_dir"} == {k: v for k, v in plain.items() if k != "run_dir"}
+    with h5py.File(tmp_path / "cached" / "results.h5") as f, h5py.File(tmp_path / "plain" / "results.h5") as g:
+        for key in ("particles/trajectory/position/value", "particles/trajectory/velocity/value",
+                    "observables/p/value", "analysis/contact/gap_um"):
+            assert np.array_equal(f[key][()], g[key][()]), key
+    assert (tmp_path / "cached" / "figures" / "snapshots.png").read_bytes() == \
+        (tmp_path / "plain" / "figures" / "snapshots.png").read_bytes()
+
+
 def test_results_h5_reads_back_in_mdanalysis(tmp_path):
     import h5py
     import MDAnalysis as mda

@@ -89,9 +89,9 @@ def contact_section(x_um, mol, a: int, b: int, cutoff_um: float, spacing_um: flo
     if len(xa) == 0 or len(xb) == 0:
         return ContactSection(0, 0, 0.0, 0.0, np.full(3, np.nan), axis, dist)
     ta, tb = cKDTree(xa), cKDTree(xb)
-    da = np.asarray(tb.query(xa)[0])
+    da = np.asarray(tb.query(xa, workers=-1)[0])
     near_a = da < cutoff_um
-    near_b = np.asarray(ta.query(xb, distance_upper_bound=cutoff_um)[0] < cutoff_um)
+    near_b = np.asarray(ta.query(xb, distance_upper_bound=cutoff_um, workers=-1)[0] < cutoff_um)
     na, nb, gap = int(near_a.sum()), int(near_b.sum()), float(da.min())
     if na == 0 or nb == 0:
         return ContactSection(na, nb, 0.0, 0.0, np.full(3, np.nan), axis, dist, gap)
@@ -118,17 +118,17 @@ class Zones:
 def zones(x_um, mol, spacing_um: float, support_um: float) -> Zones:
     """Boolean masks of the contact zone, the free surface and the interior (see the module text)."""
     tree = cKDTree(x_um)
-    counts = tree.query_ball_point(x_um, support_um, return_length=True)
+    counts = tree.query_ball_point(x_um, support_um, return_length=True, workers=-1)  # all cores
     bulk = np.percentile(counts, 90)
     surface = counts < 0.8 * bulk
     contact = np.zeros(len(x_um), dtype=bool)
     for m in np.unique(mol):
         own, other = mol == m, mol != m
         if other.any():
-            d = cKDTree(x_um[other]).query(x_um[own], distance_upper_bound=2.0 * spacing_um)[0]
+            d = cKDTree(x_um[other]).query(x_um[own], distance_upper_bound=2.0 * spacing_um, workers=-1)[0]
             contact[np.flatnonzero(own)[d < np.inf]] = True
     if surface.any():
-        dist_surface = cKDTree(x_um[surface]).query(x_um)[0]
+        dist_surface = cKDTree(x_um[surface]).query(x_um, workers=-1)[0]
     else:
         dist_surface = np.full(len(x_um), np.inf)
     interior = (dist_surface > 2.0 * spacing_um) & ~contact

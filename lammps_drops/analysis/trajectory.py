@@ -9,6 +9,7 @@ for comparisons at round-off level.  Times are in us (the run's dt is passed in)
 """
 from __future__ import annotations
 
+import functools
 import json
 import warnings
 from dataclasses import dataclass
@@ -40,6 +41,52 @@ def _simulation_coordinates(ts):
     return ts
 
 
+#: the most memory the frame cache of :func:`open_universe` holds (bytes); frames beyond it are re-read
+CACHE_BYTES = 1 << 30
+
+
+@functools.lru_cache(maxsize=None)
+def _cached_dump_reader():
+    """MDAnalysis's LAMMPSDUMP reader with a cache of the parsed frames: the analysis pass, the
+    figures and the results file each go through the trajectory, and parsing the text dump is
+    most of an analysis's time (0.24 s per frame of 26,541 atoms).  The cache holds copies of
+    what the parser filled in (before on-the-fly transformations) up to ``CACHE_BYTES``."""
+    from MDAnalysis.coordinates.LAMMPS import DumpReader
+
+    class CachedDumpReader(DumpReader):
+        format = "LAMMPSDROPSDUMP"  # a name of its own, so that MDAnalysis's LAMMPSDUMP stays as it is
+
+        def __init__(self, *args, **kwargs):
+            self._frame_cache, self._cached_bytes = {}, 0
+            super().__init__(*args, **kwargs)
+
+        def _read_next_timestep(self):
+            ts = self.ts
+            k = ts.frame + 1
+            hit = self._frame_cache.get(k)
+            if hit is not None:
+                pos, vel, dims, data = hit
+                ts.frame = k
+                ts.positions = pos
+                ts.velocities = vel
+                ts.dimensions = dims
+                ts.data = {key: (v.copy() if isinstance(v, np.ndarray) else v) for key, v in data.items()}
+                return ts
+            offsets = getattr(self, "_offsets", None)  # None while the reader is being set up
+            if offsets is not None and 0 <= k < len(offsets) and self._file.tell() != offsets[k]:
+                self._file.seek(offsets[k])  # after frames served from the cache
+            ts = super()._read_next_timestep()
+            size = ts.positions.nbytes * 2 + sum(v.nbytes for v in ts.data.values() if isinstance(v, np.ndarray))
+            if self._cached_bytes + size <= CACHE_BYTES:
+                self._frame_cache[k] = (ts.positions.copy(), ts.velocities.copy(), np.array(ts.dimensions),
+                                        {key: (v.copy() if isinstance(v, np.ndarray) else v)
+                                         for key, v in ts.data.items()})
+                self._cached_bytes += size
+            return ts
+
+    return CachedDumpReader
+
+
 def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact: bool = True):
     """An MDAnalysis Universe over the run folder's dump; ``ts.time`` in us.
 
@@ -54,7 +101,7 @@ def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact
     cols = EXTRA_COLUMNS + (EXACT_COLUMNS if exact else [])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # MDAnalysis warns about guessed attributes
-        u = mda.Universe(str(run_dir / "particles.data"), str(traj), format="LAMMPSDUMP",
+        u = mda.Universe(str(run_dir / "particles.data"), str(traj), format=_cached_dump_reader(),
                          atom_style=DATA_ATOM_STYLE, additional_columns=cols, dt=_dt_us(run_dir))
     if exact:
         u.trajectory.add_transformations(_simulation_coordinates)
