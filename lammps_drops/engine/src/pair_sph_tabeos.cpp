@@ -378,6 +378,21 @@ template <typename PerAtom, typename PerPair> void PairSPHTabEOS::each_pair(PerA
 
 void PairSPHTabEOS::reinit_density()
 {
+  switch (kernel) {
+    case KERNEL_LUCY:
+      reinit_density_k<KERNEL_LUCY>();
+      break;
+    case KERNEL_WENDLAND:
+      reinit_density_k<KERNEL_WENDLAND>();
+      break;
+    default:
+      reinit_density_k<KERNEL_CUBIC>();
+  }
+}
+
+template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
+{
+  using K = Kernel<KERNEL>;
   double *rho = atom->rho;
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
@@ -386,23 +401,29 @@ void PairSPHTabEOS::reinit_density()
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const int *type = atom->type;
-  auto m = [&](int k) { return use_rmass ? rmass[k] : mass[type[k]]; };
 
-  for (int i = 0; i < nall; i++) rho_sum[i] = vol_sum[i] = 0.0;
+  // m_i and m_i/rho_i once per atom (eos_peratom refreshes both after the re-initialisation)
+  for (int i = 0; i < nall; i++) {
+    pmass[i] = use_rmass ? rmass[i] : mass[type[i]];
+    pvol[i] = pmass[i] / rho[i];
+    rho_sum[i] = vol_sum[i] = 0.0;
+  }
+  const double *m = pmass, *vol = pvol;
   each_pair(
       [&](int i, int itype) {
         const double w0 = kernel_w(0.0, cut[itype][itype]);
-        rho_sum[i] += m(i) * w0;
-        vol_sum[i] += m(i) / rho[i] * w0;
+        rho_sum[i] += m[i] * w0;
+        vol_sum[i] += vol[i] * w0;
         return true;
       },
       [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
-        const double w = kernel_w(std::sqrt(rsq), cut[itype][jtype]);
-        rho_sum[i] += m(j) * w;
-        vol_sum[i] += m(j) / rho[j] * w;
+        const double iH = inv_cut[itype][jtype];
+        const double w = K::w(std::sqrt(rsq) * iH, iH * iH * iH);
+        rho_sum[i] += m[j] * w;
+        vol_sum[i] += vol[j] * w;
         if (to_j) {
-          rho_sum[j] += m(i) * w;
-          vol_sum[j] += m(i) / rho[i] * w;
+          rho_sum[j] += m[i] * w;
+          vol_sum[j] += vol[i] * w;
         }
       });
   comm_mode = REV_DENSITY;

@@ -98,6 +98,7 @@ class PairSPHTabEOS : public Pair {
   void grow_peratom();
   void eos_peratom(int nall);
   void reinit_density();
+  template <int KERNEL> void reinit_density_k();
   template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
   template <int KERNEL> void surface_geometry();    // normals, then curvature
   template <int KERNEL> void surface_normals();
