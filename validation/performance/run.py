@@ -181,18 +181,18 @@ def _run_lmp(deck: Path, ranks: int) -> dict:
     return {"loop_s": loops[-1], "rss_mb": rss}
 
 
-def bench_end_to_end(work: Path, particles: int | None) -> dict:
-    """`lammps-drops run coalescence --analyze` on one rank, with its split."""
-    out = work / "e2e"
+def bench_end_to_end(work: Path, particles: int | None, ranks: int = 1) -> dict:
+    """`lammps-drops run coalescence --analyze --np RANKS`, with its split."""
+    out = work / f"e2e-np{ranks}"
     cmd = [sys.executable, "-m", "lammps_drops.cli", "run", "coalescence", "-o", str(out), "--no-progress",
-           "--analyze", "--force"]
+           "--analyze", "--force", "--np", str(ranks)]
     if particles:
         cmd += ["--set", f"numerics.particles={particles}"]
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True)
     wall = time.perf_counter() - t0
     m = json.loads((out / "manifest.json").read_text())
-    return {"particles": m["particles"], "steps": m["steps"]["total"], "total_s": wall,
+    return {"particles": m["particles"], "steps": m["steps"]["total"], "total_s": wall, "ranks": ranks,
             "generate_s": m["generate_wall_s"], "lammps_s": m["lammps_wall_s"], "analysis_s": m["analysis"]["wall_s"]}
 
 
@@ -328,7 +328,7 @@ def report(res: dict) -> str:
         L.append("")
     elif prof:
         L += [f"Profile not measured: perf failed ({prof['error']!r}).", ""]
-    else:
+    elif "profile" in res:
         L += ["Profile not measured: `perf` is not installed here.", ""]
     L += ["## Cost against particle count, and two ranks", "",
           "| particles | ms/step, 1 rank | ms/step, 2 ranks | speed-up | peak memory per particle (1 rank) |",
@@ -357,13 +357,20 @@ def report(res: dict) -> str:
     else:
         L.append("| PySPH | - | not measured: PySPH is not installed here (`pip install '.[bench]'`) |")
     L.append("| DualSPHysics 5.4 CPU, one thread (from ../shared/NOTES, not this run) | about 26,100 | 3.6e5 |")
-    e = res["end_to_end"]
-    L += ["", "## End to end", "",
-          f"`lammps-drops run coalescence --analyze` ({e['particles']} particles, {e['steps']} steps, one rank): "
-          f"{e['total_s']:.1f} s in all; generate {e['generate_s']:.1f} s, LAMMPS {e['lammps_s']:.1f} s, analysis "
-          f"{e['analysis_s']:.1f} s, the rest Python start-up and imports.", ""]
+    L += ["", "## End to end", "", "`lammps-drops run coalescence --analyze --np RANKS`; the rest is Python's "
+          "start-up and imports.", "", "| ranks | particles | steps | total (s) | generate (s) | LAMMPS (s) | "
+          "analysis (s) |", "|---|---|---|---|---|---|---|"]
+    for e in _end_to_end(res):
+        L.append(f"| {e.get('ranks', 1)} | {e['particles']} | {e['steps']} | {e['total_s']:.1f} | {e['generate_s']:.1f} "
+                 f"| {e['lammps_s']:.1f} | {e['analysis_s']:.1f} |")
+    L.append("")
     L += ["## Targets (issue 9) against what was reached", ""] + res["targets"] + [""]
     return "\n".join(L)
+
+
+def _end_to_end(res: dict) -> list[dict]:
+    e = res["end_to_end"]
+    return e if isinstance(e, list) else [e]  # one row (one rank) in results.json files before 2 ranks
 
 
 def targets(res: dict) -> list[str]:
@@ -383,8 +390,9 @@ def targets(res: dict) -> list[str]:
                "particles (whole process)" + (f"; marginal {marg[-1][1] / 1024:.2f} KiB" if marg else "") + " |")
     out.append("| 2-rank speed-up >= 1.8 on an idle 2-core machine | "
                + ", ".join(f"{r['speedup']:.2f} at {r['particles']}" for r in res["scaling"]) + " |")
-    e = res["end_to_end"]
-    out.append(f"| coalescence preset end to end < 60 s | {e['total_s']:.1f} s (one rank) |")
+    out.append("| coalescence preset end to end < 60 s | "
+               + ", ".join(f"{e['total_s']:.1f} s ({e.get('ranks', 1)} rank{'s' if e.get('ranks', 1) > 1 else ''})"
+                           for e in _end_to_end(res)) + " |")
     return out
 
 
@@ -420,7 +428,7 @@ def main(argv=None) -> int:
         res["pysph"] = bench_pysph(cfg["n"], cfg["steps"])
         res["profile"] = bench_profile(work, cfg["n"], 3.0, cfg["steps"])
         res["scaling"] = bench_scaling(work, cfg["scaling"], cfg["scale_steps"])
-        res["end_to_end"] = bench_end_to_end(work, cfg["e2e"])
+        res["end_to_end"] = [bench_end_to_end(work, cfg["e2e"], ranks) for ranks in (1, 2)]
     res["wall_s"] = time.perf_counter() - t0
     res["targets"] = targets(res)
     args.out.mkdir(parents=True, exist_ok=True)
