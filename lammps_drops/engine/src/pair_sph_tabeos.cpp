@@ -465,17 +465,18 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   if (courant_max > 0.0) check_courant(atom->nlocal);
 
   switch (kernel) {
+    // with surface tension the pair loop also sums the colour gradient (the normals' pass)
     case KERNEL_LUCY:
-      if (tension_sigma > 0.0) surface_geometry<KERNEL_LUCY>();
       one_type ? pair_loop<KERNEL_LUCY, true>() : pair_loop<KERNEL_LUCY, false>();
+      if (tension_sigma > 0.0) surface_geometry<KERNEL_LUCY>();
       break;
     case KERNEL_WENDLAND:
-      if (tension_sigma > 0.0) surface_geometry<KERNEL_WENDLAND>();
       one_type ? pair_loop<KERNEL_WENDLAND, true>() : pair_loop<KERNEL_WENDLAND, false>();
+      if (tension_sigma > 0.0) surface_geometry<KERNEL_WENDLAND>();
       break;
     default:
-      if (tension_sigma > 0.0) surface_geometry<KERNEL_CUBIC>();
       one_type ? pair_loop<KERNEL_CUBIC, true>() : pair_loop<KERNEL_CUBIC, false>();
+      if (tension_sigma > 0.0) surface_geometry<KERNEL_CUBIC>();
   }
   if (tension_sigma > 0.0) surface_force();
 
@@ -496,45 +497,24 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 /* ----------------------------------------------------------------------
    surface tension: the continuum surface force (Brackbill et al. 1992; Morris 2000)
    at a free surface, docs/equations.md "Surface tension"; three steps:
-   normals (colour gradient, reverse comm; unit normals, forward comm), curvature
+   normals (colour gradient, summed in the pair loop; reverse comm; unit normals, forward comm), curvature
    (first-order consistent divergence of the unit normals, reverse comm), force.
 ------------------------------------------------------------------------- */
 
 template <int KERNEL> void PairSPHTabEOS::surface_geometry()
 {
-  surface_normals<KERNEL>();
+  surface_normals();
   surface_curvature<KERNEL>();
 }
 
-template <int KERNEL> void PairSPHTabEOS::surface_normals()
+// the colour gradient n_i = sum_j V_j r_ij F_ij was summed by the pair loop (into cgrad,
+// ghosts' shares included): gather it to the owners, unit normals where reliable, to the ghosts
+void PairSPHTabEOS::surface_normals()
 {
-  using K = Kernel<KERNEL>;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const int newton_pair = force->newton_pair;
-  const double *vol = pvol;
-
-  for (int i = 0; i < nall; i++) cgrad[i][0] = cgrad[i][1] = cgrad[i][2] = 0.0;
-  each_pair([](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
-              const double iH = inv_cut[itype][jtype];
-              const double iH2 = iH * iH;
-              const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
-              // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
-              const double ai = vol[j] * F;
-              cgrad[i][0] += ai * dx;
-              cgrad[i][1] += ai * dy;
-              cgrad[i][2] += ai * dz;
-              if (to_j) {
-                const double aj = vol[i] * F;
-                cgrad[j][0] -= aj * dx;
-                cgrad[j][1] -= aj * dy;
-                cgrad[j][2] -= aj * dz;
-              }
-            });
   comm_mode = REV_NORMAL;
-  if (newton_pair) comm->reverse_comm(this, 3);
+  if (force->newton_pair) comm->reverse_comm(this, 3);
   for (int i = 0; i < nlocal; i++) {
     const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     const double h = hsmooth[type[i]][type[i]];
@@ -650,6 +630,7 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
   const bool do_morris = (mu_visc != 0.0);
   const bool do_astress = (astress_eps != 0.0);
   const bool do_delta = (delta_coeff != 0.0);
+  const bool do_colour = (tension_sigma > 0.0);    // the CSF colour gradient, docs/equations.md
   const double two_mu = 2.0 * mu_visc;
 
   const int inum = list->inum;
@@ -689,6 +670,7 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
+    double cgxi = 0.0, cgyi = 0.0, cgzi = 0.0;
 
     // the pair's forces, rates and the share of j, given its kernel values and AV term
     auto interact = [&](int j, int jtype, double dx, double dy, double dz, double dvdr, double wfd, double w,
@@ -742,6 +724,13 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
         ddj = -kd * ai.vol;
       }
 
+      if (do_colour) {    // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
+        const double gi = aj.vol * wfd;
+        cgxi += gi * dx;
+        cgyi += gi * dy;
+        cgzi += gi * dz;
+      }
+
       if (newton_pair || j < nlocal) {
         PairAcc &cj = acc[j];
         cj.fx -= fx;
@@ -749,6 +738,12 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
         cj.fz -= fz;
         cj.drho += ai.m * vw + ddj;
         cj.desph += deltaE;
+        if (do_colour) {
+          const double gj = ai.vol * wfd;
+          cj.cgx -= gj * dx;
+          cj.cgy -= gj * dy;
+          cj.cgz -= gj * dz;
+        }
       }
 
       if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
@@ -821,6 +816,9 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
     ci.fz += fzi;
     ci.drho += drhoi;
     ci.desph += desphi;
+    ci.cgx += cgxi;
+    ci.cgy += cgyi;
+    ci.cgz += cgzi;
   }
 
   double **f = atom->f;
@@ -833,6 +831,12 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
     drho[i] += acc[i].drho;
     desph[i] += acc[i].desph;
   }
+  if (do_colour)
+    for (int i = 0; i < nall; i++) {
+      cgrad[i][0] = acc[i].cgx;
+      cgrad[i][1] = acc[i].cgy;
+      cgrad[i][2] = acc[i].cgz;
+    }
 }
 
 /* ----------------------------------------------------------------------

@@ -100,8 +100,8 @@ class PairSPHTabEOS : public Pair {
   void reinit_density();
   template <int KERNEL> void reinit_density_k();
   template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
-  template <int KERNEL> void surface_geometry();    // normals, then curvature
-  template <int KERNEL> void surface_normals();
+  template <int KERNEL> void surface_geometry();    // normals (summed by the pair loop), then curvature
+  void surface_normals();
   template <int KERNEL> void surface_curvature();
   void surface_force();
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
@@ -113,7 +113,7 @@ class PairSPHTabEOS : public Pair {
     double x, y, z, vx, vy, vz, m, vol, rho, pr, c, R;    // pr = P/rho^2, R artificial stress
   };
   struct alignas(64) PairAcc {
-    double fx, fy, fz, drho, desph;
+    double fx, fy, fz, drho, desph, cgx, cgy, cgz;    // cg: the CSF colour gradient
   };
   std::vector<PairAtom> patom;
   std::vector<PairAcc> pacc;
