@@ -207,3 +207,30 @@ run 5
     assert r.returncode == 0, r.stdout + r.stderr
     assert "Loaded 1 plugins from" in r.stdout
     assert "Loop time" in r.stdout
+
+
+@pytest.mark.parametrize("support", [2.0, 3.0])  # the one-pass and the three-pass (vectorised) loops
+def test_two_atom_types_give_what_one_gives(tmp_path, cloud, support):
+    """The loop specialised for one atom type (type-pair constants hoisted) and the general one
+    do the same arithmetic: half the atoms of type 2, every pair coefficient equal."""
+    write_table(make_eos("paper"), tmp_path / "paper.table")
+    style = (f"pair_style sph/tabeos {tmp_path}/paper.table kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 "
+             "delta 0.1\n")
+    one = _evaluate(tmp_path, cloud, style + f"pair_coeff * * {support}\n", name="one")
+    data = tmp_path / "two.data"
+    write_data_file(data, cloud, margin_um=3.0)
+    text = data.read_text()
+    assert "\n1 atom types\n" in text
+    mass = float(cloud.mass_pg)
+    data.write_text(text.replace("\n1 atom types\n", "\n2 atom types\n").replace("Masses\n\n", f"Masses\n\n2 {mass!r}\n", 1))
+    lmp = open_lammps()
+    try:
+        run_commands(lmp, system_commands(str(data)) + f"set atom 1*{len(cloud) // 2} type 2\n" + style
+                     + f"pair_coeff * * {support}\nfix integrate all sph\ntimestep 1e-4\nrun 0\n")
+        assert lmp.extract_global("ntypes") == 2
+        two = {k: per_atom(lmp, k) for k in ("f", "drho", "desph")}
+    finally:
+        lmp.close()
+    for key in ("f", "drho", "desph"):
+        # the same operations in the same order: equal to the last bit, 1e-14 allows for none of it
+        assert _rel(two[key], one[key]) < 1e-14, key
