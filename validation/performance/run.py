@@ -128,10 +128,16 @@ def bench_reference(n: int, steps: int) -> dict:
     return reference_speed(two_drop_particles(n)[0], steps)
 
 
-def bench_scaling(work: Path, counts, steps: int) -> list[dict]:
-    """Preset options at 2.6 spacings, 1 and 2 ranks (mpirun, rcb balance), per particle count."""
+def bench_scaling(work: Path, counts, min_steps: int, particle_steps: int = 2_000_000) -> list[dict]:
+    """Preset options at 2.6 spacings, 1 and 2 ranks (mpirun, rcb balance), per particle count.
+
+    At least ``min_steps`` steps and ``particle_steps`` particle-steps per run (a run of 20 steps of
+    3,000 particles lasts 50 ms, which one slow neighbour rebuild doubles); up to 100,000
+    particles the median of 3 runs on each rank count, alternating."""
     rows = []
     for n in counts:
+        steps = max(min_steps, particle_steps // n)
+        repeats = 3 if n <= 100_000 else 1
         sc, ps = two_drop_particles(n)
         data = work / f"scale-{n}.data"
         write_data_file(data, ps, margin_um=8 * ps.spacing_um)
@@ -139,11 +145,16 @@ def bench_scaling(work: Path, counts, steps: int) -> list[dict]:
         deck = work / f"scale-{n}.lmp"
         lines = pair_lines("tabeos-paper", 2.6 * ps.spacing_um, ps.spacing_um, work)
         atomic_write_text(deck, _scaling_deck(data, lines, sc.timestep().dt_us, 0.3 * ps.spacing_um, steps))
-        row = {"particles": len(ps)}
+        row = {"particles": len(ps), "steps": steps, "repeats": repeats}
+        runs = {1: [], 2: []}
+        for _ in range(repeats):
+            for ranks in (1, 2):
+                runs[ranks].append(_run_lmp(deck, ranks))
         for ranks in (1, 2):
-            out = _run_lmp(deck, ranks)
-            row[f"step_ms_np{ranks}"] = 1e3 * out["loop_s"] / steps
-            row[f"rss_mb_np{ranks}"] = out["rss_mb"]
+            ms = [1e3 * o["loop_s"] / steps for o in runs[ranks]]
+            row[f"step_ms_np{ranks}"] = statistics.median(ms)
+            row[f"min_ms_np{ranks}"], row[f"max_ms_np{ranks}"] = min(ms), max(ms)
+            row[f"rss_mb_np{ranks}"] = max(o["rss_mb"] for o in runs[ranks])
         row["speedup"] = row["step_ms_np1"] / row["step_ms_np2"]
         row["bytes_per_particle"] = row["rss_mb_np1"] * 2**20 / len(ps)
         rows.append(row)
@@ -296,8 +307,20 @@ PAIR_LOOP_NOTES = [
     "and the artificial viscosity over contiguous slots, which the compiler vectorises (square roots and "
     "divisions two at a time with the portable SSE2 baseline: `-O3 -fno-math-errno -fno-trapping-math`, "
     "neither of which changes a result), then the rest of each pair; shorter lists take one pass, where the "
-    "round trip through the slots costs more than it saves.",
+    "round trip through the slots costs more than it saves.  With surface tension the loop also sums the "
+    "continuum surface force's colour gradient, so that only the curvature needs a pass of its own.  The "
+    "cubic spline costs more per pair than the Lucy kernel of sph/taitwater: its (dW/dr)/r has a 1/r in the "
+    "outer piece, a division per pair that Lucy's and Wendland's polynomials do not need.",
     ""]
+
+
+def _short_symbol(sym: str) -> str:
+    """A lambda's instantiation spelt out is unreadable: its template arguments and the
+    function it was written in say enough."""
+    if len(sym) <= 60:
+        return sym
+    inner = re.search(r"(\w+)<\d+>\(\)::\{lambda", sym)
+    return re.sub(r"<.*>", "<...>", sym) + (f" (in {inner[1]})" if inner else "")
 
 
 def report(res: dict) -> str:
@@ -324,18 +347,26 @@ def report(res: dict) -> str:
         L += [f"Where the time goes (`perf record`, presets' options, {prof['support_spacings']} spacings, "
               f"{prof['particles']} particles, {prof['steps']} steps; share of the samples in LAMMPS and the "
               "plugin, so Python's start-up is left out):", "", "| function | library | share |", "|---|---|---|"]
-        L += [f"| `{f['symbol']}` | {f['dso']} | {100 * f['share']:.1f} % |" for f in prof["functions"]]
+        L += [f"| `{_short_symbol(f['symbol'])}` | {f['dso']} | {100 * f['share']:.1f} % |" for f in prof["functions"]]
         L.append("")
     elif prof:
         L += [f"Profile not measured: perf failed ({prof['error']!r}).", ""]
     elif "profile" in res:
         L += ["Profile not measured: `perf` is not installed here.", ""]
     L += ["## Cost against particle count, and two ranks", "",
-          "| particles | ms/step, 1 rank | ms/step, 2 ranks | speed-up | peak memory per particle (1 rank) |",
-          "|---|---|---|---|---|"]
+          "Presets' options at 2.6 spacings under mpirun, rcb load balancing; the median of the runs (alternating "
+          "one and two ranks) of each size, and their spread.  Two ranks on this 2-core machine share it with "
+          "everything else that runs: a slow spell on one core stalls both ranks, so the two-rank spread is the "
+          "wider one.", "",
+          "| particles | steps x runs | ms/step, 1 rank | ms/step, 2 ranks | speed-up | peak memory per particle "
+          "(1 rank) |", "|---|---|---|---|---|---|"]
     for r in res["scaling"]:
-        L.append(f"| {r['particles']} | {r['step_ms_np1']:.1f} | {r['step_ms_np2']:.1f} | {r['speedup']:.2f} | "
-                 f"{r['bytes_per_particle'] / 1024:.2f} KiB |")
+        def cell(ranks):
+            med = f"{r[f'step_ms_np{ranks}']:.1f}"
+            return med + (f" ({r[f'min_ms_np{ranks}']:.1f}-{r[f'max_ms_np{ranks}']:.1f})"
+                          if r.get("repeats", 1) > 1 and f"min_ms_np{ranks}" in r else "")
+        L.append(f"| {r['particles']} | {r.get('steps', res.get('scale_steps', '?'))} x {r.get('repeats', 1)} | "
+                 f"{cell(1)} | {cell(2)} | {r['speedup']:.2f} | {r['bytes_per_particle'] / 1024:.2f} KiB |")
     L += ["", "![scaling](scaling.png)", "",
           "Peak memory is the process's maximum resident set (Python, NumPy, LAMMPS and MPI included) over the "
           "particles: at small counts it is mostly the interpreter.  The marginal cost, the growth of the peak "
@@ -413,10 +444,11 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     if args.quick:
         cfg = dict(n=3000, cutoffs=(2.0, 3.0), repeats=2, steps=20, scaling=(3000, 6000), scale_steps=10,
-                   ref_steps=3, e2e=4000)
+                   scale_work=100_000, ref_steps=3, e2e=4000)
     else:
         cfg = dict(n=26000, cutoffs=(2.0, 2.4, 3.0), repeats=3, steps=200,
-                   scaling=(3000, 26000, 100_000, 300_000, 1_000_000), scale_steps=20, ref_steps=10, e2e=None)
+                   scaling=(3000, 26000, 100_000, 300_000, 1_000_000), scale_steps=20, scale_work=2_000_000,
+                   ref_steps=10, e2e=None)
     res = {"quick": args.quick, "commit": _commit(), "date": time.strftime("%Y-%m-%d"),
            "machine": platform.processor() or platform.machine(), "cpus": len(__import__("os").sched_getaffinity(0)),
            "repeats": cfg["repeats"], "steps": cfg["steps"]}
@@ -427,7 +459,7 @@ def main(argv=None) -> int:
         res["reference"] = bench_reference(cfg["n"], cfg["ref_steps"])
         res["pysph"] = bench_pysph(cfg["n"], cfg["steps"])
         res["profile"] = bench_profile(work, cfg["n"], 3.0, cfg["steps"])
-        res["scaling"] = bench_scaling(work, cfg["scaling"], cfg["scale_steps"])
+        res["scaling"] = bench_scaling(work, cfg["scaling"], cfg["scale_steps"], cfg["scale_work"])
         res["end_to_end"] = [bench_end_to_end(work, cfg["e2e"], ranks) for ranks in (1, 2)]
     res["wall_s"] = time.perf_counter() - t0
     res["targets"] = targets(res)
