@@ -754,13 +754,10 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const PairAtom &aj = pa[j];
-        const double dx = ai.x - aj.x;
-        const double dy = ai.y - aj.y;
-        const double dz = ai.z - aj.z;
-        const double rsq = dx * dx + dy * dy + dz * dz;
+        double dx, dy, dz, dvdr;
+        const double rsq = separation(ai, aj, dx, dy, dz, dvdr);
         const int jtype = ONETYPE ? 1 : type[j];
         if (rsq >= cutsqi[jtype]) continue;
-        const double dvdr = dx * (ai.vx - aj.vx) + dy * (ai.vy - aj.vy) + dz * (ai.vz - aj.vz);
         const double iH = inv_cut[itype][jtype];
         double wfd, w, av = 0.0;
         K::fw(std::sqrt(rsq) * iH, iH, wfd, w);
@@ -777,10 +774,8 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const PairAtom &aj = pa[j];
-        const double dx = ai.x - aj.x;
-        const double dy = ai.y - aj.y;
-        const double dz = ai.z - aj.z;
-        const double rsq = dx * dx + dy * dy + dz * dz;
+        double dx, dy, dz, dvdr;
+        const double rsq = separation(ai, aj, dx, dy, dz, dvdr);
         const int jtype = ONETYPE ? 1 : type[j];
         if (rsq >= cutsqi[jtype]) continue;
         jl[n] = j;
@@ -788,7 +783,7 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
         sdy[n] = dy;
         sdz[n] = dz;
         srsq[n] = rsq;
-        sdvdr[n] = dx * (ai.vx - aj.vx) + dy * (ai.vy - aj.vy) + dz * (ai.vz - aj.vz);
+        sdvdr[n] = dvdr;
         scsum[n] = ai.c + aj.c;
         srhosum[n] = ai.rho + aj.rho;
         sav[n] = 0.0;

@@ -115,6 +115,15 @@ class PairSPHTabEOS : public Pair {
   struct alignas(64) PairAcc {
     double fx, fy, fz, drho, desph, cgx, cgy, cgz;    // cg: the CSF colour gradient
   };
+  // r_ij = x_i - x_j, |r_ij|^2 (returned) and dv.dr = (v_i - v_j) . r_ij of two packed atoms
+  static double separation(const PairAtom &a, const PairAtom &b, double &dx, double &dy, double &dz, double &dvdr)
+  {
+    dx = a.x - b.x;
+    dy = a.y - b.y;
+    dz = a.z - b.z;
+    dvdr = dx * (a.vx - b.vx) + dy * (a.vy - b.vy) + dz * (a.vz - b.vz);
+    return dx * dx + dy * dy + dz * dz;
+  }
   std::vector<PairAtom> patom;
   std::vector<PairAcc> pacc;
   static constexpr int NSCRATCH = 10;    // per-neighbour scratch rows of the pair loop
