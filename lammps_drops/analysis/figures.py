@@ -125,9 +125,9 @@ def velocity_fields(universe, path, spacing_um: float, title: str, count: int = 
     plt.close(fig)
 
 
-def time_series(path, contact, fragments, energy, title: str) -> None:
+def time_series(path, contact, fragments, energy, title: str, support_um: float | None = None) -> None:
     plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), constrained_layout=True)
+    fig, axes = plt.subplots(1, 4, figsize=(20, 4.2), constrained_layout=True)
     ax = axes[0]
     t = contact.results.time_us
     for k, (a, b) in enumerate(contact.results.pairs):
@@ -139,13 +139,25 @@ def time_series(path, contact, fragments, energy, title: str) -> None:
     else:
         ax.text(0.5, 0.5, "one drop: no pairs", transform=ax.transAxes, ha="center")
     ax = axes[1]
+    sp = contact.spacing_um
+    for k, (a, b) in enumerate(contact.results.pairs):
+        gap = np.where(np.isfinite(contact.results.gap_um[:, k]), contact.results.gap_um[:, k], np.nan)
+        ax.plot(t, gap / sp, "-", color=f"C{k}", label=f"gap {a}-{b}")
+    ax.axhline(contact.cutoff_um / sp, color="k", ls=":", lw=1, label="contact cutoff")
+    if support_um:
+        ax.axhline(support_um / sp, color="0.5", ls="--", lw=1, label="kernel support (film limit)")
+    ax.set(xlabel="time (us)", ylabel="gap (spacings)", ylim=(0, None),
+           title="gap between the drops' bodies")
+    if len(contact.results.pairs):
+        ax.legend(fontsize=8)
+    ax = axes[2]
     r = fragments.results
     ax.step(r.time_us, r.n_fragments, where="post", label=f"fragments (>= {fragments.min_particles} particles)")
     ax.step(r.time_us, r.n_satellites, where="post", label="satellites")
     ax.set(xlabel="time (us)", ylabel="count", title="fragments")
     ax.yaxis.get_major_locator().set_params(integer=True)
     ax.legend(fontsize=8)
-    ax = axes[2]
+    ax = axes[3]
     e = energy.results
     ax.plot(e.time_us, e.kinetic, label="kinetic")
     ax.plot(e.time_us, e.internal, label="internal")

@@ -133,7 +133,7 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         title = f"{scenario.name} ({summary['particles']} particles, {summary['engine']})"
         figures.snapshots(u, fig_dir / "snapshots.png", n_drops, spacing, title)
         figures.velocity_fields(u, fig_dir / "velocity.png", spacing, title)
-        figures.time_series(fig_dir / "timeseries.png", ct, fr, en, title)
+        figures.time_series(fig_dir / "timeseries.png", ct, fr, en, title, scenario.numerics.support_um)
     write_summary(run_dir / "summary.json", summary)
     wall = time.perf_counter() - t0
     update_manifest(run_dir, analysis={"wall_s": round(wall, 3), "regime": outcome.regime,
