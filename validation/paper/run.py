@@ -209,9 +209,12 @@ def report(res: dict) -> str:
         L += ["## Figures at the paper's resolution, beside the paper's", ""]
         for name, (snap, vel) in PAPER_FIGURES.items():
             if res["cases"].get(f"{name}@1"):
-                L += [f"**{name}**: snapshots as the paper's Fig. {snap}, velocity field as its Fig. {vel}.", "",
+                L += [f"**{name}**: snapshots as the paper's Fig. {snap}, velocity field as its Fig. {vel}; then the "
+                      "time series of the contact sections and necks, the gap between the drops, the fragments and "
+                      "the energy budget.", "",
                       f"![{name} snapshots](figures/{name}/snapshots.png)", "",
-                      f"![{name} velocity](figures/{name}/velocity.png)", ""]
+                      f"![{name} velocity](figures/{name}/velocity.png)", "",
+                      f"![{name} time series](figures/{name}/timeseries.png)", ""]
     L += convergence(res)
     L += discussion(res)
     if res.get("sensitivity"):
