@@ -120,12 +120,6 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
     f = -315.0 / (4.0 * PI) * iH3 * iH * iH * t2;
     w = 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t2 * t;
   }
-  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -315.0 / (4.0 * PI) * iH5 * t * t; }
-  static inline double w(double s, double iH3)
-  {
-    const double t = 1.0 - s;
-    return 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t * t * t;
-  }
 };
 
 template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
@@ -136,13 +130,6 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
     const double t3 = t * t * t;
     f = -210.0 / PI * iH3 * iH * iH * t3;
     w = 21.0 / (2.0 * PI) * iH3 * t3 * t * (1.0 + 4.0 * s);
-  }
-  static inline double f(double s, double iH5) { const double t = 1.0 - s; return -210.0 / PI * iH5 * t * t * t; }
-  static inline double w(double s, double iH3)
-  {
-    const double t = 1.0 - s;
-    const double t2 = t * t;
-    return 21.0 / (2.0 * PI) * iH3 * t2 * t2 * (1.0 + 4.0 * s);
   }
 };
 
@@ -163,23 +150,21 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
     f = inner ? f_in : f_out;
     w = inner ? w_in : w_out;
   }
-  static inline double f(double s, double iH5)
-  {
-    const double q = 2.0 * s;
-    const double c = 8.0 / PI * iH5;
-    if (q < 1.0) return c * 4.0 * (-3.0 + 2.25 * q);
-    const double u = 2.0 - q;
-    return -c * 3.0 * u * u / q;
-  }
-  static inline double w(double s, double iH3)
-  {
-    const double q = 2.0 * s;
-    const double sigma = 8.0 / PI * iH3;
-    if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double u = 2.0 - q;
-    return sigma * 0.25 * u * u * u;
-  }
 };
+
+// F or W alone, from the one formula of each kernel (the unused other is optimised away)
+template <int KERNEL> inline double kernel_f(double s, double iH)
+{
+  double f, w;
+  Kernel<KERNEL>::fw(s, iH, f, w);
+  return f;
+}
+template <int KERNEL> inline double kernel_w_s(double s, double iH)
+{
+  double f, w;
+  Kernel<KERNEL>::fw(s, iH, f, w);
+  return w;
+}
 
 // pass 2 of the pair loop over n neighbour slots of one atom: F = (dW/dr)/r and W, and
 // with av the Monaghan (1992) artificial viscosity term of approaching pairs (mu_ij = 0
@@ -201,7 +186,7 @@ void kernel_block(int n, const double *__restrict rsq, const double *__restrict 
 
 /* ----------------------------------------------------------------------
    kernels; H is the support radius (the LAMMPS cutoff), s = r/H.
-   (the pair loop calls Kernel<>::f and ::w directly; F = (dW/dr)/r is finite at r = 0)
+   (the loops call Kernel<>::fw, kernel_f and kernel_w_s directly; F = (dW/dr)/r is finite at r = 0)
 ------------------------------------------------------------------------- */
 
 double PairSPHTabEOS::smoothing_length(double H) const
@@ -213,16 +198,16 @@ double PairSPHTabEOS::smoothing_length(double H) const
 
 double PairSPHTabEOS::kernel_w(double r, double H) const
 {
-  const double s = r / H;
+  const double iH = 1.0 / H;
+  const double s = r * iH;
   if (s >= 1.0) return 0.0;
-  const double iH3 = 1.0 / (H * H * H);
   switch (kernel) {
     case KERNEL_LUCY:
-      return Kernel<KERNEL_LUCY>::w(s, iH3);
+      return kernel_w_s<KERNEL_LUCY>(s, iH);
     case KERNEL_WENDLAND:
-      return Kernel<KERNEL_WENDLAND>::w(s, iH3);
+      return kernel_w_s<KERNEL_WENDLAND>(s, iH);
     default:
-      return Kernel<KERNEL_CUBIC>::w(s, iH3);
+      return kernel_w_s<KERNEL_CUBIC>(s, iH);
   }
 }
 
@@ -392,7 +377,6 @@ void PairSPHTabEOS::reinit_density()
 
 template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
 {
-  using K = Kernel<KERNEL>;
   double *rho = atom->rho;
   const double *mass = atom->mass;
   const double *rmass = atom->rmass;
@@ -418,7 +402,7 @@ template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
       },
       [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
         const double iH = inv_cut[itype][jtype];
-        const double w = K::w(std::sqrt(rsq) * iH, iH * iH * iH);
+        const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
         rho_sum[i] += m[j] * w;
         vol_sum[i] += vol[j] * w;
         if (to_j) {
@@ -527,7 +511,6 @@ void PairSPHTabEOS::surface_normals()
 
 template <int KERNEL> void PairSPHTabEOS::surface_curvature()
 {
-  using K = Kernel<KERNEL>;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
@@ -543,8 +526,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
               if (!reliable(j)) return;
               const double d[3] = {dx, dy, dz};
               const double iH = inv_cut[itype][jtype];
-              const double iH2 = iH * iH;
-              const double F = K::f(std::sqrt(rsq) * iH, iH2 * iH2 * iH);
+              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
               const double dn[3] = {nhat[j][0] - nhat[i][0], nhat[j][1] - nhat[i][1], nhat[j][2] - nhat[i][2]};
               // both ends: B += V_other (-F) r r^T, G += V_other F r (nh_j - nh_i)^T
               const double b[6] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
