@@ -72,7 +72,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  p_over_rho2 = csound = astress = pressure = rho_sum = vol_sum = pmass = pvol = curv = nullptr;
+  pressure = rho_sum = vol_sum = curv = nullptr;
   cgrad = nhat = bmat = gmat = nullptr;
   comm_mode = COMM_SETUP;
 }
@@ -88,14 +88,9 @@ PairSPHTabEOS::~PairSPHTabEOS()
     memory->destroy(inv_cut);
     memory->destroy(delta_pre);
   }
-  memory->destroy(p_over_rho2);
-  memory->destroy(csound);
-  memory->destroy(astress);
   memory->destroy(pressure);
   memory->destroy(rho_sum);
   memory->destroy(vol_sum);
-  memory->destroy(pmass);
-  memory->destroy(pvol);
   memory->destroy(cgrad);
   memory->destroy(nhat);
   memory->destroy(bmat);
@@ -217,19 +212,11 @@ void PairSPHTabEOS::grow_peratom()
 {
   if (atom->nmax <= nmax) return;
   nmax = atom->nmax;
-  memory->destroy(p_over_rho2);
-  memory->destroy(csound);
-  memory->destroy(astress);
+  patom.resize(nmax);
+  pacc.resize(nmax);
   memory->destroy(pressure);
   memory->destroy(rho_sum);
   memory->destroy(vol_sum);
-  memory->destroy(pmass);
-  memory->destroy(pvol);
-  memory->create(pmass, nmax, "sph/tabeos:pmass");
-  memory->create(pvol, nmax, "sph/tabeos:pvol");
-  memory->create(p_over_rho2, nmax, "sph/tabeos:p_over_rho2");
-  memory->create(csound, nmax, "sph/tabeos:csound");
-  memory->create(astress, nmax, "sph/tabeos:astress");
   memory->create(pressure, nmax, "sph/tabeos:pressure");
   memory->create(rho_sum, nmax, "sph/tabeos:rho_sum");
   memory->create(vol_sum, nmax, "sph/tabeos:vol_sum");
@@ -311,11 +298,13 @@ void PairSPHTabEOS::eos_peratom(int nall)
                  tag[i], c2, rh, e, update->ntimestep,
                  std::isfinite(e) ? "" : " (non-finite energy: the run blew up; lower numerics.cfl)");
     pressure[i] = p;
-    pmass[i] = m;
-    pvol[i] = m / rh;
-    p_over_rho2[i] = p / (rh * rh);
-    csound[i] = csound_local ? std::sqrt(c2) : csound_const;
-    astress[i] = (p < 0.0) ? -astress_eps * p / (rh * rh) : 0.0;
+    PairAtom &a = patom[i];    // the pair loop's record: positions and velocities come later
+    a.m = m;
+    a.vol = m / rh;
+    a.rho = rh;
+    a.pr = p / (rh * rh);
+    a.c = csound_local ? std::sqrt(c2) : csound_const;
+    a.R = (p < 0.0) ? -astress_eps * p / (rh * rh) : 0.0;
   }
 }
 
@@ -388,26 +377,26 @@ template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
 
   // m_i and m_i/rho_i once per atom (eos_peratom refreshes both after the re-initialisation)
   for (int i = 0; i < nall; i++) {
-    pmass[i] = use_rmass ? rmass[i] : mass[type[i]];
-    pvol[i] = pmass[i] / rho[i];
+    patom[i].m = use_rmass ? rmass[i] : mass[type[i]];
+    patom[i].vol = patom[i].m / rho[i];
     rho_sum[i] = vol_sum[i] = 0.0;
   }
-  const double *m = pmass, *vol = pvol;
+  const PairAtom *pa = patom.data();
   each_pair(
       [&](int i, int itype) {
         const double w0 = kernel_w(0.0, cut[itype][itype]);
-        rho_sum[i] += m[i] * w0;
-        vol_sum[i] += vol[i] * w0;
+        rho_sum[i] += pa[i].m * w0;
+        vol_sum[i] += pa[i].vol * w0;
         return true;
       },
       [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
         const double iH = inv_cut[itype][jtype];
         const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
-        rho_sum[i] += m[j] * w;
-        vol_sum[i] += vol[j] * w;
+        rho_sum[i] += pa[j].m * w;
+        vol_sum[i] += pa[j].vol * w;
         if (to_j) {
-          rho_sum[j] += m[i] * w;
-          vol_sum[j] += vol[i] * w;
+          rho_sum[j] += pa[i].m * w;
+          vol_sum[j] += pa[i].vol * w;
         }
       });
   comm_mode = REV_DENSITY;
@@ -514,7 +503,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const double *vol = pvol;
+  const PairAtom *pa = patom.data();
   auto reliable = [&](int k) { return !(nhat[k][0] == 0.0 && nhat[k][1] == 0.0 && nhat[k][2] == 0.0); };
 
   for (int i = 0; i < nall; i++) {
@@ -534,11 +523,11 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
               double g[9];
               for (int a = 0; a < 3; a++)
                 for (int c = 0; c < 3; c++) g[3 * a + c] = F * d[a] * dn[c];
-              const double vj = vol[j];
+              const double vj = pa[j].vol;
               for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
               for (int k = 0; k < 9; k++) gmat[i][k] += vj * g[k];
               if (to_j) {
-                const double vi = vol[i];
+                const double vi = pa[i].vol;
                 for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
                 for (int k = 0; k < 9; k++) gmat[j][k] += vi * g[k];
               }
@@ -578,11 +567,11 @@ void PairSPHTabEOS::surface_force()
   const double k = FREE_SURFACE_FACTOR * tension_sigma;
   double energy = 0.0;
   for (int i = 0; i < nlocal; i++) {
-    const double a = k * pvol[i] * curv[i];
+    const double a = k * patom[i].vol * curv[i];
     f[i][0] += a * cgrad[i][0];
     f[i][1] += a * cgrad[i][1];
     f[i][2] += a * cgrad[i][2];
-    const double e = k * pvol[i] * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    const double e = k * patom[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
     if (eflag_atom) eatom[i] += e;
   }
@@ -601,9 +590,10 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
   const int newton_pair = force->newton_pair;
   const int *type = atom->type;
 
-  // everything the loop reads of atom j in one 96-byte record, and what it adds to j
-  // in one 64-byte record: a neighbour costs two or three cache lines, not eleven
-  // separate arrays (and no x[j] / vest[j] pointer loads)
+  // everything the loop reads of atom j in one 96-byte record (eos_peratom wrote its EOS
+  // state, positions and velocities are copied here), and what it adds to j in one 64-byte
+  // record: a neighbour costs two or three cache lines, not eleven separate arrays (and no
+  // x[j] / vest[j] pointer loads)
   pack_pair_atoms(nall);
   const PairAtom *pa = patom.data();
   PairAcc *acc = pacc.data();
@@ -817,18 +807,14 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
 }
 
 /* ----------------------------------------------------------------------
-   the pair loop's copy of each atom's state (owned and ghost), zeroed accumulators
+   positions and velocities into the pair loop's records (eos_peratom wrote the rest),
+   zeroed accumulators; owned and ghost atoms
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::pack_pair_atoms(int nall)
 {
-  if (static_cast<int>(patom.size()) < nall) {
-    patom.resize(nall);
-    pacc.resize(nall);
-  }
   double **x = atom->x;
   double **vest = atom->vest;
-  const double *rho = atom->rho;
   for (int i = 0; i < nall; i++) {
     PairAtom &a = patom[i];
     a.x = x[i][0];
@@ -837,12 +823,6 @@ void PairSPHTabEOS::pack_pair_atoms(int nall)
     a.vx = vest[i][0];
     a.vy = vest[i][1];
     a.vz = vest[i][2];
-    a.m = pmass[i];
-    a.vol = pvol[i];
-    a.rho = rho[i];
-    a.pr = p_over_rho2[i];
-    a.c = csound[i];
-    a.R = astress[i];
   }
   std::memset(static_cast<void *>(pacc.data()), 0, sizeof(PairAcc) * nall);
 }
@@ -861,7 +841,7 @@ void PairSPHTabEOS::check_courant(int nlocal)
   int worst = -1;
   double **v = atom->v;
   for (int i = 0; i < nlocal; i++) {
-    const double s = csound[i] + std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double s = patom[i].c + std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
     if (!(s <= mine.value)) {    // also catches NaN
       mine.value = std::isfinite(s) ? s : HUGE_VAL;
       worst = i;
@@ -876,7 +856,7 @@ void PairSPHTabEOS::check_courant(int nlocal)
                  "at step {}: the time step is no longer stable; lower numerics.cfl or set numerics.dt_us",
                  all.value, courant_max, atom->tag[worst],
                  std::sqrt(v[worst][0] * v[worst][0] + v[worst][1] * v[worst][1] + v[worst][2] * v[worst][2]),
-                 csound[worst], update->ntimestep);
+                 patom[worst].c, update->ntimestep);
     error->all(FLERR, "sph/tabeos: Courant number {:.4g} > {}: the time step is no longer stable",
                all.value, courant_max);
   }
@@ -1295,6 +1275,7 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 
 double PairSPHTabEOS::memory_usage()
 {
-  return 8.0 * nmax * sizeof(double) + coef.size() * sizeof(double) +
-         patom.capacity() * sizeof(PairAtom) + pacc.capacity() * sizeof(PairAcc);
+  // pressure, rho_sum, vol_sum and the packed records (the CSF arrays are not counted)
+  return 3.0 * nmax * sizeof(double) + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
+         pacc.capacity() * sizeof(PairAcc);
 }

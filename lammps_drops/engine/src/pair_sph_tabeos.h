@@ -72,14 +72,9 @@ class PairSPHTabEOS : public Pair {
 
   // --- per-atom work arrays (owned + ghost) --------------------------------
   int nmax;
-  double *p_over_rho2;    // P_i / rho_i^2
-  double *csound;         // c_i (um/us)
-  double *astress;        // R_i of the artificial stress
   double *pressure;       // P_i (kPa), exposed to fix pair / dumps
   double *rho_sum;        // summation density accumulator
   double *vol_sum;        // Shepard denominator sum_j (m_j/rho_j) W_ij
-  double *pmass;          // m_i (pg), per type or per atom
-  double *pvol;           // m_i / rho_i (um^3)
   double **cgrad;         // colour gradient n_i (1/um), CSF
   double **nhat;          // unit normal n_i/|n_i| where reliable, else 0
   double **bmat;          // first-moment matrix B_i (6 components, symmetric)
