@@ -12,7 +12,7 @@ import itertools
 import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 
-from .clusters import CLUSTER_CUTOFF_SPACINGS, cluster_labels, clusters
+from .clusters import CLUSTER_CUTOFF_SPACINGS, FrameLabels, clusters
 from .contact import CONTACT_CUTOFF_SPACINGS, contact_section, drop_bodies, zones
 
 
@@ -52,9 +52,13 @@ class Fragments(_RunAnalysis):
     """
 
     def __init__(self, universe, spacing_um: float, n_drops: int, smallest_drop_particles: int,
-                 cutoff_um: float | None = None, min_particles: int = 5, satellite_fraction: float = 0.5, **kw):
+                 cutoff_um: float | None = None, min_particles: int = 5, satellite_fraction: float = 0.5,
+                 labels: FrameLabels | None = None, **kw):
         super().__init__(universe, **kw)
         self.cutoff_um = CLUSTER_CUTOFF_SPACINGS * spacing_um if cutoff_um is None else cutoff_um
+        self.labels = FrameLabels(self.cutoff_um) if labels is None else labels
+        if self.labels.cutoff_um != self.cutoff_um:
+            raise ValueError(f"labels at {self.labels.cutoff_um} um, clusters at {self.cutoff_um} um")
         self.n_drops = n_drops
         self.min_particles = min_particles
         self.satellite_below = satellite_fraction * smallest_drop_particles
@@ -68,7 +72,7 @@ class Fragments(_RunAnalysis):
     def _single_frame(self):
         self._record_time()
         x, v, mol = self._frame()
-        cl = clusters(x, v, self.mass_pg, mol, self.cutoff_um, self.n_drops)
+        cl = clusters(x, v, self.mass_pg, mol, self.cutoff_um, self.n_drops, self.labels(self._frame_index, x))
         frag = [c for c in cl if c.n_particles >= self.min_particles]
         i = self._frame_index
         self.results.n_clusters[i] = len(cl)
@@ -134,13 +138,14 @@ class ContactSections(_RunAnalysis):
     interval.
     """
 
-    def __init__(self, universe, spacing_um: float, radii_um, cutoff_um: float | None = None, **kw):
+    def __init__(self, universe, spacing_um: float, radii_um, cutoff_um: float | None = None,
+                 labels: FrameLabels | None = None, **kw):
         super().__init__(universe, **kw)
         self.spacing_um = spacing_um
         self.radii_um = np.asarray(radii_um, float)
         n_drops = len(self.radii_um)
         self.cutoff_um = CONTACT_CUTOFF_SPACINGS * spacing_um if cutoff_um is None else cutoff_um
-        self.cluster_cutoff_um = CLUSTER_CUTOFF_SPACINGS * spacing_um
+        self.labels = FrameLabels(CLUSTER_CUTOFF_SPACINGS * spacing_um) if labels is None else labels
         self.pairs = list(itertools.combinations(range(1, n_drops + 1), 2))
 
     def _prepare(self):
@@ -155,7 +160,7 @@ class ContactSections(_RunAnalysis):
     def _single_frame(self):
         self._record_time()
         x, _, mol = self._frame()
-        body = drop_bodies(cluster_labels(x, self.cluster_cutoff_um), mol)
+        body = drop_bodies(self.labels(self._frame_index, x), mol)
         for k, (a, b) in enumerate(self.pairs):
             c = contact_section(x, mol, a, b, self.cutoff_um, self.spacing_um, body)
             self.results.gap_um[self._frame_index, k] = c.gap_um

@@ -75,9 +75,27 @@ class Cluster:
         return float(1.0 - self.drop_counts.max() / self.drop_counts.sum())
 
 
-def clusters(x_um, v_mps, mass_pg, mol, cutoff_um: float, n_drops: int) -> list[Cluster]:
-    """Clusters of one frame, largest first; mol holds drop ids from 1."""
-    labels = cluster_labels(x_um, cutoff_um)
+class FrameLabels:
+    """Cluster labels of the current frame at one cutoff, computed once for every analysis
+    that needs them in a pass over the trajectory (fragments and contact both do)."""
+
+    def __init__(self, cutoff_um: float):
+        self.cutoff_um = cutoff_um
+        self._frame = None
+        self._labels = None
+
+    def __call__(self, frame_index: int, x_um: np.ndarray) -> np.ndarray:
+        if self._frame != frame_index or len(self._labels) != len(x_um):
+            self._labels = cluster_labels(x_um, self.cutoff_um)
+            self._frame = frame_index
+        return self._labels
+
+
+def clusters(x_um, v_mps, mass_pg, mol, cutoff_um: float, n_drops: int,
+             labels: np.ndarray | None = None) -> list[Cluster]:
+    """Clusters of one frame, largest first; mol holds drop ids from 1; ``labels`` those of
+    :func:`cluster_labels` at ``cutoff_um`` if already known."""
+    labels = cluster_labels(x_um, cutoff_um) if labels is None else labels
     out = []
     mass_pg = np.broadcast_to(np.asarray(mass_pg, float), (len(x_um),))
     for k in range(labels.max() + 1):

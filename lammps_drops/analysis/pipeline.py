@@ -20,6 +20,7 @@ from ..rundir import read_manifest, update_manifest
 from ..scenario import Scenario
 from . import figures
 from .analyses import AllAnalyses, ContactSections, DropMotion, EnergyBudget, Fragments, VelocityZones
+from .clusters import CLUSTER_CUTOFF_SPACINGS, FrameLabels
 from .regime import classify
 from .results import write_results_h5, write_summary
 from .trajectory import open_universe
@@ -60,10 +61,11 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
     if u.trajectory.n_frames < 1:
         raise TrajectoryError(f"{run_dir}: the trajectory has no frames")
 
+    labels = FrameLabels(CLUSTER_CUTOFF_SPACINGS * spacing)  # one clustering a frame for both
     ana = {
-        "fragments": Fragments(u, spacing, n_drops, min(counts), min_particles=MIN_FRAGMENT_PARTICLES),
+        "fragments": Fragments(u, spacing, n_drops, min(counts), min_particles=MIN_FRAGMENT_PARTICLES, labels=labels),
         "drops": DropMotion(u, n_drops),
-        "contact": ContactSections(u, spacing, [d.radius_um for d in scenario.drops]),
+        "contact": ContactSections(u, spacing, [d.radius_um for d in scenario.drops], labels=labels),
         "velocity": VelocityZones(u, spacing, scenario.numerics.support_um),
         "energy": EnergyBudget(u, pair_energy=_pair_energy(run_dir)),
     }
