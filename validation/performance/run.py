@@ -351,7 +351,7 @@ def report(res: dict) -> str:
         L.append("")
     elif prof:
         L += [f"Profile not measured: perf failed ({prof['error']!r}).", ""]
-    elif "profile" in res:
+    else:
         L += ["Profile not measured: `perf` is not installed here.", ""]
     L += ["## Cost against particle count, and two ranks", "",
           "Presets' options at 2.6 spacings under mpirun, rcb load balancing; the median of the runs (alternating "
@@ -363,10 +363,9 @@ def report(res: dict) -> str:
     for r in res["scaling"]:
         def cell(ranks):
             med = f"{r[f'step_ms_np{ranks}']:.1f}"
-            return med + (f" ({r[f'min_ms_np{ranks}']:.1f}-{r[f'max_ms_np{ranks}']:.1f})"
-                          if r.get("repeats", 1) > 1 and f"min_ms_np{ranks}" in r else "")
-        L.append(f"| {r['particles']} | {r.get('steps', res.get('scale_steps', '?'))} x {r.get('repeats', 1)} | "
-                 f"{cell(1)} | {cell(2)} | {r['speedup']:.2f} | {r['bytes_per_particle'] / 1024:.2f} KiB |")
+            return med + (f" ({r[f'min_ms_np{ranks}']:.1f}-{r[f'max_ms_np{ranks}']:.1f})" if r["repeats"] > 1 else "")
+        L.append(f"| {r['particles']} | {r['steps']} x {r['repeats']} | {cell(1)} | {cell(2)} | {r['speedup']:.2f} | "
+                 f"{r['bytes_per_particle'] / 1024:.2f} KiB |")
     L += ["", "![scaling](scaling.png)", "",
           "Peak memory is the process's maximum resident set (Python, NumPy, LAMMPS and MPI included) over the "
           "particles: at small counts it is mostly the interpreter.  The marginal cost, the growth of the peak "
@@ -391,17 +390,12 @@ def report(res: dict) -> str:
     L += ["", "## End to end", "", "`lammps-drops run coalescence --analyze --np RANKS`; the rest is Python's "
           "start-up and imports.", "", "| ranks | particles | steps | total (s) | generate (s) | LAMMPS (s) | "
           "analysis (s) |", "|---|---|---|---|---|---|---|"]
-    for e in _end_to_end(res):
-        L.append(f"| {e.get('ranks', 1)} | {e['particles']} | {e['steps']} | {e['total_s']:.1f} | {e['generate_s']:.1f} "
+    for e in res["end_to_end"]:
+        L.append(f"| {e['ranks']} | {e['particles']} | {e['steps']} | {e['total_s']:.1f} | {e['generate_s']:.1f} "
                  f"| {e['lammps_s']:.1f} | {e['analysis_s']:.1f} |")
     L.append("")
     L += ["## Targets (issue 9) against what was reached", ""] + res["targets"] + [""]
     return "\n".join(L)
-
-
-def _end_to_end(res: dict) -> list[dict]:
-    e = res["end_to_end"]
-    return e if isinstance(e, list) else [e]  # one row (one rank) in results.json files before 2 ranks
 
 
 def targets(res: dict) -> list[str]:
@@ -422,8 +416,8 @@ def targets(res: dict) -> list[str]:
     out.append("| 2-rank speed-up >= 1.8 on an idle 2-core machine | "
                + ", ".join(f"{r['speedup']:.2f} at {r['particles']}" for r in res["scaling"]) + " |")
     out.append("| coalescence preset end to end < 60 s | "
-               + ", ".join(f"{e['total_s']:.1f} s ({e.get('ranks', 1)} rank{'s' if e.get('ranks', 1) > 1 else ''})"
-                           for e in _end_to_end(res)) + " |")
+               + ", ".join(f"{e['total_s']:.1f} s ({e['ranks']} rank{'s' if e['ranks'] > 1 else ''})"
+                           for e in res["end_to_end"]) + " |")
     return out
 
 
