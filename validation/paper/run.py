@@ -107,8 +107,9 @@ def _bridge_time(folder: Path) -> float | None:
 
 def observe(name: str, folder: Path, summary: dict) -> dict:
     onsets = [v for v in summary["contact_onset_us"].values() if v is not None]
-    spacing = read_manifest(folder)["spacing_um"]
-    gaps = {k: g for k, g in summary.get("final_gap_um", {}).items() if g is not None}
+    m = read_manifest(folder)
+    spacing = m["spacing_um"]
+    gaps = {k: g for k, g in summary["final_gap_um"].items() if g is not None}
     close = min(gaps, key=gaps.get) if gaps else None
     return {"regime": summary["regime"], "contact_us": min(onsets) if onsets else None,
             "spacing_um": spacing, "closest_pair": close,
@@ -116,10 +117,9 @@ def observe(name: str, folder: Path, summary: dict) -> dict:
             "penetration": summary["final_penetration"][close] if close else None,
             "bridge_us": _bridge_time(folder), "speeds": _velocity_at(folder, PAPER[name].speeds_at_us),
             "fragments": summary["fragments"], "satellites": summary["satellites"],
-            "particles": summary["particles"], "wall_s": read_manifest(folder).get("lammps_wall_s"),
-            "analysis_s": read_manifest(folder).get("analysis", {}).get("wall_s"),
-            "ranks": read_manifest(folder).get("ranks"), "failed": summary.get("failed"),
-            "commit": (read_manifest(folder).get("versions", {}).get("git_commit") or "")[:7]}
+            "particles": summary["particles"], "wall_s": m.get("lammps_wall_s"),
+            "analysis_s": m.get("analysis", {}).get("wall_s"), "ranks": m.get("ranks"), "failed": summary.get("failed"),
+            "commit": (m.get("versions", {}).get("git_commit") or "")[:7]}
 
 
 def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: Path, reinit: str,
