@@ -1,6 +1,11 @@
 """Shared fixtures: small particle systems and a LAMMPS instance with the plugin loaded."""
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -47,3 +52,12 @@ def per_atom(lmp, name):
     arr = np.array(lmp.numpy.extract_atom(name), dtype=float)
     order = np.argsort(ids)
     return arr[order]
+
+
+def run_study_tiny(study: str, tmp_path) -> tuple[str, dict]:
+    """Run validation/<study>/run.py --tiny into tmp_path; its REPORT.md text and results.json."""
+    script = Path(__file__).resolve().parents[1] / "validation" / study / "run.py"
+    r = subprocess.run([sys.executable, str(script), "--tiny", "--work", str(tmp_path / "work"),
+                        "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return (tmp_path / "out" / "REPORT.md").read_text(), json.loads((tmp_path / "out" / "results.json").read_text())

@@ -1,25 +1,16 @@
 """The capillary study's tiny mode runs end to end (its physics is in validation/capillary/REPORT.md)."""
 from __future__ import annotations
 
-import json
 import math
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import run_study_tiny
 
 
 @pytest.mark.slow
 def test_capillary_study_tiny(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "validation" / "capillary" / "run.py"), "--tiny", "--work",
-                        str(tmp_path / "work"), "--out", str(tmp_path / "out")], capture_output=True, text=True,
-                       timeout=900)
-    assert r.returncode == 0, r.stderr[-3000:]
-    text = (tmp_path / "out" / "REPORT.md").read_text()
-    res = json.loads((tmp_path / "out" / "results.json").read_text())
+    text, res = run_study_tiny("capillary", tmp_path)
     for part in ("laplace", "oscillation", "neck", "weber", "paper"):
         assert res[part], part
     # every row measured: a pressure, a frequency, outcomes of runs
