@@ -298,8 +298,9 @@ def _figure(scaling: list[dict], path: Path) -> None:
 
 PAIR_LOOP_NOTES = [
     "How the pair loop is built (lammps_drops/engine/src/pair_sph_tabeos.cpp): the EOS (pressure over "
-    "rho^2, sound speed, artificial stress, volume) is evaluated once per atom before the loop; everything "
-    "the loop reads of an atom is copied into one 96-byte record per atom, and what it adds to an atom "
+    "rho^2, sound speed, artificial stress, volume) is evaluated once per atom before the loop and written "
+    "into one 96-byte record per atom, beside the position and velocity copied there each step, so that "
+    "everything the loop reads of an atom is in that record; what it adds to an atom "
     "(force, drho, desph) goes to one 64-byte record, so a neighbour costs two or three cache lines instead of "
     "eleven arrays and two pointer loads; with one atom type the type-pair constants are loop constants.  "
     "Lists longer than 32 on average (here: supports of 2.4 and 3 spacings) go through three passes per atom: "
