@@ -181,14 +181,15 @@ def _run_lmp(deck: Path, ranks: int) -> dict:
 
     code = ("import resource,sys\nfrom lammps_drops.engine.session import open_lammps\n"
             f"l=open_lammps(log_file={str(deck) + '.np' + str(ranks) + '.log'!r})\nl.file({str(deck)!r})\nl.close()\n"
-            "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+            "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)\n")
     cmd = [str(mpi_bin("mpirun")), "-np", str(ranks), sys.executable, "-c", code]
     r = subprocess.run(cmd, capture_output=True, text=True, env=mpi_env(), timeout=3600)
     if r.returncode:
         raise RuntimeError(r.stdout[-2000:] + r.stderr[-2000:])
     loops = [float(line.split()[3]) for line in Path(str(deck) + f".np{ranks}.log").read_text().splitlines()
              if line.startswith("Loop time")]
-    rss = sum(int(line.split()[1]) for line in r.stdout.splitlines() if line.startswith("RSS")) / 1024
+    # every rank prints its own line; under mpirun two ranks' lines can arrive glued together
+    rss = sum(int(k) for k in re.findall(r"RSS (\d+)", r.stdout)) / 1024
     return {"loop_s": loops[-1], "rss_mb": rss}
 
 
