@@ -170,7 +170,10 @@ void kernel_block(int n, const double *__restrict rsq, const double *__restrict 
                   double *__restrict wfd, double *__restrict w, double *__restrict avterm)
 {
   for (int k = 0; k < n; k++) Kernel<KERNEL>::fw(std::sqrt(rsq[k]) * iH, iH, wfd[k], w[k]);
-  if (!av) return;
+  if (!av) {
+    for (int k = 0; k < n; k++) avterm[k] = 0.0;
+    return;
+  }
   const double eps = 0.01 * hs * hs;
   for (int k = 0; k < n; k++) {
     const double muij = hs * std::min(dvdr[k], 0.0) / (rsq[k] + eps);
@@ -213,6 +216,7 @@ void PairSPHTabEOS::grow_peratom()
   if (atom->nmax <= nmax) return;
   nmax = atom->nmax;
   patom.resize(nmax);
+  peos.resize(nmax);
   pacc.resize(nmax);
   memory->destroy(pressure);
   memory->destroy(rho_sum);
@@ -298,13 +302,14 @@ void PairSPHTabEOS::eos_peratom(int nall)
                  tag[i], c2, rh, e, update->ntimestep,
                  std::isfinite(e) ? "" : " (non-finite energy: the run blew up; lower numerics.cfl)");
     pressure[i] = p;
-    PairAtom &a = patom[i];    // the pair loop's record: positions and velocities come later
-    a.m = m;
-    a.vol = m / rh;
+    PairAtom &a = patom[i];    // the pair loop's records: positions and velocities come later
     a.rho = rh;
-    a.pr = p / (rh * rh);
     a.c = csound_local ? std::sqrt(c2) : csound_const;
-    a.R = (p < 0.0) ? -astress_eps * p / (rh * rh) : 0.0;
+    PairEOS &b = peos[i];
+    b.m = m;
+    b.vol = m / rh;
+    b.pr = p / (rh * rh);
+    b.R = (p < 0.0) ? -astress_eps * p / (rh * rh) : 0.0;
   }
 }
 
@@ -377,11 +382,11 @@ template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
 
   // m_i and m_i/rho_i once per atom (eos_peratom refreshes both after the re-initialisation)
   for (int i = 0; i < nall; i++) {
-    patom[i].m = use_rmass ? rmass[i] : mass[type[i]];
-    patom[i].vol = patom[i].m / rho[i];
+    peos[i].m = use_rmass ? rmass[i] : mass[type[i]];
+    peos[i].vol = peos[i].m / rho[i];
     rho_sum[i] = vol_sum[i] = 0.0;
   }
-  const PairAtom *pa = patom.data();
+  const PairEOS *pa = peos.data();
   each_pair(
       [&](int i, int itype) {
         const double w0 = kernel_w(0.0, cut[itype][itype]);
@@ -503,7 +508,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const PairAtom *pa = patom.data();
+  const PairEOS *pa = peos.data();
   auto reliable = [&](int k) { return !(nhat[k][0] == 0.0 && nhat[k][1] == 0.0 && nhat[k][2] == 0.0); };
 
   for (int i = 0; i < nall; i++) {
@@ -567,11 +572,11 @@ void PairSPHTabEOS::surface_force()
   const double k = FREE_SURFACE_FACTOR * tension_sigma;
   double energy = 0.0;
   for (int i = 0; i < nlocal; i++) {
-    const double a = k * patom[i].vol * curv[i];
+    const double a = k * peos[i].vol * curv[i];
     f[i][0] += a * cgrad[i][0];
     f[i][1] += a * cgrad[i][1];
     f[i][2] += a * cgrad[i][2];
-    const double e = k * patom[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    const double e = k * peos[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
     if (eflag_atom) eatom[i] += e;
   }
@@ -584,18 +589,19 @@ void PairSPHTabEOS::surface_force()
 
 template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
 {
-  using K = Kernel<KERNEL>;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const int *type = atom->type;
 
-  // everything the loop reads of atom j in one 96-byte record (eos_peratom wrote its EOS
+  // what the loop reads of atom j in two records, one cache line with what pass 1 needs
+  // (position, velocity, rho, c) and half a line with the rest (eos_peratom wrote the EOS
   // state, positions and velocities are copied here), and what it adds to j in one 64-byte
   // record: a neighbour costs two or three cache lines, not eleven separate arrays (and no
   // x[j] / vest[j] pointer loads)
   pack_pair_atoms(nall);
   const PairAtom *pa = patom.data();
+  const PairEOS *pe = peos.data();
   PairAcc *acc = pacc.data();
 
   const bool do_av = (alpha != 0.0 || beta != 0.0);
@@ -604,39 +610,28 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
   const bool do_delta = (delta_coeff != 0.0);
   const bool do_colour = (tension_sigma > 0.0);    // the CSF colour gradient, docs/equations.md
   const double two_mu = 2.0 * mu_visc;
+  const bool astress_n4 = (astress_n == 4.0);
+  // with one type the type-pair constants are loop constants (loaded once, not per pair)
+  const double inv_wdp1 = inv_wdp[1][1];
+  const double delta_pre1 = delta_pre[1][1];
+  const double inv_cut1 = inv_cut[1][1];
+  const double hsmooth1 = hsmooth[1][1];
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
-  // per-i scratch: one slot per listed neighbour.  Lists longer than BLOCK_NEIGHBOURS on
-  // average go through the three-pass loop (its vectorised square roots and divisions pay
-  // for the scratch round trip only then: validation/performance/REPORT.md)
-  int maxj = 0;
-  bigint nsum = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    maxj = std::max(maxj, numneigh[ilist[ii]]);
-    nsum += numneigh[ilist[ii]];
-  }
-  const bool blocked = (inum > 0) && (nsum >= static_cast<bigint>(BLOCK_NEIGHBOURS) * inum);
-  if (static_cast<int>(pscratch.size()) < NSCRATCH * maxj) pscratch.resize(NSCRATCH * maxj);
-  if (static_cast<int>(pjidx.size()) < maxj) pjidx.resize(maxj);
-  int *__restrict jl = pjidx.data();
-  double *__restrict sdx = pscratch.data();
-  double *__restrict sdy = sdx + maxj;
-  double *__restrict sdz = sdy + maxj;
-  double *__restrict srsq = sdz + maxj;
-  double *__restrict sdvdr = srsq + maxj;
-  double *__restrict swfd = sdvdr + maxj;
-  double *__restrict sw = swfd + maxj;
-  double *__restrict sav = sw + maxj;
-  double *__restrict scsum = sav + maxj;
-  double *__restrict srhosum = scsum + maxj;
+  // the neighbours of an atom go through three passes, in chunks of at most CHUNK listed
+  // neighbours whose slots live on the stack (validation/performance/REPORT.md): gather those
+  // inside the cutoff, evaluate the kernel and the artificial viscosity over contiguous slots
+  // (vectorised), then the rest of each pair
+  Slots sl;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const PairAtom &ai = pa[i];
+    const PairEOS &ei = pe[i];
     const int itype = ONETYPE ? 1 : type[i];
     const double *cutsqi = cutsq[itype];
     const int *jlist = firstneigh[i];
@@ -648,32 +643,29 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
     auto interact = [&](int j, int jtype, double dx, double dy, double dz, double dvdr, double wfd, double w,
                         double av) {
       const PairAtom &aj = pa[j];
-      double pterm = ai.pr + aj.pr + av;
+      const PairEOS &ej = pe[j];
+      double pterm = ei.pr + ej.pr + av;
 
       // Monaghan (2000) artificial stress: (R_i + R_j) (W(r)/W(dp))^n
       if (do_astress) {
-        const double Rij = ai.R + aj.R;
-        if (Rij != 0.0) {
-          const double fw = w * inv_wdp[itype][jtype];
-          double fwn;
-          if (astress_n == 4.0) {
-            const double fw2 = fw * fw;
-            fwn = fw2 * fw2;    // the usual n = 4 without pow()
-          } else {
-            fwn = std::pow(fw, astress_n);
-          }
-          pterm += Rij * fwn;
+        const double Rij = ei.R + ej.R;
+        const double fw = w * (ONETYPE ? inv_wdp1 : inv_wdp[itype][jtype]);
+        if (astress_n4) {    // the usual n = 4 without pow() and without a branch (R = 0 adds 0)
+          const double fw2 = fw * fw;
+          pterm += Rij * (fw2 * fw2);
+        } else if (Rij != 0.0) {
+          pterm += Rij * std::pow(fw, astress_n);
         }
       }
 
-      const double fpair = -ai.m * aj.m * pterm * wfd;
+      const double fpair = -ei.m * ej.m * pterm * wfd;
       double deltaE = fpair * dvdr;
       double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
       if (do_morris) {
         const double dvx = ai.vx - aj.vx;
         const double dvy = ai.vy - aj.vy;
         const double dvz = ai.vz - aj.vz;
-        const double fvisc = two_mu * ai.vol * aj.vol * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
+        const double fvisc = two_mu * ei.vol * ej.vol * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
         fx += dvx * fvisc;
         fy += dvy * fvisc;
         fz += dvz * fvisc;
@@ -685,19 +677,19 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
       fyi += fy;
       fzi += fz;
       const double vw = dvdr * wfd;
-      drhoi += aj.m * vw;
+      drhoi += ej.m * vw;
       desphi += deltaE;
 
       double ddj = 0.0;
       if (do_delta) {
         // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
-        const double kd = delta_pre[itype][jtype] * wfd * (ai.rho - aj.rho);
-        drhoi += kd * aj.vol;
-        ddj = -kd * ai.vol;
+        const double kd = (ONETYPE ? delta_pre1 : delta_pre[itype][jtype]) * wfd * (ai.rho - aj.rho);
+        drhoi += kd * ej.vol;
+        ddj = -kd * ei.vol;
       }
 
       if (do_colour) {    // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
-        const double gi = aj.vol * wfd;
+        const double gi = ej.vol * wfd;
         cgxi += gi * dx;
         cgyi += gi * dy;
         cgzi += gi * dz;
@@ -708,10 +700,10 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
         cj.fx -= fx;
         cj.fy -= fy;
         cj.fz -= fz;
-        cj.drho += ai.m * vw + ddj;
+        cj.drho += ei.m * vw + ddj;
         cj.desph += deltaE;
         if (do_colour) {
-          const double gj = ai.vol * wfd;
+          const double gj = ei.vol * wfd;
           cj.cgx -= gj * dx;
           cj.cgy -= gj * dy;
           cj.cgz -= gj * dz;
@@ -721,60 +713,48 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
       if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
     };
 
-    if (!blocked) {
-      // short lists: each pair in one go
-      for (int jj = 0; jj < jnum; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const PairAtom &aj = pa[j];
-        double dx, dy, dz, dvdr;
-        const double rsq = separation(ai, aj, dx, dy, dz, dvdr);
-        const int jtype = ONETYPE ? 1 : type[j];
-        if (rsq >= cutsqi[jtype]) continue;
-        const double iH = inv_cut[itype][jtype];
-        double wfd, w, av = 0.0;
-        K::fw(std::sqrt(rsq) * iH, iH, wfd, w);
-        if (do_av && dvdr < 0.0) {    // the same term as kernel_block's, for approaching pairs
-          const double hs = hsmooth[itype][jtype];
-          const double muij = hs * dvdr / (rsq + 0.01 * hs * hs);
-          av = (-alpha * (ai.c + aj.c) * muij + 2.0 * beta * muij * muij) / (ai.rho + aj.rho);
-        }
-        interact(j, jtype, dx, dy, dz, dvdr, wfd, w, av);
-      }
-    } else {
-      // long lists in three passes; pass 1: the neighbours inside the cutoff
+    for (int j0 = 0; j0 < jnum; j0 += CHUNK) {
+      const int jend = std::min(jnum, j0 + CHUNK);
+      // pass 1: every neighbour is written to slot n, which only those inside the cutoff
+      // keep: no branch on the cutoff test (a third of the listed pairs fail it, at random)
       int n = 0;
-      for (int jj = 0; jj < jnum; jj++) {
+      for (int jj = j0; jj < jend; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const PairAtom &aj = pa[j];
         double dx, dy, dz, dvdr;
         const double rsq = separation(ai, aj, dx, dy, dz, dvdr);
         const int jtype = ONETYPE ? 1 : type[j];
-        if (rsq >= cutsqi[jtype]) continue;
-        jl[n] = j;
-        sdx[n] = dx;
-        sdy[n] = dy;
-        sdz[n] = dz;
-        srsq[n] = rsq;
-        sdvdr[n] = dvdr;
-        scsum[n] = ai.c + aj.c;
-        srhosum[n] = ai.rho + aj.rho;
-        sav[n] = 0.0;
-        n++;
+        sl.j[n] = j;
+        sl.rsq[n] = rsq;
+        sl.dvdr[n] = dvdr;
+        n += (rsq < cutsqi[jtype]);
       }
       // pass 2: kernel and AV over contiguous slots, vectorised
       if (ONETYPE) {
-        kernel_block<KERNEL>(n, srsq, sdvdr, scsum, srhosum, inv_cut[itype][1], hsmooth[itype][1], do_av, alpha,
-                             beta, swfd, sw, sav);
+        if (do_av)
+          for (int k = 0; k < n; k++) {
+            const PairAtom &aj = pa[sl.j[k]];
+            sl.csum[k] = ai.c + aj.c;
+            sl.rhosum[k] = ai.rho + aj.rho;
+          }
+        kernel_block<KERNEL>(n, sl.rsq, sl.dvdr, sl.csum, sl.rhosum, inv_cut1, hsmooth1, do_av, alpha, beta,
+                             sl.wfd, sl.w, sl.av);
       } else {
         for (int k = 0; k < n; k++) {
-          const int jt = type[jl[k]];
-          kernel_block<KERNEL>(1, srsq + k, sdvdr + k, scsum + k, srhosum + k, inv_cut[itype][jt],
-                               hsmooth[itype][jt], do_av, alpha, beta, swfd + k, sw + k, sav + k);
+          const int jt = type[sl.j[k]];
+          sl.csum[k] = ai.c + pa[sl.j[k]].c;
+          sl.rhosum[k] = ai.rho + pa[sl.j[k]].rho;
+          kernel_block<KERNEL>(1, sl.rsq + k, sl.dvdr + k, sl.csum + k, sl.rhosum + k, inv_cut[itype][jt],
+                               hsmooth[itype][jt], do_av, alpha, beta, sl.wfd + k, sl.w + k, sl.av + k);
         }
       }
       // pass 3: the rest of each pair
-      for (int k = 0; k < n; k++)
-        interact(jl[k], ONETYPE ? 1 : type[jl[k]], sdx[k], sdy[k], sdz[k], sdvdr[k], swfd[k], sw[k], sav[k]);
+      for (int k = 0; k < n; k++) {
+        const int j = sl.j[k];
+        const PairAtom &aj = pa[j];    // in L1 since pass 1: r_ij again costs less than its slots
+        interact(j, ONETYPE ? 1 : type[j], ai.x - aj.x, ai.y - aj.y, ai.z - aj.z, sl.dvdr[k], sl.wfd[k],
+                 sl.w[k], sl.av[k]);
+      }
     }
 
     PairAcc &ci = acc[i];
@@ -1277,5 +1257,6 @@ double PairSPHTabEOS::memory_usage()
 {
   // pressure, rho_sum, vol_sum and the packed records (the CSF arrays are not counted)
   return 3.0 * nmax * sizeof(double) + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
+         peos.capacity() * sizeof(PairEOS) +
          pacc.capacity() * sizeof(PairAcc);
 }

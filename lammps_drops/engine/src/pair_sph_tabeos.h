@@ -104,8 +104,13 @@ class PairSPHTabEOS : public Pair {
   void check_courant(int nlocal);
   template <int KERNEL, bool ONETYPE> void pair_loop();
   // the pair loop's packed per-atom state and accumulators (owned + ghost)
-  struct PairAtom {
-    double x, y, z, vx, vy, vz, m, vol, rho, pr, c, R;    // pr = P/rho^2, R artificial stress
+  // what pass 1 reads of a neighbour, one cache line: position, velocity, density, sound speed
+  struct alignas(64) PairAtom {
+    double x, y, z, vx, vy, vz, rho, c;
+  };
+  // what the rest of the pair reads: mass, volume m/rho, P/rho^2, artificial stress R
+  struct alignas(32) PairEOS {
+    double m, vol, pr, R;
   };
   struct alignas(64) PairAcc {
     double fx, fy, fz, drho, desph, cgx, cgy, cgz;    // cg: the CSF colour gradient
@@ -120,11 +125,15 @@ class PairSPHTabEOS : public Pair {
     return dx * dx + dy * dy + dz * dz;
   }
   std::vector<PairAtom> patom;
+  std::vector<PairEOS> peos;
   std::vector<PairAcc> pacc;
-  static constexpr int NSCRATCH = 10;    // per-neighbour scratch rows of the pair loop
-  static constexpr int BLOCK_NEIGHBOURS = 32;    // mean half-list length from which it is blocked
-  std::vector<double> pscratch;
-  std::vector<int> pjidx;
+  static constexpr int CHUNK = 64;    // listed neighbours per chunk of the three-pass loop
+  // the three-pass loop's slots for one chunk: on the stack, one base address for all rows
+  struct alignas(64) Slots {
+    double rsq[CHUNK], dvdr[CHUNK], csum[CHUNK], rhosum[CHUNK];
+    double wfd[CHUNK], w[CHUNK], av[CHUNK];
+    int j[CHUNK];
+  };
   void pack_pair_atoms(int nall);
   void store_evaluated_state();
   void swap_in_stored_state(int nall, std::vector<double> &saved);
