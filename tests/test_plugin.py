@@ -209,13 +209,18 @@ run 5
     assert "Loop time" in r.stdout
 
 
-@pytest.mark.parametrize("support", [2.0, 3.0])  # the one-pass and the three-pass (vectorised) loops
-def test_two_atom_types_give_what_one_gives(tmp_path, cloud, support):
-    """The loop specialised for one atom type (type-pair constants hoisted) and the general one
-    do the same arithmetic: half the atoms of type 2, every pair coefficient equal."""
+@pytest.mark.parametrize("support, options", [
+    (2.0, "kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 delta 0.1"),  # the presets' terms
+    (3.0, "kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 delta 0.1"),  # lists longer than a chunk
+    (2.6, "kernel wendland artificial 0.1 0 morris 1.0 tension 72"),  # the water presets' terms
+    (2.6, "kernel lucy"),  # no optional term at all
+])
+def test_two_atom_types_give_what_one_gives(tmp_path, cloud, support, options):
+    """The loops compiled for one atom type and one set of terms (constants hoisted, switched-off
+    terms compiled out) and the general loop, which tests each switch at run time, do the same
+    arithmetic: half the atoms of type 2, every pair coefficient equal."""
     write_table(make_eos("paper"), tmp_path / "paper.table")
-    style = (f"pair_style sph/tabeos {tmp_path}/paper.table kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 "
-             "delta 0.1\n")
+    style = f"pair_style sph/tabeos {tmp_path}/paper.table {options}\n"
     one = _evaluate(tmp_path, cloud, style + f"pair_coeff * * {support}\n", name="one")
     data = tmp_path / "two.data"
     write_data_file(data, cloud, margin_um=3.0)

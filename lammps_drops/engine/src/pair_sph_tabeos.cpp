@@ -442,18 +442,21 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   eos_peratom(nall);
   if (courant_max > 0.0) check_courant(atom->nlocal);
 
+  // one-type runs take the loop compiled for their set of terms; the others the loop that
+  // tests each term's switch at run time
+  const int feat = one_type ? features() : FEAT_RUNTIME;
   switch (kernel) {
     // with surface tension the pair loop also sums the colour gradient (the normals' pass)
     case KERNEL_LUCY:
-      one_type ? pair_loop<KERNEL_LUCY, true>() : pair_loop<KERNEL_LUCY, false>();
+      run_pair_loop<KERNEL_LUCY>(feat);
       if (tension_sigma > 0.0) surface_geometry<KERNEL_LUCY>();
       break;
     case KERNEL_WENDLAND:
-      one_type ? pair_loop<KERNEL_WENDLAND, true>() : pair_loop<KERNEL_WENDLAND, false>();
+      run_pair_loop<KERNEL_WENDLAND>(feat);
       if (tension_sigma > 0.0) surface_geometry<KERNEL_WENDLAND>();
       break;
     default:
-      one_type ? pair_loop<KERNEL_CUBIC, true>() : pair_loop<KERNEL_CUBIC, false>();
+      run_pair_loop<KERNEL_CUBIC>(feat);
       if (tension_sigma > 0.0) surface_geometry<KERNEL_CUBIC>();
   }
   if (tension_sigma > 0.0) surface_force();
@@ -584,11 +587,43 @@ void PairSPHTabEOS::surface_force()
 }
 
 /* ----------------------------------------------------------------------
-   the pair loop (docs/equations.md, "Rates"), one instance per kernel
+   which terms the pair loop computes, as FEAT_* bits; FEAT_RUNTIME where the loop
+   compiled for that set does not exist (artificial stress with n != 4)
 ------------------------------------------------------------------------- */
 
-template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
+int PairSPHTabEOS::features() const
 {
+  if (astress_eps != 0.0 && astress_n != 4.0) return FEAT_RUNTIME;
+  return ((alpha != 0.0 || beta != 0.0) ? FEAT_AV : 0) | ((astress_eps != 0.0) ? FEAT_ASTRESS4 : 0) |
+         ((delta_coeff != 0.0) ? FEAT_DELTA : 0) | ((mu_visc != 0.0) ? FEAT_MORRIS : 0) |
+         ((tension_sigma > 0.0) ? FEAT_COLOUR : 0);
+}
+
+// the one-type pair loops of one kernel, indexed by their FEAT_* bits
+template <int KERNEL, std::size_t... F>
+constexpr std::array<void (PairSPHTabEOS::*)(), sizeof...(F)> PairSPHTabEOS::pair_loop_table(std::index_sequence<F...>)
+{
+  return {&PairSPHTabEOS::pair_loop<KERNEL, true, static_cast<int>(F)>...};
+}
+
+template <int KERNEL> void PairSPHTabEOS::run_pair_loop(int feat)
+{
+  static constexpr auto table = pair_loop_table<KERNEL>(std::make_index_sequence<FEAT_ALL + 1>{});
+  if (feat == FEAT_RUNTIME)
+    pair_loop<KERNEL, false, FEAT_RUNTIME>();
+  else
+    (this->*table[feat])();
+}
+
+/* ----------------------------------------------------------------------
+   the pair loop (docs/equations.md, "Rates"), one instance per kernel and, with one
+   atom type, per set of terms: a term switched off costs neither a test per pair nor
+   the registers its sums would hold (13 % of the step at 2 spacings)
+------------------------------------------------------------------------- */
+
+template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
+{
+  static_assert(ONETYPE || FEAT == FEAT_RUNTIME, "several atom types: the terms are chosen at run time");
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
@@ -604,13 +639,14 @@ template <int KERNEL, bool ONETYPE> void PairSPHTabEOS::pair_loop()
   const PairEOS *pe = peos.data();
   PairAcc *acc = pacc.data();
 
-  const bool do_av = (alpha != 0.0 || beta != 0.0);
-  const bool do_morris = (mu_visc != 0.0);
-  const bool do_astress = (astress_eps != 0.0);
-  const bool do_delta = (delta_coeff != 0.0);
-  const bool do_colour = (tension_sigma > 0.0);    // the CSF colour gradient, docs/equations.md
+  constexpr bool RT = (FEAT == FEAT_RUNTIME);
+  const bool do_av = RT ? (alpha != 0.0 || beta != 0.0) : (FEAT & FEAT_AV) != 0;
+  const bool do_morris = RT ? (mu_visc != 0.0) : (FEAT & FEAT_MORRIS) != 0;
+  const bool do_astress = RT ? (astress_eps != 0.0) : (FEAT & FEAT_ASTRESS4) != 0;
+  const bool do_delta = RT ? (delta_coeff != 0.0) : (FEAT & FEAT_DELTA) != 0;
+  const bool do_colour = RT ? (tension_sigma > 0.0) : (FEAT & FEAT_COLOUR) != 0;    // CSF colour gradient
   const double two_mu = 2.0 * mu_visc;
-  const bool astress_n4 = (astress_n == 4.0);
+  const bool astress_n4 = RT ? (astress_n == 4.0) : true;
   // with one type the type-pair constants are loop constants (loaded once, not per pair)
   const double inv_wdp1 = inv_wdp[1][1];
   const double delta_pre1 = delta_pre[1][1];

@@ -12,7 +12,9 @@
 
 #include "pair.h"
 
+#include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -102,7 +104,14 @@ class PairSPHTabEOS : public Pair {
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();
   void check_courant(int nlocal);
-  template <int KERNEL, bool ONETYPE> void pair_loop();
+  // the terms of the pair loop, as bits; FEAT_RUNTIME: tested at run time
+  enum { FEAT_AV = 1, FEAT_ASTRESS4 = 2, FEAT_DELTA = 4, FEAT_MORRIS = 8, FEAT_COLOUR = 16, FEAT_ALL = 31 };
+  static constexpr int FEAT_RUNTIME = -1;
+  int features() const;
+  template <int KERNEL> void run_pair_loop(int feat);
+  template <int KERNEL, bool ONETYPE, int FEAT> void pair_loop();
+  template <int KERNEL, std::size_t... F>
+  static constexpr std::array<void (PairSPHTabEOS::*)(), sizeof...(F)> pair_loop_table(std::index_sequence<F...>);
   // the pair loop's packed per-atom state and accumulators (owned + ghost)
   // what pass 1 reads of a neighbour, one cache line: position, velocity, density, sound speed
   struct alignas(64) PairAtom {
