@@ -267,11 +267,14 @@ double PairSPHTabEOS::sound_speed_sq(const TableValues &v, double rho, double e,
 
 /* ----------------------------------------------------------------------
    EOS for owned and ghost atoms: P_i, c_i, P_i/rho_i^2 and the artificial
-   stress R_i, once per atom per step (hoisted out of the pair loop).
+   stress R_i, once per atom per step (hoisted out of the pair loop), written with
+   the position and velocity into the pair loop's records (one pass over the atoms).
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::eos_peratom(int nall)
 {
+  double *const *x = atom->x;
+  double *const *vest = atom->vest;
   const double *rho = atom->rho;
   const double *esph = atom->esph;
   const double *mass = atom->mass;
@@ -302,7 +305,13 @@ void PairSPHTabEOS::eos_peratom(int nall)
                  tag[i], c2, rh, e, update->ntimestep,
                  std::isfinite(e) ? "" : " (non-finite energy: the run blew up; lower numerics.cfl)");
     pressure[i] = p;
-    PairAtom &a = patom[i];    // the pair loop's records: positions and velocities come later
+    PairAtom &a = patom[i];    // the pair loop's records
+    a.x = x[i][0];
+    a.y = x[i][1];
+    a.z = x[i][2];
+    a.vx = vest[i][0];
+    a.vy = vest[i][1];
+    a.vz = vest[i][2];
     a.rho = rh;
     a.c = csound_local ? std::sqrt(c2) : csound_const;
     PairEOS &b = peos[i];
@@ -618,7 +627,8 @@ template <int KERNEL> void PairSPHTabEOS::run_pair_loop(int feat)
 /* ----------------------------------------------------------------------
    the pair loop (docs/equations.md, "Rates"), one instance per kernel and, with one
    atom type, per set of terms: a term switched off costs neither a test per pair nor
-   the registers its sums would hold (13 % of the step at 2 spacings)
+   the registers its sums would hold (with the switches tested per pair, the presets'
+   step at 2 spacings took 13 % longer)
 ------------------------------------------------------------------------- */
 
 template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
@@ -630,11 +640,10 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
   const int *type = atom->type;
 
   // what the loop reads of atom j in two records, one cache line with what pass 1 needs
-  // (position, velocity, rho, c) and half a line with the rest (eos_peratom wrote the EOS
-  // state, positions and velocities are copied here), and what it adds to j in one 64-byte
+  // (position, velocity, rho, c) and half a line with the rest (both written by
+  // eos_peratom), and what it adds to j in one 64-byte
   // record: a neighbour costs two or three cache lines, not eleven separate arrays (and no
   // x[j] / vest[j] pointer loads)
-  pack_pair_atoms(nall);
   const PairAtom *pa = patom.data();
   const PairEOS *pe = peos.data();
   PairAcc *acc = pacc.data();
@@ -804,43 +813,25 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
     ci.cgz += cgzi;
   }
 
+  // the sums into LAMMPS's arrays, and each accumulator back to zero for the next call
+  // (cheaper than clearing them in a pass of their own: the line is in cache here)
   double **f = atom->f;
   double *drho = atom->drho;
   double *desph = atom->desph;
   for (int i = 0; i < nall; i++) {
-    f[i][0] += acc[i].fx;
-    f[i][1] += acc[i].fy;
-    f[i][2] += acc[i].fz;
-    drho[i] += acc[i].drho;
-    desph[i] += acc[i].desph;
-  }
-  if (do_colour)
-    for (int i = 0; i < nall; i++) {
-      cgrad[i][0] = acc[i].cgx;
-      cgrad[i][1] = acc[i].cgy;
-      cgrad[i][2] = acc[i].cgz;
+    PairAcc &a = acc[i];
+    f[i][0] += a.fx;
+    f[i][1] += a.fy;
+    f[i][2] += a.fz;
+    drho[i] += a.drho;
+    desph[i] += a.desph;
+    if (do_colour) {
+      cgrad[i][0] = a.cgx;
+      cgrad[i][1] = a.cgy;
+      cgrad[i][2] = a.cgz;
     }
-}
-
-/* ----------------------------------------------------------------------
-   positions and velocities into the pair loop's records (eos_peratom wrote the rest),
-   zeroed accumulators; owned and ghost atoms
-------------------------------------------------------------------------- */
-
-void PairSPHTabEOS::pack_pair_atoms(int nall)
-{
-  double **x = atom->x;
-  double **vest = atom->vest;
-  for (int i = 0; i < nall; i++) {
-    PairAtom &a = patom[i];
-    a.x = x[i][0];
-    a.y = x[i][1];
-    a.z = x[i][2];
-    a.vx = vest[i][0];
-    a.vy = vest[i][1];
-    a.vz = vest[i][2];
+    a = PairAcc();
   }
-  std::memset(static_cast<void *>(pacc.data()), 0, sizeof(PairAcc) * nall);
 }
 
 /* ----------------------------------------------------------------------

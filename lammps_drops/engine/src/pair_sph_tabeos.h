@@ -143,7 +143,6 @@ class PairSPHTabEOS : public Pair {
     double wfd[CHUNK], w[CHUNK], av[CHUNK];
     int j[CHUNK];
   };
-  void pack_pair_atoms(int nall);
   void store_evaluated_state();
   void swap_in_stored_state(int nall, std::vector<double> &saved);
   double kernel_w(double r, double h) const;
