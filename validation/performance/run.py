@@ -299,20 +299,25 @@ def _figure(scaling: list[dict], path: Path) -> None:
 
 PAIR_LOOP_NOTES = [
     "How the pair loop is built (lammps_drops/engine/src/pair_sph_tabeos.cpp): the EOS (pressure over "
-    "rho^2, sound speed, artificial stress, volume) is evaluated once per atom before the loop and written "
-    "into one 96-byte record per atom, beside the position and velocity copied there each step, so that "
-    "everything the loop reads of an atom is in that record; what it adds to an atom "
-    "(force, drho, desph) goes to one 64-byte record, so a neighbour costs two or three cache lines instead of "
-    "eleven arrays and two pointer loads; with one atom type the type-pair constants are loop constants.  "
-    "Lists longer than 32 on average (here: supports of 2.4 and 3 spacings) go through three passes per atom: "
-    "gather the neighbours inside the cutoff, then the kernel (W and (dW/dr)/r in one branch-free evaluation) "
-    "and the artificial viscosity over contiguous slots, which the compiler vectorises (square roots and "
+    "rho^2, sound speed, artificial stress, volume) is evaluated once per atom before the loop and written, "
+    "beside the position and velocity copied each step, into two records per atom: one 64-byte cache line "
+    "with what the cutoff test and the kernel pass read (position, velocity, density, sound speed) and 32 "
+    "bytes with the rest (mass, volume, P/rho^2, artificial stress); what the loop adds to an atom (force, "
+    "drho, desph) goes to one 64-byte record, so a neighbour costs two or three cache lines instead of eleven "
+    "arrays and two pointer loads.  With one atom type the type-pair constants are loop constants, and the "
+    "loop is compiled for the run's set of terms (32 instances per kernel, chosen through a table): a term "
+    "switched off costs neither a test per pair nor the registers its sums would hold (at 2 spacings the "
+    "loop that tests its switches at run time took 13 % longer).  Each atom's neighbours go through three "
+    "passes, in chunks of 64 whose slots live on the stack: gather those inside the cutoff without a branch "
+    "(every neighbour is written to the next slot, which only those inside keep: the test fails for a third "
+    "of the listed pairs, at random, and a mispredicted branch cost more than the stores), then the kernel "
+    "(W and (dW/dr)/r in one branch-free evaluation) and the artificial viscosity of every kept pair "
+    "(zero where dv.dr >= 0, so no branch there either), which the compiler vectorises (square roots and "
     "divisions two at a time with the portable SSE2 baseline: `-O3 -fno-math-errno -fno-trapping-math`, "
-    "neither of which changes a result), then the rest of each pair; shorter lists take one pass, where the "
-    "round trip through the slots costs more than it saves.  With surface tension the loop also sums the "
-    "continuum surface force's colour gradient, so that only the curvature needs a pass of its own.  The "
-    "cubic spline costs more per pair than the Lucy kernel of sph/taitwater: its (dW/dr)/r has a 1/r in the "
-    "outer piece, a division per pair that Lucy's and Wendland's polynomials do not need.",
+    "neither of which changes a result), then the rest of each pair.  With surface tension the loop also "
+    "sums the continuum surface force's colour gradient, so that only the curvature needs a pass of its "
+    "own.  The cubic spline costs more per pair than the Lucy kernel of sph/taitwater: its (dW/dr)/r has a "
+    "1/r in the outer piece, a division per pair that Lucy's and Wendland's polynomials do not need.",
     ""]
 
 
