@@ -164,10 +164,13 @@ template <int KERNEL> inline double kernel_w_s(double s, double iH)
 // pass 2 of the pair loop over n neighbour slots of one atom: F = (dW/dr)/r and W, and
 // with av the Monaghan (1992) artificial viscosity term of approaching pairs (mu_ij = 0
 // for dv.dr >= 0, which adds exactly 0).  Plain arrays and no branches: it vectorises.
+// Always inlined: with 32 loop instances per kernel GCC stopped inlining it, and the call
+// (its arguments re-read per chunk, the switches no longer constants) cost 5 % at 2 spacings.
 template <int KERNEL>
-void kernel_block(int n, const double *__restrict rsq, const double *__restrict dvdr, const double *__restrict csum,
-                  const double *__restrict rhosum, double iH, double hs, bool av, double alpha, double beta,
-                  double *__restrict wfd, double *__restrict w, double *__restrict avterm)
+inline __attribute__((always_inline)) void
+kernel_block(int n, const double *__restrict rsq, const double *__restrict dvdr, const double *__restrict csum,
+             const double *__restrict rhosum, double iH, double hs, bool av, double alpha, double beta,
+             double *__restrict wfd, double *__restrict w, double *__restrict avterm)
 {
   for (int k = 0; k < n; k++) Kernel<KERNEL>::fw(std::sqrt(rsq[k]) * iH, iH, wfd[k], w[k]);
   if (!av) {
