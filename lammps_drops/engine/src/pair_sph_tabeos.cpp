@@ -19,7 +19,6 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
-#include <type_traits>
 
 using namespace LAMMPS_NS;
 
@@ -642,11 +641,10 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
   const int newton_pair = force->newton_pair;
   const int *type = atom->type;
 
-  // what the loop reads of atom j in two records, one cache line with what pass 1 needs
-  // (position, velocity, rho, c) and half a line with the rest (both written by
-  // eos_peratom), and what it adds to j in one 64-byte
-  // record: a neighbour costs two or three cache lines, not eleven separate arrays (and no
-  // x[j] / vest[j] pointer loads)
+  // what the loop reads of atom j is in two records, both written by eos_peratom: one cache
+  // line with what passes 1 and 2 need (position, velocity, rho, c) and half a line with the
+  // rest; what it adds to j goes to one 64-byte record: a neighbour costs two or three cache
+  // lines, not eleven separate arrays (and no x[j] / vest[j] pointer loads)
   const PairAtom *pa = patom.data();
   const PairEOS *pe = peos.data();
   PairAcc *acc = pacc.data();
@@ -687,80 +685,6 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
     double cgxi = 0.0, cgyi = 0.0, cgzi = 0.0;
 
-    // the pair's forces, rates and the share of j, given its kernel values and AV term
-    auto interact = [&](int j, int jtype, double dx, double dy, double dz, double dvdr, double wfd, double w,
-                        double av) {
-      const PairAtom &aj = pa[j];
-      const PairEOS &ej = pe[j];
-      double pterm = ei.pr + ej.pr + av;
-
-      // Monaghan (2000) artificial stress: (R_i + R_j) (W(r)/W(dp))^n
-      if (do_astress) {
-        const double Rij = ei.R + ej.R;
-        const double fw = w * (ONETYPE ? inv_wdp1 : inv_wdp[itype][jtype]);
-        if (astress_n4) {    // the usual n = 4 without pow() and without a branch (R = 0 adds 0)
-          const double fw2 = fw * fw;
-          pterm += Rij * (fw2 * fw2);
-        } else if (Rij != 0.0) {
-          pterm += Rij * std::pow(fw, astress_n);
-        }
-      }
-
-      const double fpair = -ei.m * ej.m * pterm * wfd;
-      double deltaE = fpair * dvdr;
-      double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
-      if (do_morris) {
-        const double dvx = ai.vx - aj.vx;
-        const double dvy = ai.vy - aj.vy;
-        const double dvz = ai.vz - aj.vz;
-        const double fvisc = two_mu * ei.vol * ej.vol * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
-        fx += dvx * fvisc;
-        fy += dvy * fvisc;
-        fz += dvz * fvisc;
-        deltaE += fvisc * (dvx * dvx + dvy * dvy + dvz * dvz);
-      }
-      deltaE *= -0.5;
-
-      fxi += fx;
-      fyi += fy;
-      fzi += fz;
-      const double vw = dvdr * wfd;
-      drhoi += ej.m * vw;
-      desphi += deltaE;
-
-      double ddj = 0.0;
-      if (do_delta) {
-        // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
-        const double kd = (ONETYPE ? delta_pre1 : delta_pre[itype][jtype]) * wfd * (ai.rho - aj.rho);
-        drhoi += kd * ej.vol;
-        ddj = -kd * ei.vol;
-      }
-
-      if (do_colour) {    // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
-        const double gi = ej.vol * wfd;
-        cgxi += gi * dx;
-        cgyi += gi * dy;
-        cgzi += gi * dz;
-      }
-
-      if (newton_pair || j < nlocal) {
-        PairAcc &cj = acc[j];
-        cj.fx -= fx;
-        cj.fy -= fy;
-        cj.fz -= fz;
-        cj.drho += ei.m * vw + ddj;
-        cj.desph += deltaE;
-        if (do_colour) {
-          const double gj = ei.vol * wfd;
-          cj.cgx -= gj * dx;
-          cj.cgy -= gj * dy;
-          cj.cgz -= gj * dz;
-        }
-      }
-
-      if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
-    };
-
     for (int j0 = 0; j0 < jnum; j0 += CHUNK) {
       const int jend = std::min(jnum, j0 + CHUNK);
       // pass 1: every neighbour is written to slot n, which only those inside the cutoff
@@ -777,31 +701,100 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
         sl.dvdr[n] = dvdr;
         n += (rsq < cutsqi[jtype]);
       }
-      // pass 2: kernel and AV over contiguous slots, vectorised
+      // pass 2: kernel and AV over contiguous slots, vectorised (the AV's c and rho of j
+      // gathered for the kept pairs only)
+      if (do_av)
+        for (int k = 0; k < n; k++) {
+          const PairAtom &aj = pa[sl.j[k]];
+          sl.csum[k] = ai.c + aj.c;
+          sl.rhosum[k] = ai.rho + aj.rho;
+        }
       if (ONETYPE) {
-        if (do_av)
-          for (int k = 0; k < n; k++) {
-            const PairAtom &aj = pa[sl.j[k]];
-            sl.csum[k] = ai.c + aj.c;
-            sl.rhosum[k] = ai.rho + aj.rho;
-          }
         kernel_block<KERNEL>(n, sl.rsq, sl.dvdr, sl.csum, sl.rhosum, inv_cut1, hsmooth1, do_av, alpha, beta,
                              sl.wfd, sl.w, sl.av);
       } else {
         for (int k = 0; k < n; k++) {
           const int jt = type[sl.j[k]];
-          sl.csum[k] = ai.c + pa[sl.j[k]].c;
-          sl.rhosum[k] = ai.rho + pa[sl.j[k]].rho;
           kernel_block<KERNEL>(1, sl.rsq + k, sl.dvdr + k, sl.csum + k, sl.rhosum + k, inv_cut[itype][jt],
                                hsmooth[itype][jt], do_av, alpha, beta, sl.wfd + k, sl.w + k, sl.av + k);
         }
       }
-      // pass 3: the rest of each pair
+      // pass 3: the rest of each pair, given its kernel values and AV term
       for (int k = 0; k < n; k++) {
         const int j = sl.j[k];
-        const PairAtom &aj = pa[j];    // in L1 since pass 1: r_ij again costs less than its slots
-        interact(j, ONETYPE ? 1 : type[j], ai.x - aj.x, ai.y - aj.y, ai.z - aj.z, sl.dvdr[k], sl.wfd[k],
-                 sl.w[k], sl.av[k]);
+        const int jtype = ONETYPE ? 1 : type[j];
+        const PairAtom &aj = pa[j];
+        const PairEOS &ej = pe[j];
+        // r_ij again: the record is in L1 since pass 1, cheaper than three more slots
+        const double dx = ai.x - aj.x, dy = ai.y - aj.y, dz = ai.z - aj.z;
+        const double dvdr = sl.dvdr[k], wfd = sl.wfd[k], w = sl.w[k];
+        double pterm = ei.pr + ej.pr + sl.av[k];
+
+        // Monaghan (2000) artificial stress: (R_i + R_j) (W(r)/W(dp))^n
+        if (do_astress) {
+          const double Rij = ei.R + ej.R;
+          const double fw = w * (ONETYPE ? inv_wdp1 : inv_wdp[itype][jtype]);
+          if (astress_n4) {    // the usual n = 4 without pow() and without a branch (R = 0 adds 0)
+            const double fw2 = fw * fw;
+            pterm += Rij * (fw2 * fw2);
+          } else if (Rij != 0.0) {
+            pterm += Rij * std::pow(fw, astress_n);
+          }
+        }
+
+        const double fpair = -ei.m * ej.m * pterm * wfd;
+        double deltaE = fpair * dvdr;
+        double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
+        if (do_morris) {
+          const double dvx = ai.vx - aj.vx;
+          const double dvy = ai.vy - aj.vy;
+          const double dvz = ai.vz - aj.vz;
+          const double fvisc = two_mu * ei.vol * ej.vol * wfd;    // 2 mu m_i m_j F / (rho_i rho_j)
+          fx += dvx * fvisc;
+          fy += dvy * fvisc;
+          fz += dvz * fvisc;
+          deltaE += fvisc * (dvx * dvx + dvy * dvy + dvz * dvz);
+        }
+        deltaE *= -0.5;
+
+        fxi += fx;
+        fyi += fy;
+        fzi += fz;
+        const double vw = dvdr * wfd;
+        drhoi += ej.m * vw;
+        desphi += deltaE;
+
+        double ddj = 0.0;
+        if (do_delta) {
+          // Molteni & Colagrossi (2009): D_i = 2 delta h c0 sum_j (rho_i - rho_j) (m_j/rho_j) wfd
+          const double kd = (ONETYPE ? delta_pre1 : delta_pre[itype][jtype]) * wfd * (ai.rho - aj.rho);
+          drhoi += kd * ej.vol;
+          ddj = -kd * ei.vol;
+        }
+
+        if (do_colour) {    // grad_i W_ij = r_ij F, grad_j W_ji = -r_ij F
+          const double gi = ej.vol * wfd;
+          cgxi += gi * dx;
+          cgyi += gi * dy;
+          cgzi += gi * dz;
+        }
+
+        if (newton_pair || j < nlocal) {
+          PairAcc &cj = acc[j];
+          cj.fx -= fx;
+          cj.fy -= fy;
+          cj.fz -= fz;
+          cj.drho += ei.m * vw + ddj;
+          cj.desph += deltaE;
+          if (do_colour) {
+            const double gj = ei.vol * wfd;
+            cj.cgx -= gj * dx;
+            cj.cgy -= gj * dy;
+            cj.cgz -= gj * dz;
+          }
+        }
+
+        if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
       }
     }
 
