@@ -4,12 +4,12 @@ Contact: particles of drops a and b closer than ``cutoff_um`` to a particle of t
 other drop (default 1.1 spacings, as for clusters), counting only each drop's *body*:
 its particles in the cluster that holds most of it.  A particle that has left its drop
 (a stray that crossed to the other drop, a satellite) does not make the drops touch.
-The gap between two drops is the smallest distance between their bodies' particles.  The contact section's axis n is
-the line between the two drops' centres of mass; its radius is sqrt(2 <rho^2>) +
-spacing/2, rho the distance of the contact particles from their centroid across n
-(sqrt(2 <rho^2>) is exact for points spread uniformly over a disk; the half spacing is
-the particles' own extent, so a single touching pair has a contact radius of half a
-spacing).
+The gap between two drops is the smallest distance between their bodies' particles.
+The contact section's axis n is the line between the two drops' centres of mass; its
+radius is sqrt(2 <rho^2>) + spacing/2, rho the distance of the contact particles from
+their centroid across n (sqrt(2 <rho^2>) is exact for points spread uniformly over a
+disk; the half spacing is the particles' own extent, so a single touching pair has a
+contact radius of half a spacing).
 
 Neck (bridge): the narrowest cross-section of drops a and b together between their
 centres of mass: whole slabs one spacing thick across n, centred between the centres, each particle standing for a

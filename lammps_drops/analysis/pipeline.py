@@ -83,9 +83,9 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
 
     v_top, c_ref = float(np.max(en.results.max_speed_mps)), scenario.eos().c0
 
-    def finite(x):
+    def finite(x):  # NaN (never, no particles) and inf (no gap: a drop without a body) as null
         x = float(x)
-        return None if math.isnan(x) else x
+        return x if math.isfinite(x) else None
 
     summary = {
         "run_dir": str(run_dir),
@@ -103,8 +103,7 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         "final_contact_radius_um": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.radius_um[-1])},
         "final_neck_radius_um": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.neck_radius_um[-1])},
         "final_penetration": {f"{a}-{b}": float(r) for (a, b), r in zip(ct.pairs, ct.results.penetration[-1])},
-        "final_gap_um": {f"{a}-{b}": finite(g) if np.isfinite(g) else None
-                         for (a, b), g in zip(ct.pairs, ct.results.gap_um[-1])},
+        "final_gap_um": {f"{a}-{b}": finite(g) for (a, b), g in zip(ct.pairs, ct.results.gap_um[-1])},
         "max_speed_contact_mps": finite(np.nanmax(vz.results.contact_max_mps)) if np.isfinite(vz.results.contact_max_mps).any() else None,
         "mean_speed_contact_mps": finite(vz.results.contact_mean_mps[-1]),
         "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
