@@ -211,7 +211,7 @@ run 5
 
 @pytest.mark.parametrize("support, options", [
     (2.0, "kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 delta 0.1"),  # the presets' terms
-    (3.0, "kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 delta 0.1"),  # lists longer than a chunk
+    (3.0, "kernel cubic artificial 0.1 0.05 astress 0.2 4 1.0 delta 0.1"),  # 41 of 485 lists > one chunk (64)
     (2.6, "kernel wendland artificial 0.1 0 morris 1.0 tension 72"),  # the water presets' terms
     (2.6, "kernel lucy"),  # no optional term at all
 ])
