@@ -241,10 +241,11 @@ void PairSPHTabEOS::grow_peratom()
 }
 
 /* ----------------------------------------------------------------------
-   table values at rho (caller checks the range): direct index, cubic Hermite
+   table values at rho (caller checks the range): direct index, cubic Hermite; both
+   inlined into the per-atom EOS pass (GCC had kept them calls: 1.5 % of a step at 2 spacings)
 ------------------------------------------------------------------------- */
 
-PairSPHTabEOS::TableValues PairSPHTabEOS::lookup(double rho) const
+inline __attribute__((always_inline)) PairSPHTabEOS::TableValues PairSPHTabEOS::lookup(double rho) const
 {
   int k = static_cast<int>((rho - rho_lo) * inv_drho_tab);
   if (k > ntab - 2) k = ntab - 2;
@@ -261,7 +262,8 @@ PairSPHTabEOS::TableValues PairSPHTabEOS::lookup(double rho) const
 }
 
 // c^2 = dP/drho at constant entropy = (dP/drho)_e + (P/rho^2) (dP/de)_rho
-double PairSPHTabEOS::sound_speed_sq(const TableValues &v, double rho, double e, double p)
+inline __attribute__((always_inline)) double PairSPHTabEOS::sound_speed_sq(const TableValues &v, double rho,
+                                                                           double e, double p)
 {
   const double de = e - v.eref;
   return v.dpref + (v.gam + rho * v.dgam) * de - v.gam * rho * v.deref + p * v.gam / rho;
