@@ -69,9 +69,50 @@ def pair_lines(style: str, H: float, spacing: float, table: Path) -> str:
 STYLES = ("sph/taitwater", "tabeos-same-work", "tabeos-paper")
 
 
+SEGMENT_STEPS = 100  # thermo interval of the timed run: ms/step is also reported per segment
+
+
 def time_steps(data: Path, lines: str, steps: int, dt: float, skin: float) -> dict:
-    """Wall time per step (s) of `steps` steps after a 10-step warm-up, and the neighbour count."""
+    """Wall time per step (s) of `steps` steps after a 10-step warm-up, and of each segment of
+    SEGMENT_STEPS steps (from LAMMPS's own loop timer, printed with the thermo output)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        logfile = Path(tmp) / "log.lammps"
+        lmp = open_lammps(log_file=str(logfile))
+        try:
+            run_commands(lmp, system_commands(data) + f"""{lines}neighbor {skin!r} bin
+neigh_modify every 1 delay 0 check yes
+timestep {dt!r}
+fix integrate all sph
+thermo 0
+run 10
+reset_timestep 0
+thermo_style custom step cpu
+thermo {min(SEGMENT_STEPS, steps)}
+""")
+            t0 = time.perf_counter()
+            run_commands(lmp, f"run {steps}")
+            wall = time.perf_counter() - t0
+            n = lmp.get_natoms()
+        finally:
+            lmp.close()
+        cpu = _thermo_cpu(logfile.read_text())
+    seg = [1e3 * (b[1] - a[1]) / (b[0] - a[0]) for a, b in zip(cpu, cpu[1:])]
+    return {"step_s": wall / steps, "natoms": n, "segment_ms": seg}
+
+
+def _thermo_cpu(text: str) -> list[tuple[int, float]]:
+    """(step, seconds since the run began) of the last run's thermo lines."""
+    block = text.rsplit("   Step", 1)[1].split("Loop time", 1)[0]
+    return [(int(a), float(b)) for a, b in (line.split() for line in block.splitlines()[1:] if line.strip())]
+
+
+def approaching_fraction(data: Path, lines: str, H: float, steps: int, dt: float, skin: float) -> list:
+    """(step, share of the pairs within H with dv.dr < 0) after each segment of the timed run:
+    the sign sph/taitwater branches on.  Not timed; the same start as time_steps."""
+    from scipy.spatial import cKDTree
+
     lmp = open_lammps()
+    out = []
     try:
         run_commands(lmp, system_commands(data) + f"""{lines}neighbor {skin!r} bin
 neigh_modify every 1 delay 0 check yes
@@ -79,14 +120,18 @@ timestep {dt!r}
 fix integrate all sph
 thermo 0
 run 10
+reset_timestep 0
 """)
-        t0 = time.perf_counter()
-        run_commands(lmp, f"run {steps}")
-        wall = time.perf_counter() - t0
-        n = lmp.get_natoms()
+        for step in range(SEGMENT_STEPS, steps + 1, SEGMENT_STEPS):
+            run_commands(lmp, f"run {SEGMENT_STEPS} pre no post no")
+            x = np.array(lmp.numpy.extract_atom("x"))
+            v = np.array(lmp.numpy.extract_atom("vest"))
+            p = cKDTree(x).query_pairs(H, output_type="ndarray")
+            dvdr = np.einsum("ij,ij->i", x[p[:, 0]] - x[p[:, 1]], v[p[:, 0]] - v[p[:, 1]])
+            out.append((step, float(np.mean(dvdr < 0))))
     finally:
         lmp.close()
-    return {"step_s": wall / steps, "natoms": n}
+    return out
 
 
 def neighbour_count(particles, H: float) -> float:
@@ -107,19 +152,38 @@ def bench_styles(work: Path, n: int, cutoffs, repeats: int, steps: int) -> list[
     for k in cutoffs:
         H = k * ps.spacing_um
         times = {s: [] for s in STYLES}
+        segs = {s: [] for s in STYLES}
         for _ in range(repeats):
             for s in STYLES:  # alternating, so a slow spell of the machine hits all alike
-                times[s].append(time_steps(data, pair_lines(s, H, ps.spacing_um, work), steps, dt,
-                                           0.3 * ps.spacing_um)["step_s"])
+                t = time_steps(data, pair_lines(s, H, ps.spacing_um, work), steps, dt, 0.3 * ps.spacing_um)
+                times[s].append(t["step_s"])
+                segs[s].append(t["segment_ms"])
         nn = neighbour_count(ps, H)
+        # ms/step of the first and the last segment, median over the repeats
+        first = {s: statistics.median(g[0] for g in segs[s]) for s in STYLES}
+        last = {s: statistics.median(g[-1] for g in segs[s]) for s in STYLES}
         for s in STYLES:
             med = statistics.median(times[s])
             rows.append({"style": s, "support_spacings": k, "neighbours": nn, "particles": len(ps),
                          "step_ms": 1e3 * med, "min_ms": 1e3 * min(times[s]), "max_ms": 1e3 * max(times[s]),
                          "psps": len(ps) / med, "pairs_per_s": len(ps) * nn / 2 / med,
-                         "ratio_to_builtin": statistics.median(times["sph/taitwater"]) / med})
-            log.info("%s H=%.1f sp: %.2f ms/step", s, k, 1e3 * med)
+                         "ratio_to_builtin": statistics.median(times["sph/taitwater"]) / med,
+                         "first_segment_ms": first[s], "last_segment_ms": last[s],
+                         "first_ratio_to_builtin": first["sph/taitwater"] / first[s],
+                         "last_ratio_to_builtin": last["sph/taitwater"] / last[s]})
+            log.info("%s H=%.1f sp: %.2f ms/step (first %d steps %.2f, last %.2f)", s, k, 1e3 * med,
+                     SEGMENT_STEPS, first[s], last[s])
     return rows
+
+
+def bench_signs(work: Path, n: int, support_spacings: float, steps: int) -> dict:
+    """approaching_fraction of each style on bench_styles's particles (its data file in work)."""
+    sc, ps = two_drop_particles(n)
+    H = support_spacings * ps.spacing_um
+    return {"support_spacings": support_spacings,
+            "styles": {s: approaching_fraction(work / f"two-drop-{n}.data", pair_lines(s, H, ps.spacing_um, work), H,
+                                               steps, sc.timestep().dt_us, 0.3 * ps.spacing_um)
+                       for s in ("sph/taitwater", "tabeos-paper")}}
 
 
 def bench_reference(n: int, steps: int) -> dict:
@@ -330,24 +394,62 @@ def _short_symbol(sym: str) -> str:
     return re.sub(r"<.*>", "<...>", sym) + (f" (in {inner[1]})" if inner else "")
 
 
+def _drift_notes(res: dict) -> list[str]:
+    """What the first and last segments say, in figures (the table has them per row)."""
+    rows = res["styles"]
+    tw = [r for r in rows if r["style"] == "sph/taitwater"]
+    ours = [r for r in rows if r["style"] == "tabeos-paper"]
+    if not tw or tw[0]["first_segment_ms"] == tw[0]["last_segment_ms"]:
+        return []
+
+    def growth(rs):
+        return ", ".join(f"{100 * (r['last_segment_ms'] / r['first_segment_ms'] - 1):+.0f} %" for r in rs)
+
+    L = [f"The time per step is not constant over the run: from the first to the last {SEGMENT_STEPS} steps "
+         f"sph/taitwater's grew by {growth(tw)} (the cutoffs in the order of the table), tabeos-paper's by "
+         f"{growth(ours)}, on unchanged neighbour lists."]
+    sg = res.get("signs")
+    if sg:
+        def shares(style):
+            return ", ".join(f"{100 * f:.0f} % at step {st}" for st, f in sg["styles"][style])
+        L[0] += (f"  The share of the pairs (within {sg['support_spacings']} spacings) that approach, dv.dr < 0, "
+                 f"was {shares('sph/taitwater')} in sph/taitwater's run ({shares('tabeos-paper')} in "
+                 "tabeos-paper's).")
+    L[0] += ("  sph/taitwater computes its artificial viscosity under a branch on dv.dr < 0: while the "
+             "drops relax from the lattice every pair separates and the branch always goes one way; once "
+             "the collision's pressure waves fill the drops about half the pairs approach, in no order the "
+             "branch predictor can follow.  Our loop has no such branch (the AV term is evaluated for every "
+             "pair, zero where dv.dr >= 0), so it costs the same from the first step.  A drop simulation "
+             "spends nearly all its steps in the second regime; the first segment is in the table so that "
+             "nothing is hidden.")
+    return L + [""]
+
+
 def report(res: dict) -> str:
+    seg = min(SEGMENT_STEPS, res["steps"])
+    window = " (the window of the issue's figures)" if res["steps"] == 500 else ""
     L = ["# Performance of sph/tabeos", "",
          f"Generated by `python validation/performance/run.py{' --quick' if res['quick'] else ''}` at commit "
          f"`{res['commit']}` on {res['date']} ({res['machine']}, {res['cpus']} cores); wall time "
          f"{res['wall_s']:.0f} s.  Medians over {res['repeats']} alternating repeats in one process; "
          "spread = min-max.", "",
          "## Pair styles on identical particles and neighbour lists (one rank)", "",
-         f"Two drops of 20 um head-on, {res['styles'][0]['particles']} particles, {res['steps']} steps after a "
-         "10-step warm-up.  `tabeos-same-work`: our style doing what sph/taitwater does (Lucy kernel, Tait "
-         "EOS from the table, constant c, alpha only); `tabeos-paper`: the presets' options (cubic spline, "
-         "the paper's EOS, local c, artificial stress, delta-SPH, Shepard re-initialisation every 30 steps).", "",
+         f"Two drops of 20 um head-on, {res['styles'][0]['particles']} particles, {res['steps']} steps{window} after a "
+         "10-step warm-up.  `tabeos-same-work`: our style doing what sph/taitwater "
+         "does (Lucy kernel, Tait EOS from the table, constant c, alpha only); `tabeos-paper`: the presets' "
+         "options (cubic spline, the paper's EOS, local c, artificial stress, delta-SPH, Shepard "
+         "re-initialisation every 30 steps).", "",
          "| style | support (spacings) | neighbours | ms/step (spread) | particle-steps/s | pair interactions/s "
-         "| speed vs sph/taitwater |", "|---|---|---|---|---|---|---|"]
+         f"| speed vs sph/taitwater | ms/step, first / last {seg} steps | speed vs sph/taitwater, "
+         f"first / last {seg} steps |", "|---|---|---|---|---|---|---|---|---|"]
     for r in res["styles"]:
         L.append(f"| {r['style']} | {r['support_spacings']} | {r['neighbours']:.0f} | {r['step_ms']:.2f} "
                  f"({r['min_ms']:.2f}-{r['max_ms']:.2f}) | {r['psps']:.3g} | {r['pairs_per_s']:.3g} | "
-                 f"{r['ratio_to_builtin']:.2f}x |")
-    L += ["", "Pair interactions/s counts each pair once (N x neighbours / 2) per step.", ""]
+                 f"{r['ratio_to_builtin']:.2f}x | {r['first_segment_ms']:.2f} / {r['last_segment_ms']:.2f} | "
+                 f"{r['first_ratio_to_builtin']:.2f}x / {r['last_ratio_to_builtin']:.2f}x |")
+    L += ["", "Pair interactions/s counts each pair once (N x neighbours / 2) per step.  The first and last "
+          f"{seg} steps are timed by LAMMPS's loop timer (thermo `cpu`), medians over the repeats.", ""]
+    L += _drift_notes(res)
     L += PAIR_LOOP_NOTES
     prof = res.get("profile")
     if prof and "functions" in prof:
@@ -406,12 +508,17 @@ def report(res: dict) -> str:
 
 
 def targets(res: dict) -> list[str]:
+    seg = min(SEGMENT_STEPS, res["steps"])
     out = ["| target | reached |", "|---|---|"]
     paper = [r for r in res["styles"] if r["style"] == "tabeos-paper"]
     out.append("| sph/tabeos (paper EOS, presets' options) >= 1.0x sph/taitwater at every cutoff | "
-               + ", ".join(f"{r['ratio_to_builtin']:.2f}x at {r['support_spacings']}" for r in paper) + " |")
+               + ", ".join(f"{r['ratio_to_builtin']:.2f}x at {r['support_spacings']}" for r in paper)
+               + f" over {res['steps']} steps; over the first {seg} only "
+               + ", ".join(f"{r['first_ratio_to_builtin']:.2f}x" for r in paper) + " |")
     best = max(r["pairs_per_s"] for r in paper)
-    out.append(f"| 1e8 pair interactions/s per core | {best:.3g} (best cutoff) |")
+    same = max(r["pairs_per_s"] for r in res["styles"] if r["style"] == "tabeos-same-work")
+    out.append(f"| 1e8 pair interactions/s per core | {best:.3g} (best cutoff; {same:.3g} doing sph/taitwater's "
+               "work) |")
     tp = next(r for r in paper if r["support_spacings"] == 3.0)
     out.append(f"| >= 1.5 x DualSPHysics's 3.6e5 particle-steps/s (5.4e5) | {tp['psps']:.3g} |")
     if res.get("pysph") and "psps" in res["pysph"]:
@@ -447,7 +554,7 @@ def main(argv=None) -> int:
         cfg = dict(n=3000, cutoffs=(2.0, 3.0), repeats=2, steps=20, scaling=(3000, 6000), scale_steps=10,
                    scale_work=100_000, ref_steps=3, e2e=4000)
     else:
-        cfg = dict(n=26000, cutoffs=(2.0, 2.4, 3.0), repeats=3, steps=200,
+        cfg = dict(n=26000, cutoffs=(2.0, 2.4, 3.0), repeats=3, steps=500,
                    scaling=(3000, 26000, 100_000, 300_000, 1_000_000), scale_steps=20, scale_work=2_000_000,
                    ref_steps=10, e2e=None)
     res = {"quick": args.quick, "commit": _commit(), "date": time.strftime("%Y-%m-%d"),
@@ -457,6 +564,7 @@ def main(argv=None) -> int:
         work = Path(tmp)
         res["styles"] = bench_styles(work, cfg["n"], cfg["cutoffs"],
                                      cfg["repeats"], cfg["steps"])
+        res["signs"] = bench_signs(work, cfg["n"], cfg["cutoffs"][0], cfg["steps"])
         res["reference"] = bench_reference(cfg["n"], cfg["ref_steps"])
         res["pysph"] = bench_pysph(cfg["n"], cfg["steps"])
         res["profile"] = bench_profile(work, cfg["n"], 3.0, cfg["steps"])
