@@ -121,9 +121,11 @@ fix integrate all sph
 thermo 0
 run 10
 reset_timestep 0
+thermo_style custom step
 """)
-        for step in range(SEGMENT_STEPS, steps + 1, SEGMENT_STEPS):
-            run_commands(lmp, f"run {SEGMENT_STEPS} pre no post no")
+        seg = min(SEGMENT_STEPS, steps)
+        for step in range(seg, steps + 1, seg):
+            run_commands(lmp, f"run {seg} pre no post no")
             x = np.array(lmp.numpy.extract_atom("x"))
             v = np.array(lmp.numpy.extract_atom("vest"))
             p = cKDTree(x).query_pairs(H, output_type="ndarray")
