@@ -432,13 +432,14 @@ def _drift_notes(res: dict) -> list[str]:
         L[0] += (f"  The share of the pairs (within {sg['support_spacings']} spacings) that approach, dv.dr < 0, "
                  f"was {shares('sph/taitwater')} in sph/taitwater's run ({shares('tabeos-paper')} in "
                  "tabeos-paper's).")
-    L[0] += ("  sph/taitwater computes its artificial viscosity under a branch on dv.dr < 0: while the "
-             "drops relax from the lattice every pair separates and the branch always goes one way; once "
-             "the collision's pressure waves fill the drops about half the pairs approach, in no order the "
-             "branch predictor can follow.  Our loop has no such branch (the AV term is evaluated for every "
-             "pair, zero where dv.dr >= 0), so it costs the same from the first step.  A drop simulation "
-             "spends nearly all its steps in the second regime; the first segment is in the table so that "
-             "nothing is hidden.")
+    L[0] += ("  sph/taitwater computes its artificial viscosity under a branch on dv.dr < 0: while no pair "
+             "approaches the branch always goes one way; once about half of them do, in no order a branch "
+             "predictor can follow, it is mispredicted often (this machine's VM exposes no hardware counters "
+             "to count it; the census and the timings are what was measured).  Our loop has no such branch "
+             "(the AV term is evaluated for every pair, zero where dv.dr >= 0), so it costs nearly the same "
+             "from the first step.  The quiet start lasts some 100-200 steps here; the coalescence preset "
+             "runs 2048, so it spends most of its steps in the second regime.  The first segment is in the "
+             "table so that nothing is hidden.")
     return L + [""]
 
 
