@@ -72,6 +72,19 @@ STYLES = ("sph/taitwater", "tabeos-same-work", "tabeos-paper")
 SEGMENT_STEPS = 100  # thermo interval of the timed run: ms/step is also reported per segment
 
 
+def _warmed_up(data: Path, lines: str, dt: float, skin: float) -> str:
+    """The benchmark deck up to the timed run: the system, the pair style under test, 10 steps
+    of warm-up, and the step counter back at 0 (so that segments start at multiples of 100)."""
+    return system_commands(data) + f"""{lines}neighbor {skin!r} bin
+neigh_modify every 1 delay 0 check yes
+timestep {dt!r}
+fix integrate all sph
+thermo 0
+run 10
+reset_timestep 0
+"""
+
+
 def time_steps(data: Path, lines: str, steps: int, dt: float, skin: float) -> dict:
     """Wall time per step (s) of `steps` steps after a 10-step warm-up, and of each segment of
     SEGMENT_STEPS steps (from LAMMPS's own loop timer, printed with the thermo output)."""
@@ -79,16 +92,8 @@ def time_steps(data: Path, lines: str, steps: int, dt: float, skin: float) -> di
         logfile = Path(tmp) / "log.lammps"
         lmp = open_lammps(log_file=str(logfile))
         try:
-            run_commands(lmp, system_commands(data) + f"""{lines}neighbor {skin!r} bin
-neigh_modify every 1 delay 0 check yes
-timestep {dt!r}
-fix integrate all sph
-thermo 0
-run 10
-reset_timestep 0
-thermo_style custom step cpu
-thermo {min(SEGMENT_STEPS, steps)}
-""")
+            run_commands(lmp, _warmed_up(data, lines, dt, skin)
+                         + f"thermo_style custom step cpu\nthermo {min(SEGMENT_STEPS, steps)}\n")
             t0 = time.perf_counter()
             run_commands(lmp, f"run {steps}")
             wall = time.perf_counter() - t0
@@ -114,15 +119,7 @@ def approaching_fraction(data: Path, lines: str, H: float, steps: int, dt: float
     lmp = open_lammps()
     out = []
     try:
-        run_commands(lmp, system_commands(data) + f"""{lines}neighbor {skin!r} bin
-neigh_modify every 1 delay 0 check yes
-timestep {dt!r}
-fix integrate all sph
-thermo 0
-run 10
-reset_timestep 0
-thermo_style custom step
-""")
+        run_commands(lmp, _warmed_up(data, lines, dt, skin) + "thermo_style custom step\n")
         seg = min(SEGMENT_STEPS, steps)
         for step in range(seg, steps + 1, seg):
             run_commands(lmp, f"run {seg} pre no post no")
