@@ -393,9 +393,10 @@ PAIR_LOOP_NOTES = [
     "j's EOS and accumulator records in pass 2, 3 % slower; skipping the artificial viscosity of a chunk in "
     "which no pair approaches, no faster in the quiet first 100 steps and 5 % slower after; the viscosity's "
     "two divisions folded into one, 1 % faster but no longer bit-identical; that and the cubic spline's 1/q "
-    "over one division, 3 % slower.  So neither memory (prefetching lost) nor the divider (a division "
-    "fewer gained 1 %) is what holds the loop back; what would help is fewer instructions per pair, which "
-    "on the SSE2 baseline means fewer terms.",
+    "over one division, 3 % slower.  As a ceiling, a deliberately wrong build with the kernel's square "
+    "root and all three divisions per pair replaced by multiplications was 8 % faster (100-step runs).  "
+    "So neither memory (prefetching lost) nor the divider (8 % at most) is what holds the loop back; what "
+    "would help is fewer instructions per pair, which on the SSE2 baseline means fewer terms.",
     ""]
 
 
@@ -406,6 +407,18 @@ def _short_symbol(sym: str) -> str:
         return sym
     inner = re.search(r"(\w+)<\d+>\(\)::\{lambda", sym)
     return re.sub(r"<.*>", "<...>", sym) + (f" (in {inner[1]})" if inner else "")
+
+
+def _terms_cost(rows) -> list[str]:
+    """What the presets' terms cost over sph/taitwater's work, from the table's medians."""
+    by = {(r["style"], r["support_spacings"]): r["step_ms"] for r in rows}
+    ks = sorted({r["support_spacings"] for r in rows})
+    if not all(("tabeos-paper", k) in by and ("tabeos-same-work", k) in by for k in ks):
+        return []
+    cost = ", ".join(f"{100 * (by['tabeos-paper', k] / by['tabeos-same-work', k] - 1):.0f} % at {k}" for k in ks)
+    return ["The presets' terms (cubic spline instead of Lucy, the paper's EOS with a local sound speed, "
+            "artificial stress, delta-SPH, re-initialisation every 30 steps) cost, in time per step over "
+            f"our style doing sph/taitwater's work: {cost} spacings.", ""]
 
 
 def _drift_notes(res: dict) -> list[str]:
@@ -466,6 +479,7 @@ def report(res: dict) -> str:
           f"{seg} steps are timed by LAMMPS's loop timer (thermo `cpu`), medians over the repeats.", ""]
     L += _drift_notes(res)
     L += PAIR_LOOP_NOTES
+    L += _terms_cost(res["styles"])
     prof = res.get("profile")
     if prof and "functions" in prof:
         L += [f"Where the time goes (`perf record`, presets' options, {prof['support_spacings']} spacings, "
