@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Performance of the LAMMPS path: sph/tabeos against sph/taitwater, scaling, ranks, end to end.
 
-    python validation/performance/run.py           # the full benchmark, about 15 minutes on 2 cores
+    python validation/performance/run.py           # the full benchmark, about 7 minutes on 2 cores
     python validation/performance/run.py --quick   # a one-minute version (the slow test runs it)
 
 Regenerates REPORT.md, results.json and scaling.png beside this file (or in --out).  Every
@@ -171,7 +171,7 @@ def bench_styles(work: Path, n: int, cutoffs, repeats: int, steps: int) -> list[
                          "first_ratio_to_builtin": first["sph/taitwater"] / first[s],
                          "last_ratio_to_builtin": last["sph/taitwater"] / last[s]})
             log.info("%s H=%.1f sp: %.2f ms/step (first %d steps %.2f, last %.2f)", s, k, 1e3 * med,
-                     SEGMENT_STEPS, first[s], last[s])
+                     min(SEGMENT_STEPS, steps), first[s], last[s])
     return rows
 
 
@@ -446,10 +446,16 @@ def _drift_notes(res: dict) -> list[str]:
              "approaches the branch always goes one way; once about half of them do, in no order a branch "
              "predictor can follow, it is mispredicted often (this machine's VM exposes no hardware counters "
              "to count it; the census and the timings are what was measured).  Our loop has no such branch "
-             "(the AV term is evaluated for every pair, zero where dv.dr >= 0), so it costs nearly the same "
-             "from the first step.  The quiet start lasts some 100-200 steps here; the coalescence preset "
-             "runs 2048, so it spends most of its steps in the second regime.  The first segment is in the "
-             "table so that nothing is hidden.")
+             "(the AV term is evaluated for every pair, zero where dv.dr >= 0), so its time per step grows "
+             "less.")
+    if sg:
+        mixed = [st for st, f in sg["styles"]["sph/taitwater"] if f > 0.1]
+        e2e = res.get("end_to_end") or [{}]
+        if mixed:
+            L[0] += f"  Here the share first exceeds 10 % by step {mixed[0]}"
+            L[0] += (f"; the coalescence preset runs {e2e[0]['steps']} steps, so it spends most of them in the "
+                     "second regime." if "steps" in e2e[0] else ".")
+    L[0] += "  The first segment is in the table so that nothing is hidden."
     return L + [""]
 
 
