@@ -237,5 +237,7 @@ def test_two_atom_types_give_what_one_gives(tmp_path, cloud, support, options):
     finally:
         lmp.close()
     for key in ("f", "drho", "desph"):
-        # the same operations in the same order: equal to the last bit, 1e-14 allows for none of it
+        # the same operations in the same order: on the portable build equal to the last bit (0.0);
+        # built with LAMMPS_DROPS_CXXFLAGS=-march=native the compiler fuses multiply-adds differently
+        # in the two instances (measured 8.8e-16): 1e-14 is some ten round-offs, a dropped term is O(1)
         assert _rel(two[key], one[key]) < 1e-14, key
