@@ -400,22 +400,22 @@ template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
     peos[i].vol = peos[i].m / rho[i];
     rho_sum[i] = vol_sum[i] = 0.0;
   }
-  const PairEOS *pa = peos.data();
+  const PairEOS *pe = peos.data();
   each_pair(
       [&](int i, int itype) {
-        const double w0 = kernel_w(0.0, cut[itype][itype]);
-        rho_sum[i] += pa[i].m * w0;
-        vol_sum[i] += pa[i].vol * w0;
+        const double w0 = kernel_w_s<KERNEL>(0.0, inv_cut[itype][itype]);
+        rho_sum[i] += pe[i].m * w0;
+        vol_sum[i] += pe[i].vol * w0;
         return true;
       },
       [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
         const double iH = inv_cut[itype][jtype];
         const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
-        rho_sum[i] += pa[j].m * w;
-        vol_sum[i] += pa[j].vol * w;
+        rho_sum[i] += pe[j].m * w;
+        vol_sum[i] += pe[j].vol * w;
         if (to_j) {
-          rho_sum[j] += pa[i].m * w;
-          vol_sum[j] += pa[i].vol * w;
+          rho_sum[j] += pe[i].m * w;
+          vol_sum[j] += pe[i].vol * w;
         }
       });
   comm_mode = REV_DENSITY;
@@ -525,7 +525,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const PairEOS *pa = peos.data();
+  const PairEOS *pe = peos.data();
   auto reliable = [&](int k) { return !(nhat[k][0] == 0.0 && nhat[k][1] == 0.0 && nhat[k][2] == 0.0); };
 
   for (int i = 0; i < nall; i++) {
@@ -545,11 +545,11 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
               double g[9];
               for (int a = 0; a < 3; a++)
                 for (int c = 0; c < 3; c++) g[3 * a + c] = F * d[a] * dn[c];
-              const double vj = pa[j].vol;
+              const double vj = pe[j].vol;
               for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
               for (int k = 0; k < 9; k++) gmat[i][k] += vj * g[k];
               if (to_j) {
-                const double vi = pa[i].vol;
+                const double vi = pe[i].vol;
                 for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
                 for (int k = 0; k < 9; k++) gmat[j][k] += vi * g[k];
               }
@@ -1281,8 +1281,9 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 
 double PairSPHTabEOS::memory_usage()
 {
-  // pressure, rho_sum, vol_sum and the packed records (the CSF arrays are not counted)
-  return 3.0 * nmax * sizeof(double) + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
-         peos.capacity() * sizeof(PairEOS) +
-         pacc.capacity() * sizeof(PairAcc);
+  // pressure, rho_sum, vol_sum, the packed records and, with surface tension, the CSF arrays
+  // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1 per atom, as grow_peratom allocates them)
+  const double csf = (tension_sigma > 0.0) ? 22.0 * nmax * sizeof(double) : 0.0;
+  return 3.0 * nmax * sizeof(double) + csf + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
+         peos.capacity() * sizeof(PairEOS) + pacc.capacity() * sizeof(PairAcc);
 }
