@@ -97,12 +97,11 @@ def time_steps(data: Path, lines: str, steps: int, dt: float, skin: float) -> di
             t0 = time.perf_counter()
             run_commands(lmp, f"run {steps}")
             wall = time.perf_counter() - t0
-            n = lmp.get_natoms()
         finally:
             lmp.close()
         cpu = _thermo_cpu(logfile.read_text())
     seg = [1e3 * (b[1] - a[1]) / (b[0] - a[0]) for a, b in zip(cpu, cpu[1:])]
-    return {"step_s": wall / steps, "natoms": n, "segment_ms": seg}
+    return {"step_s": wall / steps, "segment_ms": seg}
 
 
 def _thermo_cpu(text: str) -> list[tuple[int, float]]:
@@ -426,7 +425,7 @@ def _drift_notes(res: dict) -> list[str]:
     rows = res["styles"]
     tw = [r for r in rows if r["style"] == "sph/taitwater"]
     ours = [r for r in rows if r["style"] == "tabeos-paper"]
-    if not tw or tw[0]["first_segment_ms"] == tw[0]["last_segment_ms"]:
+    if not tw or res["steps"] <= SEGMENT_STEPS:  # one segment: nothing to compare
         return []
 
     def growth(rs):
