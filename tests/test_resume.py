@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from lammps_drops.engine.resume import truncate_dump
+from lammps_drops.engine.resume import readable_restart, restart_files, truncate_dump
 from lammps_drops.errors import ScenarioError
 from lammps_drops.io import read_thermo_csv
 
@@ -46,10 +46,14 @@ def test_kill_and_resume_ends_where_an_uninterrupted_run_ends(tmp_path):
     if m["status"] == "finished":
         pytest.skip("the run finished before it could be killed")
     assert m["status"] == "running" and not (cut / "final.dump").exists()
+    # the kill can land while restart.123 is being written: then the resume must skip it for the
+    # one before (82); either way it takes the newest file LAMMPS can read
+    newest = max(step for step, path in restart_files(cut) if readable_restart(path))
+    assert newest >= 82
     r = _cli("run", str(cut), "--resume", "--no-progress")
     assert r.returncode == 0, r.stderr[-2000:]
     m = json.loads((cut / "manifest.json").read_text())
-    assert m["status"] == "finished" and m["resumed_from_steps"][0] >= 123
+    assert m["status"] == "finished" and m["resumed_from_steps"] == [newest]
 
     a, b = _final(whole), _final(cut)
     spacing = m["spacing_um"]
