@@ -72,10 +72,8 @@ class BuildPyWithTemplates(build_py):
 
 plugin = Extension(
     "lammps_drops.engine.lib.dropsplugin",
-    sources=[
-        "lammps_drops/engine/src/pair_sph_tabeos.cpp",
-        "lammps_drops/engine/src/dropsplugin.cpp",
-    ],
+    # one file a concern (pair_sph_tabeos_*.cpp: EOS table, pair loop, density, surface; the fix)
+    sources=sorted(str(p.relative_to(HERE)) for p in (HERE / "lammps_drops/engine/src").glob("*.cpp")),
     language="c++",
     extra_compile_args=["-std=c++17", "-O3", "-fPIC", "-fno-math-errno", "-fno-trapping-math"] + os.environ.get("LAMMPS_DROPS_CXXFLAGS", "").split(),
     # no liblammps on the link line: its symbols come from the host process

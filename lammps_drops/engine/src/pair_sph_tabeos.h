@@ -97,7 +97,7 @@ class PairSPHTabEOS : public Pair {
   void reinit_density();
   template <int KERNEL> void reinit_density_k();
   template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
-  template <int KERNEL> void surface_geometry();    // normals (summed by the pair loop), then curvature
+  void surface_terms();    // normals (summed by the pair loop), curvature, force
   void surface_normals();
   template <int KERNEL> void surface_curvature();
   void surface_force();
@@ -108,7 +108,8 @@ class PairSPHTabEOS : public Pair {
   enum { FEAT_AV = 1, FEAT_ASTRESS4 = 2, FEAT_DELTA = 4, FEAT_MORRIS = 8, FEAT_COLOUR = 16, FEAT_ALL = 31 };
   static constexpr int FEAT_RUNTIME = -1;
   int features() const;
-  template <int KERNEL> void run_pair_loop(int feat);
+  void run_pair_loop(int feat);    // the loop of this kernel and set of terms
+  template <int KERNEL> void run_pair_loop_k(int feat);
   template <int KERNEL, bool ONETYPE, int FEAT> void pair_loop();
   template <int KERNEL, std::size_t... F>
   static constexpr std::array<void (PairSPHTabEOS::*)(), sizeof...(F)> pair_loop_table(std::index_sequence<F...>);

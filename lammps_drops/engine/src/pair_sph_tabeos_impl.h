@@ -1,0 +1,152 @@
+/* lammps-drops: pair style sph/tabeos, what its source files share: constants, the kernels
+ * and the neighbour loop of the passes before the pair loop (see docs/equations.md)
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef LAMMPS_DROPS_PAIR_SPH_TABEOS_IMPL_H
+#define LAMMPS_DROPS_PAIR_SPH_TABEOS_IMPL_H
+
+#include "pair_sph_tabeos.h"
+
+#include "atom.h"
+#include "force.h"
+#include "neigh_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace LAMMPS_NS {
+namespace TabEOS {
+// forward: SETUP (rho, esph, vest), RHO, NHAT (unit normals); reverse: DENSITY (the two
+// re-initialisation sums), NORMAL (colour gradient), CURV (B and G of the curvature)
+enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5 };
+constexpr double NORMAL_EPS = 0.1;           // normals with |n| h below this are not used
+constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
+constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature
+constexpr double PI = 3.14159265358979323846;
+constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
+/* ----------------------------------------------------------------------
+   kernel W and F = (1/r) dW/dr together, for a kernel known at compile time;
+   iH = 1/H, s = r/H < 1 (the caller checked r < H)
+------------------------------------------------------------------------- */
+
+template <int KERNEL> struct Kernel;
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_LUCY> {
+  static inline void fw(double s, double iH, double &f, double &w)
+  {
+    const double t = 1.0 - s;
+    const double iH3 = iH * iH * iH;
+    const double t2 = t * t;
+    f = -315.0 / (4.0 * PI) * iH3 * iH * iH * t2;
+    w = 105.0 / (16.0 * PI) * iH3 * (1.0 + 3.0 * s) * t2 * t;
+  }
+};
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_WENDLAND> {
+  static inline void fw(double s, double iH, double &f, double &w)
+  {
+    const double t = 1.0 - s;
+    const double iH3 = iH * iH * iH;
+    const double t3 = t * t * t;
+    f = -210.0 / PI * iH3 * iH * iH * t3;
+    w = 21.0 / (2.0 * PI) * iH3 * t3 * t * (1.0 + 4.0 * s);
+  }
+};
+
+template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
+  // q = 2s; sigma = 8/(pi H^3); F = sigma 4/H^2 (-3 + 2.25 q) (q < 1), -sigma 3/H^2 (2 - q)^2 / q
+  static inline void fw(double s, double iH, double &f, double &w)
+  {
+    // both pieces, then a select: no branch, so the caller's loop vectorises
+    const double q = 2.0 * s;
+    const double sigma = 8.0 / PI * iH * iH * iH;
+    const double c = sigma * iH * iH;
+    const double u = 2.0 - q;
+    const double f_in = c * 4.0 * (-3.0 + 2.25 * q);
+    const double w_in = sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double f_out = -c * 3.0 * u * u / q;
+    const double w_out = sigma * 0.25 * u * u * u;
+    const bool inner = q < 1.0;
+    f = inner ? f_in : f_out;
+    w = inner ? w_in : w_out;
+  }
+};
+
+// F or W alone, from the one formula of each kernel (the unused other is optimised away)
+template <int KERNEL> inline double kernel_f(double s, double iH)
+{
+  double f, w;
+  Kernel<KERNEL>::fw(s, iH, f, w);
+  return f;
+}
+template <int KERNEL> inline double kernel_w_s(double s, double iH)
+{
+  double f, w;
+  Kernel<KERNEL>::fw(s, iH, f, w);
+  return w;
+}
+
+// pass 2 of the pair loop over n neighbour slots of one atom: F = (dW/dr)/r and W, and
+// with av the Monaghan (1992) artificial viscosity term of approaching pairs (mu_ij = 0
+// for dv.dr >= 0, which adds exactly 0).  Plain arrays and no branches: it vectorises.
+// Always inlined: with 32 loop instances per kernel GCC stopped inlining it, and the call
+// (its arguments re-read per chunk, the switches no longer constants) cost 5 % at 2 spacings.
+template <int KERNEL>
+inline __attribute__((always_inline)) void
+kernel_block(int n, const double *__restrict rsq, const double *__restrict dvdr, const double *__restrict csum,
+             const double *__restrict rhosum, double iH, double hs, bool av, double alpha, double beta,
+             double *__restrict wfd, double *__restrict w, double *__restrict avterm)
+{
+  for (int k = 0; k < n; k++) Kernel<KERNEL>::fw(std::sqrt(rsq[k]) * iH, iH, wfd[k], w[k]);
+  if (!av) {
+    for (int k = 0; k < n; k++) avterm[k] = 0.0;
+    return;
+  }
+  const double eps = 0.01 * hs * hs;
+  for (int k = 0; k < n; k++) {
+    const double muij = hs * std::min(dvdr[k], 0.0) / (rsq[k] + eps);
+    avterm[k] = (-alpha * csum[k] * muij + 2.0 * beta * muij * muij) / rhosum[k];
+  }
+}
+}    // namespace TabEOS
+
+/* ----------------------------------------------------------------------
+   the neighbour loop of the passes before the pair loop (density summation, surface
+   normals and curvature): on_atom(i, itype) for each listed atom, false skips its pairs;
+   on_pair(i, j, itype, jtype, dx, dy, dz, rsq, to_j) for each pair within the cutoff, to_j
+   when j's share is accumulated here (newton on, or j owned)
+------------------------------------------------------------------------- */
+
+template <typename PerAtom, typename PerPair> void PairSPHTabEOS::each_pair(PerAtom &&on_atom, PerPair &&on_pair)
+{
+  double **x = atom->x;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    if (!on_atom(i, itype)) continue;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0];
+      const double dy = x[i][1] - x[j][1];
+      const double dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      on_pair(i, j, itype, jtype, dx, dy, dz, rsq, newton_pair || j < nlocal);
+    }
+  }
+}
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,131 @@
+/* lammps-drops: pair style sph/tabeos, surface tension (CSF) (see pair_sph_tabeos.h, docs/equations.md)
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include "pair_sph_tabeos_impl.h"
+
+#include "comm.h"
+
+using namespace LAMMPS_NS;
+using namespace LAMMPS_NS::TabEOS;
+
+/* ----------------------------------------------------------------------
+   surface tension: the continuum surface force (Brackbill et al. 1992; Morris 2000)
+   at a free surface, docs/equations.md "Surface tension"; three steps:
+   normals (colour gradient, summed in the pair loop; reverse comm; unit normals, forward comm), curvature
+   (first-order consistent divergence of the unit normals, reverse comm), force.
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::surface_terms()
+{
+  surface_normals();
+  switch (kernel) {
+    case KERNEL_LUCY:
+      surface_curvature<KERNEL_LUCY>();
+      break;
+    case KERNEL_WENDLAND:
+      surface_curvature<KERNEL_WENDLAND>();
+      break;
+    default:
+      surface_curvature<KERNEL_CUBIC>();
+  }
+  surface_force();
+}
+
+// the colour gradient n_i = sum_j V_j r_ij F_ij was summed by the pair loop (into cgrad,
+// ghosts' shares included): gather it to the owners, unit normals where reliable, to the ghosts
+void PairSPHTabEOS::surface_normals()
+{
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  comm_mode = REV_NORMAL;
+  if (force->newton_pair) comm->reverse_comm(this, 3);
+  for (int i = 0; i < nlocal; i++) {
+    const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    const double h = hsmooth[type[i]][type[i]];
+    const double inv = (mag * h > NORMAL_EPS) ? 1.0 / mag : 0.0;
+    for (int k = 0; k < 3; k++) nhat[i][k] = cgrad[i][k] * inv;
+  }
+  comm_mode = COMM_NHAT;
+  comm->forward_comm(this, 3);
+}
+
+template <int KERNEL> void PairSPHTabEOS::surface_curvature()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const PairEOS *pe = peos.data();
+  auto reliable = [&](int k) { return !(nhat[k][0] == 0.0 && nhat[k][1] == 0.0 && nhat[k][2] == 0.0); };
+
+  for (int i = 0; i < nall; i++) {
+    for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
+    for (int k = 0; k < 9; k++) gmat[i][k] = 0.0;
+  }
+  each_pair([&](int i, int) { return reliable(i); },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              if (!reliable(j)) return;
+              const double d[3] = {dx, dy, dz};
+              const double iH = inv_cut[itype][jtype];
+              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+              const double dn[3] = {nhat[j][0] - nhat[i][0], nhat[j][1] - nhat[i][1], nhat[j][2] - nhat[i][2]};
+              // both ends: B += V_other (-F) r r^T, G += V_other F r (nh_j - nh_i)^T
+              const double b[6] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
+                                   -F * d[1] * d[1], -F * d[1] * d[2], -F * d[2] * d[2]};
+              double g[9];
+              for (int a = 0; a < 3; a++)
+                for (int c = 0; c < 3; c++) g[3 * a + c] = F * d[a] * dn[c];
+              const double vj = pe[j].vol;
+              for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
+              for (int k = 0; k < 9; k++) gmat[i][k] += vj * g[k];
+              if (to_j) {
+                const double vi = pe[i].vol;
+                for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
+                for (int k = 0; k < 9; k++) gmat[j][k] += vi * g[k];
+              }
+            });
+  comm_mode = REV_CURV;
+  if (newton_pair) comm->reverse_comm(this, 15);
+  const int *type = atom->type;
+  for (int i = 0; i < nlocal; i++) {
+    curv[i] = 0.0;
+    if (!reliable(i)) continue;
+    const double *B = bmat[i];    // xx xy xz yy yz zz
+    const double c00 = B[3] * B[5] - B[4] * B[4];
+    const double c01 = B[2] * B[4] - B[1] * B[5];
+    const double c02 = B[1] * B[4] - B[2] * B[3];
+    const double c11 = B[0] * B[5] - B[2] * B[2];
+    const double c12 = B[1] * B[2] - B[0] * B[4];
+    const double c22 = B[0] * B[3] - B[1] * B[1];
+    const double det = B[0] * c00 + B[1] * c01 + B[2] * c02;
+    const double tr = B[0] + B[3] + B[5];
+    // neighbours that do not span 3-D well (a sheet, a filament, a lone particle) give no
+    // curvature: det/tr^3 is 1/27 for an isotropic neighbourhood, about 1e-2 at a flat surface
+    if (!(std::fabs(det) > CURV_MIN_DET * tr * tr * tr)) continue;
+    // div = tr(B^-1 G) = sum_ab Binv_ab G_ba, Binv = adj(B) / det (symmetric)
+    const double *G = gmat[i];
+    const double div = (c00 * G[0] + c11 * G[4] + c22 * G[8] + c01 * (G[1] + G[3]) +
+                        c02 * (G[2] + G[6]) + c12 * (G[5] + G[7])) / det;
+    // no curvature sharper than a sphere of radius h: what the kernel cannot resolve is noise
+    const double kmax = 2.0 / hsmooth[type[i]][type[i]];
+    curv[i] = std::max(-kmax, std::min(kmax, -div));
+  }
+}
+
+void PairSPHTabEOS::surface_force()
+{
+  double **f = atom->f;
+  const int nlocal = atom->nlocal;
+  const double k = FREE_SURFACE_FACTOR * tension_sigma;
+  double energy = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    const double a = k * peos[i].vol * curv[i];
+    f[i][0] += a * cgrad[i][0];
+    f[i][1] += a * cgrad[i][1];
+    f[i][2] += a * cgrad[i][2];
+    const double e = k * peos[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
+    if (eflag_atom) eatom[i] += e;
+  }
+  if (eflag_global) eng_vdwl += energy;
+}
