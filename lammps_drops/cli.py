@@ -12,15 +12,18 @@ from pathlib import Path
 from . import __version__
 from .errors import LammpsDropsError, ScenarioError
 from .presets import preset, preset_names
-from .scenario import Scenario, parse_override
+from .scenario import PAPER_SCHEME, Scenario, parse_override
+
+#: --scheme: the project's default options, or the paper's whole scheme (XSPH and MLS, Eqs. 6-7)
+SCHEMES = {"ours": {}, "paper": PAPER_SCHEME}
 
 log = logging.getLogger("lammps_drops")
 
 EXIT_INPUT, EXIT_RUN = 2, 3
 
 
-def load_scenario(spec: str, overrides: list[str] | None = None) -> Scenario:
-    """A preset name or a TOML file, with --set KEY=VALUE overrides applied."""
+def load_scenario(spec: str, overrides: list[str] | None = None, scheme: str = "ours") -> Scenario:
+    """A preset name or a TOML file, with the scheme's options, then --set KEY=VALUE overrides, applied."""
     p = Path(spec)
     if p.suffix == ".toml" or p.is_file():
         scenario = Scenario.load(p)
@@ -28,6 +31,8 @@ def load_scenario(spec: str, overrides: list[str] | None = None) -> Scenario:
         scenario = preset(spec)
     else:
         raise ScenarioError(f"{spec!r} is neither a TOML file nor a preset; presets: {', '.join(preset_names())}")
+    if SCHEMES[scheme]:
+        scenario = scenario.with_overrides(SCHEMES[scheme])
     if overrides:
         scenario = scenario.with_overrides(dict(parse_override(o) for o in overrides))
     return scenario
@@ -45,7 +50,7 @@ def cmd_presets(args) -> int:
 
 
 def cmd_new(args) -> int:
-    sys.stdout.write(preset(args.preset).to_toml())
+    sys.stdout.write(load_scenario(args.preset, scheme=args.scheme).to_toml())
     return 0
 
 
@@ -57,7 +62,7 @@ def _generate(args) -> Path:
         overrides.append(f"run.ranks={args.np}")
     if args.output:
         overrides.append(f'run.output_dir="{args.output}"')
-    scenario = load_scenario(args.scenario, overrides)
+    scenario = load_scenario(args.scenario, overrides, args.scheme)
     return generate(scenario, force=args.force)
 
 
@@ -75,8 +80,8 @@ def cmd_run(args) -> int:
     if args.resume and args.engine != "lammps":
         raise ScenarioError("--resume continues LAMMPS runs; the reference engine starts again instead")
     if _is_run_dir(args.scenario):
-        if args.set:
-            raise ScenarioError("--set applies to a scenario, not to an existing run folder; edit scenario.toml "
+        if args.set or args.scheme != "ours":
+            raise ScenarioError("--set and --scheme apply to a scenario, not to an existing run folder; edit scenario.toml "
                                 "and run `lammps-drops generate` again")
         run_dir = Path(args.scenario)
     else:
@@ -122,11 +127,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-v", "--verbose", action="count", default=0, help="more log output (-vv for debug)")
     sub = p.add_subparsers(dest="command", required=True)
 
+    def scheme_arg(s):
+        s.add_argument("--scheme", choices=sorted(SCHEMES), default="ours",
+                       help="ours (the presets' options) or paper: the paper's whole scheme, XSPH with eps' = "
+                            "0.5 and MLS density re-initialisation (numerics.xsph_eps, numerics.reinit_mode); "
+                            "applied before --set")
+
     s = sub.add_parser("presets", help="list the preset scenarios")
     s.set_defaults(func=cmd_presets)
 
     s = sub.add_parser("new", help="print an editable scenario TOML of a preset")
     s.add_argument("preset", choices=preset_names())
+    scheme_arg(s)
     s.set_defaults(func=cmd_new)
 
     def scenario_args(s):
@@ -135,6 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
         s.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="override a scenario field by dotted key, e.g. numerics.particles=3000")
         s.add_argument("--force", action="store_true", help="overwrite a finished run folder")
+        scheme_arg(s)
 
     s = sub.add_parser("generate", help="write the run folder (deck, particles, EOS table) without running")
     scenario_args(s)

@@ -73,6 +73,8 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["tension", repr(opt.tension)]
     if opt.reinit_every:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
+    if opt.xsph_eps:
+        words += ["xsph", repr(opt.xsph_eps)]
     return " ".join(words) + f"\npair_coeff 1 1 {opt.support_um!r}\n"
 
 
@@ -93,17 +95,25 @@ def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, s
     write_table(eos, table, TableGrid(opt.rho_min, opt.rho_max, 2001))
     data = workdir / "particles.data"
     write_data_file(data, particles, margin_um=2 * opt.support_um)
+    # the XSPH correction of the last evaluation, through fix pair (owned atoms)
+    xsph = "fix xsph all pair 1 sph/tabeos xsph 0\n" if opt.xsph_eps else ""
     lmp = open_lammps()
     try:
         run_commands(lmp, system_commands(data) + pair_style_line(opt, str(table)) + f"""
 neighbor {skin_um!r} bin
 neigh_modify every 1 delay 0 check yes
-fix integrate all sph
-timestep {dt_us!r}
+fix integrate all sph/drops
+{xsph}timestep {dt_us!r}
 run {steps}
 """)
         out = {k: _sorted(lmp, k) for k in ("f", "drho", "desph", "x", "v", "rho", "esph")}
         out["pe"] = float(lmp.get_thermo("pe"))
+        if opt.xsph_eps:
+            from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+
+            ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
+            dv = np.array(lmp.numpy.extract_fix("xsph", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)
+            out["xsph"] = dv[np.argsort(ids)]
         return out
     finally:
         lmp.close()
@@ -116,7 +126,37 @@ def reference_evaluation(particles: ParticleSet, opt: PairOptions, eos, skin_um:
     pairs.build(s.x)
     rates = Rates(opt, eos)
     f, drho, desph, _ = rates.evaluate(s.x, s.v, s.rho, s.esph, s.mass, pairs, s.ids)
-    return {"f": f, "drho": drho, "desph": desph, "pe": rates.pair_energy}
+    out = {"f": f, "drho": drho, "desph": desph, "pe": rates.pair_energy}
+    if opt.xsph_eps:
+        out["xsph"] = rates.xsph_correction(s.x, s.v, s.rho, s.mass, pairs)
+    return out
+
+
+def reference_steps(particles: ParticleSet, opt: PairOptions, eos, steps: int, dt_us: float = 1e-4,
+                    skin_um: float = 0.3) -> dict:
+    """x, v, rho, esph, f after ``steps`` steps of the reference solver, and its MLS fallback count."""
+    from .reference import Solver
+
+    solver = Solver(State.from_particles(particles), opt, eos, dt_us, skin_um)
+    solver.run(steps)
+    s = solver.state
+    return {"x": s.x, "v": s.v, "rho": s.rho, "esph": s.esph, "f": s.f,
+            "mls_fallbacks": solver.rates.mls_fallbacks}
+
+
+def compare_one_step(kernel: str, reinit_mode: str, particles: ParticleSet, workdir: Path) -> dict:
+    """One step with a re-initialisation in it (reinit every step) and XSPH: per-field errors of
+    LAMMPS against the reference for rho (the re-initialised density), x, v and f."""
+    eos = make_eos("paper")
+    opt = replace(EvalCase(kernel, "artificial", "paper").options(particles.spacing_um),
+                  reinit_every=1, reinit_mode=reinit_mode, rho_min=0.25)  # the plain sum halves surface densities
+    lam = lammps_state(particles, opt, eos, workdir, steps=1)
+    ref = reference_steps(particles, opt, eos, 1)
+    spacing = particles.spacing_um
+    return {"rho": rel_error(lam["rho"], ref["rho"]), "f": rel_error(lam["f"], ref["f"]),
+            "v": rel_error(lam["v"], ref["v"]), "dx_spacing": float(np.max(np.abs(lam["x"] - ref["x"])) / spacing),
+            "mls_fallbacks": ref["mls_fallbacks"],
+            "rho_change": float(np.max(np.abs(ref["rho"] / particles.rho - 1.0)))}
 
 
 @dataclass(frozen=True)
@@ -126,12 +166,12 @@ class EvalCase:
     eos: str
 
     def options(self, spacing_um: float, support_spacings: float = 2.6) -> PairOptions:
-        """Every option switched on that the case allows: astress and delta with both viscosities,
-        beta with artificial viscosity; with Morris, physical water's viscosity 1 mPa s and
-        surface tension 72 mN/m (the CSF surface force)."""
+        """Every option switched on that the case allows: astress, delta and XSPH (eps' 0.5) with
+        both viscosities, beta with artificial viscosity; with Morris, physical water's viscosity
+        1 mPa s and surface tension 72 mN/m (the CSF surface force)."""
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
-                           astress_dp_um=spacing_um, delta=0.1, rho_min=0.5, rho_max=1.5)
+                           astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, rho_min=0.5, rho_max=1.5)
         if self.viscosity == "artificial":
             return replace(base, alpha=0.1, beta=0.2)
         return replace(base, mu=1.0, tension=72.0)
@@ -149,7 +189,7 @@ def compare_one_evaluation(case: EvalCase, particles: ParticleSet, workdir: Path
     opt = case.options(particles.spacing_um)
     lam = lammps_state(particles, opt, eos, workdir)
     ref = reference_evaluation(particles, opt, eos)
-    out = {k: rel_error(lam[k], ref[k]) for k in ("f", "drho", "desph")}
+    out = {k: rel_error(lam[k], ref[k]) for k in ("f", "drho", "desph", "xsph")}
     # the surface energy sigma A (zero without tension): relative difference of the totals
     out["pe"] = abs(lam["pe"] - ref["pe"]) / abs(ref["pe"]) if ref["pe"] else abs(lam["pe"])
     out["rms_f"] = float(np.sqrt(np.mean(ref["f"] ** 2)))

@@ -32,8 +32,13 @@ from .units import convert
 
 KERNELS = ("cubic", "lucy", "wendland")
 #: "sum": rho_i = sum_j m_j W_ij (paper Eq. 5); "shepard": divided by sum_j (m_j/rho_j) W_ij,
-#: which keeps rho0 at a free surface where the plain sum misses the kernel's outer part
-REINIT_MODES = ("shepard", "sum")
+#: which keeps rho0 at a free surface where the plain sum misses the kernel's outer part;
+#: "mls": the first-order moving-least-squares kernel of the paper's Eq. 6 (Shepard where its
+#: moment matrix is ill-conditioned)
+REINIT_MODES = ("shepard", "sum", "mls")
+#: the paper's whole scheme (Eqs. 6 and 7) as overrides of any scenario: XSPH with eps' = 0.5
+#: and MLS re-initialisation (``--scheme paper`` on the command line)
+PAPER_SCHEME = {"numerics.xsph_eps": 0.5, "numerics.reinit_mode": "mls"}
 PAIR_STYLES = ("tabeos", "sph/taitwater", "sph/taitwater/morris", "sdpd/taitwater/isothermal")
 #: the built-in styles hard-code Tait with gamma = 7 and the Lucy kernel
 BUILTIN_STYLES = PAIR_STYLES[1:]
@@ -240,8 +245,11 @@ class Numerics:
     spacings.  ``cfl``: the acoustic time step factor, dt = cfl * spacing / (c_max + v_max).
     ``alpha``, ``beta``: Monaghan artificial viscosity.  ``reinit_every``: density
     re-initialisation by summation every this many steps (0 = never), ``reinit_mode``
-    "shepard" (default; normalised, exact for a uniform density up to a free surface) or
-    "sum" (the paper's Eq. 5, which lowers the density of surface particles by up to half).
+    "shepard" (default; normalised, exact for a uniform density up to a free surface),
+    "sum" (the paper's Eq. 5, which lowers the density of surface particles by up to half) or
+    "mls" (the paper's Eq. 6, first-order moving least squares, exact for a linear density).
+    ``xsph_eps``: eps' of the paper's XSPH correction (Eq. 7), the particles move with
+    v + (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij (0 = off; eps' = 2 x Monaghan's epsilon).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -262,6 +270,7 @@ class Numerics:
     beta: float = 0.0
     reinit_every: int = 30
     reinit_mode: str = "shepard"
+    xsph_eps: float = 0.0
     astress_eps: float = 0.2
     astress_n: float = 4.0
     delta: float = 0.1
@@ -284,6 +293,7 @@ class Numerics:
         d["beta"] = _num(f"{path}.beta", self.beta, ge=0)
         d["reinit_every"] = _num(f"{path}.reinit_every", self.reinit_every, ge=0, integer=True)
         d["reinit_mode"] = _choice(f"{path}.reinit_mode", self.reinit_mode, REINIT_MODES)
+        d["xsph_eps"] = _num(f"{path}.xsph_eps", self.xsph_eps, ge=0, le=2.0)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
         d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
@@ -293,6 +303,9 @@ class Numerics:
         d["table_n"] = _num(f"{path}.table_n", self.table_n, ge=2, integer=True)
         d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0)
         d["courant_limit"] = _num(f"{path}.courant_limit", self.courant_limit, gt=d["cfl"], le=4.0)
+        if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls"):
+            _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0 or reinit_mode = 'mls' "
+                  "(only sph/tabeos and fix sph/drops have them)")
         if d["pair_style"] in BUILTIN_STYLES and d["kernel"] != "lucy":
             _fail(f"{path}.kernel", self.kernel, f"must be lucy with pair_style {d['pair_style']} (its fixed kernel)")
         particles = None if self.particles is None else _num(f"{path}.particles", self.particles, ge=1, integer=True)
@@ -587,6 +600,8 @@ class Scenario:
         for drop in d["drops"]:
             if not drop.get("extension_rate_per_us"):
                 drop.pop("extension_rate_per_us", None)  # absent before it existed
+        if not d["numerics"].get("xsph_eps"):
+            d["numerics"].pop("xsph_eps", None)  # absent before it existed
         if not d["material"].get("surface_tension_npm"):
             d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
         d.pop("description", None)

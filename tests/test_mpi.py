@@ -26,8 +26,10 @@ def two_drop_headon(spacing=1.0, steps=200, speed=15.0, name="headon", **numeric
 
 
 @pytest.mark.mpi
-def test_one_and_two_ranks_agree(tmp_path):
-    sc = two_drop_headon()
+@pytest.mark.parametrize("scheme", [{}, {"xsph_eps": 0.5, "reinit_mode": "mls"}], ids=["ours", "paper"])
+def test_one_and_two_ranks_agree(tmp_path, scheme):
+    """Also with the paper's whole scheme: XSPH's correction and the MLS moments sum over ghosts too."""
+    sc = two_drop_headon(**scheme)
     assert sc.steps()["total"] == 200
     a = generate(sc, tmp_path / "np1")
     b = generate(sc, tmp_path / "np2")

@@ -31,10 +31,14 @@ def _final(run_dir):
 
 
 @pytest.mark.slow
-def test_kill_and_resume_ends_where_an_uninterrupted_run_ends(tmp_path):
+@pytest.mark.parametrize("scheme", ["ours", "paper"])
+def test_kill_and_resume_ends_where_an_uninterrupted_run_ends(tmp_path, scheme):
+    """With the paper's scheme too: the XSPH correction of the first step after the restart is
+    recomputed from the stored state, so nothing of it needs to be in the restart file."""
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    assert _cli("run", "coalescence", "-o", str(whole), "--no-progress", *SET).returncode == 0
-    assert _cli("generate", "coalescence", "-o", str(cut), *SET).returncode == 0
+    sets = [*SET, "--scheme", scheme]
+    assert _cli("run", "coalescence", "-o", str(whole), "--no-progress", *sets).returncode == 0
+    assert _cli("generate", "coalescence", "-o", str(cut), *sets).returncode == 0
     proc = subprocess.Popen([sys.executable, "-m", "lammps_drops.cli", "run", str(cut), "--no-progress"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 300

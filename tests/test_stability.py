@@ -17,7 +17,7 @@ STEPS = 20_000
 SPACING = 1.0
 
 
-def _rest(tmp_path, control: str):
+def _rest(tmp_path, control: str, reinit: str = "shepard"):
     """20,000 steps of a 10 um drop (515 particles) with 0.5 m/s random velocities."""
     rng = np.random.default_rng(0)
     p = build_particles([((0, 0, 0), 10.0)], "sc", SPACING, 1.0, [lambda x: rng.normal(0, 0.5, x.shape)])
@@ -29,9 +29,9 @@ def _rest(tmp_path, control: str):
     lmp = open_lammps()
     try:
         run_commands(lmp, system_commands(str(tmp_path / "r.data")) + f"""
-pair_style sph/tabeos {tmp_path}/paper.table kernel cubic artificial 0.1 0 reinit 30 shepard {control}
+pair_style sph/tabeos {tmp_path}/paper.table kernel cubic artificial 0.1 0 reinit 30 {reinit} {control}
 pair_coeff * * {2.6 * SPACING}
-fix integrate all sph
+fix integrate all sph/drops
 timestep {dt}
 run {STEPS}
 """)
@@ -59,3 +59,11 @@ def test_resting_drop_without_control_does_not_stay_smooth(tmp_path):
         assert "outside the EOS table range" in str(exc)
     else:
         assert nn.min() < 0.9 or nn.max() > 1.1
+
+
+@pytest.mark.slow
+def test_resting_drop_stays_at_rest_with_the_papers_whole_scheme(tmp_path):
+    """The presets' controls plus the paper's XSPH (eps' 0.5) and MLS re-initialisation."""
+    nn = _rest(tmp_path, f"delta 0.1 astress 0.2 4 {SPACING} xsph 0.5", reinit="mls")
+    # the issue's bound, tighter than the 0.9-1.1 above: XSPH smooths the random start further
+    assert nn.min() > 0.95 and nn.max() < 1.05, (nn.min(), nn.max())

@@ -72,6 +72,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "tension": repr(mat.surface_tension) if mat.surface_tension else 0,
         "reinit_every": num.reinit_every,
         "reinit_mode": num.reinit_mode,
+        "xsph": repr(num.xsph_eps) if num.xsph_eps else 0,
         "rho0": repr(eos.rho0),
         "c0": repr(getattr(eos, "c0_ref", eos.c0)),
         "seed": 12345,

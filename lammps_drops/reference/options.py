@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import ScenarioError
+from ..scenario import REINIT_MODES
 from .kernels import KERNELS
 
 
@@ -19,7 +20,8 @@ class PairOptions:
     astress_eps, astress_n, astress_dp_um   artificial stress (``astress``)
     delta            delta-SPH coefficient (``delta``)
     tension          CSF surface tension (``tension``), pg/us^2 = mN/m
-    reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard
+    reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
+    xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     rho_min, rho_max the EOS table range (pg/um^3); a density outside stops the run, as in LAMMPS
     """
 
@@ -36,6 +38,7 @@ class PairOptions:
     tension: float = 0.0
     reinit_every: int = 0
     reinit_mode: str = "shepard"
+    xsph_eps: float = 0.0
     rho_min: float = 0.0
     rho_max: float = float("inf")
 
@@ -47,7 +50,7 @@ class PairOptions:
             bad("support_um", self.support_um, "must be > 0")
         if self.kernel not in KERNELS:
             bad("kernel", self.kernel, f"allowed: {', '.join(KERNELS)}")
-        for name in ("alpha", "beta", "mu", "astress_eps", "delta", "tension"):
+        for name in ("alpha", "beta", "mu", "astress_eps", "delta", "tension", "xsph_eps"):
             if not getattr(self, name) >= 0:
                 bad(name, getattr(self, name), "must be >= 0")
         if self.csound_mps is not None and not self.csound_mps > 0:
@@ -56,8 +59,8 @@ class PairOptions:
             bad("astress", (self.astress_n, self.astress_dp_um), "needs N > 0 and 0 < DP < support_um")
         if self.reinit_every < 0:
             bad("reinit_every", self.reinit_every, "must be >= 0 steps")
-        if self.reinit_mode not in ("sum", "shepard"):
-            bad("reinit_mode", self.reinit_mode, "allowed: sum, shepard")
+        if self.reinit_mode not in REINIT_MODES:
+            bad("reinit_mode", self.reinit_mode, f"allowed: {', '.join(REINIT_MODES)}")
 
     @classmethod
     def from_scenario(cls, scenario) -> "PairOptions":
@@ -69,7 +72,7 @@ class PairOptions:
             return cls(support_um=num.support_um, kernel=num.kernel, alpha=num.alpha, beta=num.beta,
                        mu=mat.viscosity_mpas, astress_eps=num.astress_eps, astress_n=num.astress_n,
                        astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension, reinit_every=num.reinit_every,
-                       reinit_mode=num.reinit_mode, **table)
+                       reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, **table)
         if num.pair_style == "sph/taitwater":
             # LAMMPS's style: Lucy kernel, Tait EOS, artificial viscosity with the constant c0, nothing else
             return cls(support_um=num.support_um, kernel="lucy", alpha=num.alpha,

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import logging
+
 import numpy as np
 
 from ..errors import ReferenceRunError
@@ -16,6 +18,11 @@ from .tension import csf
 from .kernels import make_kernel
 from .neighbours import PairList
 from .options import PairOptions
+
+log = logging.getLogger(__name__)
+
+#: an LDL^T pivot of the scaled MLS moment matrix below this times its diagonal: Shepard instead
+MLS_MIN_PIVOT = 1e-3
 
 
 @dataclass
@@ -44,6 +51,21 @@ class Rates:
         self.c_ref = options.csound_mps if options.csound_mps is not None else eos.c0
         #: the surface energy sigma A at the last evaluation (pg um^2/us^2; LAMMPS's pe)
         self.pair_energy = 0.0
+        #: atoms the MLS re-initialisation left to Shepard since the start (LAMMPS: compute pair)
+        self.mls_fallbacks = 0
+
+    def xsph_correction(self, x, vest, rho, mass, pairs: PairList) -> np.ndarray:
+        """The paper's Eq. 7 (um/us): dv_i = (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij with
+        rho_ij = (rho_i + rho_j)/2, over the velocities the evaluation saw."""
+        i, j = pairs.i, pairs.j
+        d = x[i] - x[j]
+        w = self.kernel.w(np.sqrt(np.einsum("ij,ij->i", d, d)), self.H)
+        k = self.opt.xsph_eps * w / (rho[i] + rho[j])
+        dv = vest[j] - vest[i]
+        buf, on_i, on_j = pairs.buffer(3)
+        np.multiply(dv, (k * mass[j])[:, None], out=on_i)
+        np.multiply(dv, (-k * mass[i])[:, None], out=on_j)
+        return pairs.scatter(buf)
 
     # ------------------------------------------------------------------ per atom
     def per_atom_eos(self, rho, esph, mass, ids=None) -> PerAtomEOS:
@@ -72,7 +94,14 @@ class Rates:
 
     # ------------------------------------------------------------------ density summation
     def summed_density(self, x, rho, mass, pairs: PairList) -> np.ndarray:
-        """rho_i by summation over the kernel including j = i: plain (Eq. 5) or Shepard-normalised."""
+        """rho_i by summation over the kernel including j = i: plain (Eq. 5), Shepard-normalised,
+        or first-order MLS (Eq. 6, :func:`mls_density`)."""
+        if self.opt.reinit_mode == "mls":
+            rho_new, fell_back = mls_density(x, rho, mass, pairs, self.kernel, self.H, self.h)
+            self.mls_fallbacks += fell_back
+            if fell_back:
+                log.debug("MLS re-initialisation: Shepard for %d atoms (ill-conditioned moments)", fell_back)
+            return rho_new
         i, j = pairs.i, pairs.j
         d = x[i] - x[j]
         w = self.kernel.w(np.sqrt(np.einsum("ij,ij->i", d, d)), self.H)
@@ -144,3 +173,61 @@ class Rates:
             fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension)
             f = f + fs
         return f, sums[:, 3], sums[:, 4], at
+
+
+def mls_density(x, rho, mass, pairs: PairList, kernel, H: float, h: float) -> tuple[np.ndarray, int]:
+    """First-order MLS density (the paper's Eq. 6; Dilts 1999): rho_i = e_1^T A_i^-1 b_i with
+    A_i = sum_j V_j W_ij [1, r_ij][1, r_ij]^T and b_i = sum_j m_j W_ij [1, r_ij] (j = i included,
+    r_ij = x_i - x_j), solved on the scaled S = D A D, D = diag(1, 1/h, 1/h, 1/h), by LDL^T.
+    Where a pivot falls below MLS_MIN_PIVOT times its diagonal, or rho <= 0: Shepard, b_0 / A_00.
+    Returns (rho, number of atoms that fell back)."""
+    i, j = pairs.i, pairs.j
+    d = x[i] - x[j]
+    w = kernel.w(np.sqrt(np.einsum("ij,ij->i", d, d)), H)
+    vol = mass / rho
+    # columns: A (00 01 02 03 11 12 13 22 23 33), b (0 1 2 3); the j half sees r_ji = -r_ij
+    upper = [(a, b) for a in range(3) for b in range(a, 3)]
+    buf, on_i, on_j = pairs.buffer(14)
+    for half, other, sign in ((on_i, j, 1.0), (on_j, i, -1.0)):
+        vw, mw = vol[other] * w, mass[other] * w
+        half[:, 0] = vw
+        half[:, 1:4] = sign * vw[:, None] * d
+        for c, (a, b) in enumerate(upper):
+            half[:, 4 + c] = vw * d[:, a] * d[:, b]
+        half[:, 10] = mw
+        half[:, 11:14] = sign * mw[:, None] * d
+    sums = pairs.scatter(buf)
+    w0 = float(kernel.w(0.0, H))
+    sums[:, 0] += vol * w0
+    sums[:, 10] += mass * w0
+    n = len(x)
+    scale = np.array([1.0, 1.0 / h, 1.0 / h, 1.0 / h])
+    S = np.empty((n, 4, 4))
+    k = 0
+    for a in range(4):
+        for b in range(a, 4):
+            S[:, a, b] = S[:, b, a] = sums[:, k] * scale[a] * scale[b]
+            k += 1
+    c = sums[:, 10:14] * scale
+    # LDL^T, vectorised over atoms, in the plugin's order of operations
+    L = np.zeros((n, 4, 4))
+    D = np.empty((n, 4))
+    ok = np.ones(n, dtype=bool)
+    for jj in range(4):
+        dj = S[:, jj, jj] - sum(L[:, jj, m] ** 2 * D[:, m] for m in range(jj)) if jj else S[:, jj, jj].copy()
+        ok &= dj > MLS_MIN_PIVOT * S[:, jj, jj]
+        dj = np.where(ok, dj, 1.0)  # finish the solve harmlessly where it will not be used
+        D[:, jj] = dj
+        L[:, jj, jj] = 1.0
+        for ii in range(jj + 1, 4):
+            v = S[:, ii, jj] - sum(L[:, ii, m] * L[:, jj, m] * D[:, m] for m in range(jj)) if jj else S[:, ii, jj].copy()
+            L[:, ii, jj] = v / dj
+    y = np.empty((n, 4))
+    for ii in range(4):
+        y[:, ii] = c[:, ii] - sum(L[:, ii, m] * y[:, m] for m in range(ii)) if ii else c[:, ii]
+    z = np.empty((n, 4))
+    for ii in range(3, -1, -1):
+        z[:, ii] = y[:, ii] / D[:, ii] - sum(L[:, m, ii] * z[:, m] for m in range(ii + 1, 4)) if ii < 3 else y[:, ii] / D[:, ii]
+    ok &= z[:, 0] > 0.0
+    out = np.where(ok, z[:, 0], sums[:, 10] / sums[:, 0])
+    return out, int(np.count_nonzero(~ok))

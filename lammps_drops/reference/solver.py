@@ -2,12 +2,13 @@
 
 Time integration is that of LAMMPS's ``fix sph`` (docs/equations.md), dt_f = dt/2:
 
-    E += dt_f dE/dt;  rho += dt_f drho/dt;  vest = v + dt f/m;  v += dt_f f/m;  x += dt v
-    (re-initialise rho every N steps; compute the rates)
+    E += dt_f dE/dt;  rho += dt_f drho/dt;  vest = v + dt f/m;  v += dt_f f/m;  x += dt (v + dv_xsph)
+    (re-initialise rho every N steps; compute the rates and, with XSPH, dv_xsph)
     v += dt_f f/m;  E += dt_f dE/dt;  rho += dt_f drho/dt
 
 At setup vest = v and the rates are computed once (no re-initialisation), as in a
-LAMMPS ``run``.  Step n (from 1) re-initialises when n % N == 0.
+LAMMPS ``run``.  Step n (from 1) re-initialises when n % N == 0.  dv_xsph (the paper's Eq. 7)
+is that of the last evaluation, as in ``fix sph/drops``; without XSPH it is zero.
 """
 from __future__ import annotations
 
@@ -41,6 +42,7 @@ class State:
     drho: np.ndarray = None
     desph: np.ndarray = None
     step: int = 0
+    xsph: np.ndarray | None = None
     eos_values: PerAtomEOS | None = field(default=None, repr=False)
 
     @classmethod
@@ -88,6 +90,8 @@ class Solver:
             s.rho = self.rates.summed_density(s.x, s.rho, s.mass, self.pairs)
         s.f, s.drho, s.desph, s.eos_values = self.rates.evaluate(s.x, s.vest, s.rho, s.esph, s.mass,
                                                                  self.pairs, s.ids)
+        if self.options.xsph_eps:
+            s.xsph = self.rates.xsph_correction(s.x, s.vest, s.rho, s.mass, self.pairs)
 
     def step(self) -> None:
         if not self._set_up:
@@ -99,7 +103,7 @@ class Solver:
         s.rho += dtf * s.drho
         s.vest = s.v + dt * acc
         s.v += dtf * acc
-        s.x += dt * s.v
+        s.x += dt * (s.v + s.xsph) if s.xsph is not None else dt * s.v
         s.step += 1
         self.pairs.update(s.x)
         n = self.options.reinit_every

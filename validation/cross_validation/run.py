@@ -10,6 +10,8 @@ Regenerates RESULTS.md, results.json and the PNG figures beside this file (or in
   (c) the coalescence preset at about 4,000 particles (its 10 um drop needs 100) over the paper's 0.27 us: histories within 1 %
   (d) (b) with LAMMPS on 2 MPI ranks
   (e) (b) as physical water: Tait, 1 mPa s, surface tension 0.072 N/m (CSF), c0 = 160 m/s
+  (f) one step that re-initialises the density (sum, Shepard, first-order MLS), every kernel: <= 1e-9
+  (g) (b) with the paper's whole scheme (XSPH eps' = 0.5, MLS re-initialisation), on 1 and 2 ranks
   and the reference solver's speed beside LAMMPS's on the same machine and run.
 """
 from __future__ import annotations
@@ -61,15 +63,28 @@ def part_a(work: Path, n: int) -> list[dict]:
     return rows
 
 
-def part_b(work: Path, n: int, steps: int, ranks: int, water: bool = False) -> list[dict]:
+def part_f(work: Path, n: int) -> list[dict]:
+    state = cv.perturbed_drops(n, seed=7)
+    rows = []
+    for kernel in ("cubic", "lucy", "wendland"):
+        for mode in ("sum", "shepard", "mls"):
+            err = cv.compare_one_step(kernel, mode, state, work / f"f-{kernel}-{mode}")
+            rows.append({"kernel": kernel, "mode": mode, **err})
+    return rows
+
+
+def part_b(work: Path, n: int, steps: int, ranks: int, water: bool = False, paper_scheme: bool = False) -> list[dict]:
     material = None
     if water:
         from lammps_drops.scenario import Material
 
         material = Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=160.0)
-    sc = cv.head_on_scenario(n, steps=steps, dump_every=max(1, steps // 10), material=material,
-                             **({"support_spacings": 3.0} if water else {}))
-    lam, ref = cv.run_both(sc, work / f"{'e' if water else 'b'}-np{ranks}", ranks=ranks)
+    numerics = {"support_spacings": 3.0} if water else {}
+    if paper_scheme:
+        numerics.update(xsph_eps=0.5, reinit_mode="mls")
+    sc = cv.head_on_scenario(n, steps=steps, dump_every=max(1, steps // 10), material=material, **numerics)
+    key = "e" if water else ("g" if paper_scheme else "b")
+    lam, ref = cv.run_both(sc, work / f"{key}-np{ranks}", ranks=ranks)
     return cv.compare_dumps(lam, ref)
 
 
@@ -102,14 +117,14 @@ def _figure_b(rows_by_ranks: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
-    for ranks, rows in rows_by_ranks.items():
+    for label, rows in rows_by_ranks.items():
         steps = [r["step"] for r in rows[1:]]
-        axes[0].semilogy(steps, [max(r["dx_spacing"], 1e-18) for r in rows[1:]], "o-", label=f"LAMMPS on {ranks} rank{'s' if ranks > 1 else ''}")
-        axes[1].semilogy(steps, [max(r["drho_rel"], 1e-18) for r in rows[1:]], "o-", label=f"LAMMPS on {ranks} rank{'s' if ranks > 1 else ''}")
+        axes[0].semilogy(steps, [max(r["dx_spacing"], 1e-18) for r in rows[1:]], "o-", label=f"LAMMPS on {label}")
+        axes[1].semilogy(steps, [max(r["drho_rel"], 1e-18) for r in rows[1:]], "o-", label=f"LAMMPS on {label}")
     axes[0].axhline(TOL_X_SPACING, color="k", ls="--", label="tolerance")
     axes[1].axhline(TOL_RHO, color="k", ls="--", label="tolerance")
-    axes[0].set(xlabel="step", ylabel="max |x_LAMMPS - x_ref| / spacing", title="(b, d) positions")
-    axes[1].set(xlabel="step", ylabel="max |rho_LAMMPS / rho_ref - 1|", title="(b, d) densities")
+    axes[0].set(xlabel="step", ylabel="max |x_LAMMPS - x_ref| / spacing", title="(b, d, g) positions")
+    axes[1].set(xlabel="step", ylabel="max |rho_LAMMPS / rho_ref - 1|", title="(b, d, g) densities")
     for ax in axes:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
@@ -170,21 +185,39 @@ def report(res: dict, out: Path) -> str:
           f"({100 * a[0]['tension_fraction']:.0f} % in tension), specific energies 0..50 um^2/us^2)", "",
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
           "(alpha 0.1, beta 0.2) or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF; its "
-          "surface energy sigma A is the pe column, relative difference). Tolerance 1e-9.", "",
-          "| kernel | viscosity | EOS | f | drho | desph | pe | RMS f (pg um/us^2) | within 1e-9 |",
-          "|---|---|---|---|---|---|---|---|---|"]
+          "surface energy sigma A is the pe column, relative difference), and the paper's XSPH velocity "
+          "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair). "
+          "Tolerance 1e-9.", "",
+          "| kernel | viscosity | EOS | f | drho | desph | xsph | pe | RMS f (pg um/us^2) | within 1e-9 |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
     for r in a:
-        worst = max(r["f"], r["drho"], r["desph"], r.get("pe", 0.0))
+        worst = max(r["f"], r["drho"], r["desph"], r["xsph"], r.get("pe", 0.0))
         L.append(f"| {r['kernel']} | {r['viscosity']}{' + tension' if r['viscosity'] == 'morris' else ''} | {r['eos']} | "
-                 f"{r['f']:.1e} | {r['drho']:.1e} | {r['desph']:.1e} | {r.get('pe', 0.0):.1e} | {r['rms_f']:.3g} | "
-                 f"{_ok(worst, TOL_EVAL)} |")
+                 f"{r['f']:.1e} | {r['drho']:.1e} | {r['desph']:.1e} | {r['xsph']:.1e} | {r.get('pe', 0.0):.1e} | "
+                 f"{r['rms_f']:.3g} | {_ok(worst, TOL_EVAL)} |")
     L += ["", "The paper's EOS is exact in the table (node at rho0, cubic pieces), so its rows show summation "
           "order only (1e-13); Tait and shock Mie-Grueneisen add the table's Hermite interpolation of the "
           "sound speed (1e-11).", ""]
+    f = res["f"]
+    L += ["## (f) One step that re-initialises the density", "",
+          f"The state of (a), the paper's EOS, artificial viscosity, astress, delta-SPH and XSPH as there; "
+          "re-initialisation at step 1 (`reinit 1 MODE`): sum (Eq. 5), Shepard, first-order MLS (Eq. 6). "
+          "Errors after the step; 'rho change' is how far the re-initialisation moved the densities (max "
+          "relative), so that the comparison is not of unchanged values. Tolerance 1e-9.", "",
+          "| kernel | mode | rho | f | v | max dx / spacing | rho change | MLS fallbacks | within 1e-9 |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for r in f:
+        worst = max(r["rho"], r["f"], r["v"])
+        L.append(f"| {r['kernel']} | {r['mode']} | {r['rho']:.1e} | {r['f']:.1e} | {r['v']:.1e} | {r['dx_spacing']:.1e} | "
+                 f"{r['rho_change']:.2g} | {r['mls_fallbacks'] if r['mode'] == 'mls' else '-'} | {_ok(worst, TOL_EVAL)} |")
+    L.append("")
     for key, title in (("b", "(b) Head-on two-drop collision, LAMMPS on 1 rank"),
                        ("d", "(d) The same collision, LAMMPS on 2 MPI ranks"),
                        ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, 1 mPa s, "
-                             "Tait with c0 = 160 m/s, support 3 spacings), LAMMPS on 1 rank")):
+                             "Tait with c0 = 160 m/s, support 3 spacings), LAMMPS on 1 rank"),
+                       ("g1", "(g) The same collision with the paper's whole scheme (XSPH eps' = 0.5, MLS "
+                              "re-initialisation every 30 steps), LAMMPS on 1 rank"),
+                       ("g2", "(g) The paper's whole scheme, LAMMPS on 2 MPI ranks")):
         rows = res[key]
         L += [f"## {title}", "",
               f"{res['b_particles']} particles, two 10 um drops at 15 m/s each, {rows[-1]['step']} steps; "
@@ -196,7 +229,7 @@ def report(res: dict, out: Path) -> str:
             L.append(f"| {r['step']} | {r['time_us']:.4g} | {r['dx_spacing']:.1e} | {r['drho_rel']:.1e} | "
                      f"{r['dv_rel']:.1e} | {'yes' if ok else '**NO**'} |")
         L.append("")
-    L += ["![(b, d)](collision.png)", ""]
+    L += ["![(b, d, g)](collision.png)", ""]
     c = res["c"]
     e = c["errors"]
     L += ["## (c) Coalescence preset at reduced resolution", "",
@@ -250,13 +283,19 @@ def main(argv=None) -> int:
         res["b_particles"] = int(json.loads((work / "b-np1" / "reference" / "manifest.json").read_text())["particles"])
         log.info("(e) head-on collision of water drops, 1 rank")
         res["e"] = part_b(work, cfg["b_n"], cfg["b_steps"], 1, water=True)
+        log.info("(f) one re-initialising step, 9 cases")
+        res["f"] = part_f(work, cfg["a_n"])
+        log.info("(g) head-on collision with the paper's whole scheme, 1 and 2 ranks")
+        res["g1"] = part_b(work, cfg["b_n"], cfg["b_steps"], 1, paper_scheme=True)
+        res["g2"] = part_b(work, cfg["b_n"], cfg["b_steps"], 2, paper_scheme=True)
         log.info("(c) coalescence preset")
         res["c"] = part_c(work, cfg["c_n"], cfg["c_end"])
         log.info("speed")
         res["speed"] = part_speed(work, cfg["speed"], cfg["ls"], cfg["rs"])
     res["wall_s"] = time.perf_counter() - t0
     args.out.mkdir(parents=True, exist_ok=True)
-    _figure_b({1: res["b"], 2: res["d"]}, args.out / "collision.png")
+    _figure_b({"1 rank": res["b"], "2 ranks": res["d"], "1 rank, paper's scheme": res["g1"],
+               "2 ranks, paper's scheme": res["g2"]}, args.out / "collision.png")
     _figure_c(res["c"], args.out / "coalescence.png")
     atomic_write_text(args.out / "RESULTS.md", report(res, args.out))
     plain = {k: v for k, v in res.items() if k != "c"}
@@ -271,8 +310,9 @@ def main(argv=None) -> int:
 
 def _failures(res: dict) -> list[str]:
     bad = [f"(a) {r['kernel']}/{r['viscosity']}/{r['eos']}" for r in res["a"]
-           if max(r["f"], r["drho"], r["desph"]) > TOL_EVAL]
-    for key in ("b", "d", "e"):
+           if max(r["f"], r["drho"], r["desph"], r["xsph"]) > TOL_EVAL]
+    bad += [f"(f) {r['kernel']}/{r['mode']}" for r in res["f"] if max(r["rho"], r["f"], r["v"]) > TOL_EVAL]
+    for key in ("b", "d", "e", "g1", "g2"):
         bad += [f"({key}) step {r['step']}" for r in res[key]
                 if r["dx_spacing"] > TOL_X_SPACING or r["drho_rel"] > TOL_RHO]
     bad += [f"(c) {k}" for k, v in res["c"]["errors"].items() if v > TOL_HISTORY]

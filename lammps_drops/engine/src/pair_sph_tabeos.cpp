@@ -47,7 +47,13 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   delta_coeff = 0.0;
   tension_sigma = 0.0;
   reinit_every = 0;
-  reinit_shepard = 0;
+  reinit_mode = REINIT_SUM;
+  xsph_eps = 0.0;
+  mls_fallbacks = mls_warned_at = 0;
+  // compute pair sph/tabeos: [1] atoms the MLS re-initialisation left to Shepard, since the start
+  nextra = 1;
+  pvector = new double[nextra];
+  pvector[0] = 0.0;
   store_state = 0;
   resume_pending = 0;
   courant_max = courant_dx = 0.0;
@@ -60,7 +66,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
 
   nmax = 0;
   pressure = rho_sum = vol_sum = curv = nullptr;
-  cgrad = nhat = bmat = gmat = nullptr;
+  cgrad = nhat = bmat = gmat = xsph_dv = mls_sum = nullptr;
   comm_mode = COMM_SETUP;
 }
 
@@ -83,6 +89,9 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(bmat);
   memory->destroy(gmat);
   memory->destroy(curv);
+  memory->destroy(xsph_dv);
+  memory->destroy(mls_sum);
+  delete[] pvector;
 }
 
 /* ----------------------------------------------------------------------
@@ -139,6 +148,14 @@ void PairSPHTabEOS::grow_peratom()
     memory->create(gmat, nmax, 9, "sph/tabeos:gmat");
     memory->create(curv, nmax, "sph/tabeos:curv");
   }
+  if (xsph_eps > 0.0) {
+    memory->destroy(xsph_dv);
+    memory->create(xsph_dv, nmax, 3, "sph/tabeos:xsph_dv");
+  }
+  if (reinit_mode == REINIT_MLS) {
+    memory->destroy(mls_sum);
+    memory->create(mls_sum, nmax, MLS_NSUM, "sph/tabeos:mls_sum");
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -174,6 +191,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   const int feat = one_type ? features() : FEAT_RUNTIME;
   run_pair_loop(feat);    // with surface tension it also sums the colour gradient
   if (tension_sigma > 0.0) surface_terms();
+  if (xsph_eps > 0.0) xsph_velocity();
 
   if (vflag_fdotr) virial_fdotr_compute();
 
@@ -273,8 +291,8 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA] [reinit N sum|shepard]
-     [courant LIMIT DX] [store | resume]
+     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA]
+     [reinit N sum|shepard|mls] [xsph EPS] [courant LIMIT DX] [store | resume]
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -339,10 +357,16 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (reinit_every < 0) error->all(FLERR, "pair_style sph/tabeos: reinit must be >= 0 steps");
-      if (strcmp(arg[iarg + 2], "sum") == 0) reinit_shepard = 0;
-      else if (strcmp(arg[iarg + 2], "shepard") == 0) reinit_shepard = 1;
-      else error->all(FLERR, "pair_style sph/tabeos: reinit N sum|shepard, not {}", arg[iarg + 2]);
+      if (strcmp(arg[iarg + 2], "sum") == 0) reinit_mode = REINIT_SUM;
+      else if (strcmp(arg[iarg + 2], "shepard") == 0) reinit_mode = REINIT_SHEPARD;
+      else if (strcmp(arg[iarg + 2], "mls") == 0) reinit_mode = REINIT_MLS;
+      else error->all(FLERR, "pair_style sph/tabeos: reinit N sum|shepard|mls, not {}", arg[iarg + 2]);
       iarg += 3;
+    } else if (kw == "xsph") {
+      need(1, "xsph");
+      xsph_eps = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (xsph_eps < 0.0) error->all(FLERR, "pair_style sph/tabeos: xsph EPS must be >= 0 (0 = off)");
+      iarg += 2;
     } else if (kw == "courant") {
       need(2, "courant");
       courant_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -360,7 +384,7 @@ void PairSPHTabEOS::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
-                 "csound, astress, delta, tension, reinit, courant, store, resume",
+                 "csound, astress, delta, tension, reinit, xsph, courant, store, resume",
                  kw);
     }
   }
@@ -489,6 +513,10 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
       for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
+    } else if (comm_mode == REV_MLS) {
+      for (int k = 0; k < MLS_NSUM; k++) buf[m++] = mls_sum[i][k];
+    } else if (comm_mode == REV_XSPH) {
+      for (int k = 0; k < 3; k++) buf[m++] = xsph_dv[i][k];
     } else {
       buf[m++] = rho_sum[i];
       buf[m++] = vol_sum[i];
@@ -507,6 +535,10 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
       for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
+    } else if (comm_mode == REV_MLS) {
+      for (int k = 0; k < MLS_NSUM; k++) mls_sum[j][k] += buf[m++];
+    } else if (comm_mode == REV_XSPH) {
+      for (int k = 0; k < 3; k++) xsph_dv[j][k] += buf[m++];
     } else {
       rho_sum[j] += buf[m++];
       vol_sum[j] += buf[m++];
@@ -514,7 +546,7 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
   }
 }
 
-/* per-atom pressure (kPa) for fix pair: fix ID all pair N sph/tabeos pressure 0 */
+/* per-atom pressure (kPa) and XSPH correction (um/us, 3 columns) for fix pair */
 
 void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 {
@@ -522,14 +554,21 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
     ncol = 0;
     return (void *) pressure;
   }
+  if (strcmp(name, "xsph") == 0 && xsph_eps > 0.0) {    // fix ID all pair N sph/tabeos xsph 0
+    ncol = 3;
+    return (void *) xsph_dv;
+  }
   return nullptr;
 }
 
 double PairSPHTabEOS::memory_usage()
 {
   // pressure, rho_sum, vol_sum, the packed records and, with surface tension, the CSF arrays
-  // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1 per atom, as grow_peratom allocates them)
+  // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1 per atom, as grow_peratom allocates them), the
+  // XSPH correction (3) and the MLS sums (14) when those are on
   const double csf = (tension_sigma > 0.0) ? 22.0 * nmax * sizeof(double) : 0.0;
-  return 3.0 * nmax * sizeof(double) + csf + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
+  const double xsph = (xsph_eps > 0.0) ? 3.0 * nmax * sizeof(double) : 0.0;
+  const double mls = (reinit_mode == REINIT_MLS) ? double(MLS_NSUM) * nmax * sizeof(double) : 0.0;
+  return 3.0 * nmax * sizeof(double) + csf + xsph + mls + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
          peos.capacity() * sizeof(PairEOS) + pacc.capacity() * sizeof(PairAcc);
 }

@@ -36,6 +36,11 @@ class PairSPHTabEOS : public Pair {
   double memory_usage() override;
 
   enum { KERNEL_CUBIC = 0, KERNEL_LUCY = 1, KERNEL_WENDLAND = 2 };
+  enum { REINIT_SUM = 0, REINIT_SHEPARD = 1, REINIT_MLS = 2 };
+
+  // the XSPH velocity correction of the last evaluation (owned atoms, um/us), or nullptr
+  // when XSPH is off: fix sph/drops moves the atoms with v + this
+  const double *const *xsph_correction() const { return (xsph_eps > 0.0) ? xsph_dv : nullptr; }
 
  protected:
   // --- settings -----------------------------------------------------------
@@ -51,7 +56,8 @@ class PairSPHTabEOS : public Pair {
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
   double tension_sigma;    // CSF surface tension (pg/us^2 = mN/m), 0 = off
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
-  int reinit_shepard;      // 0: rho = sum m W (paper Eq. 5); 1: Shepard-normalised
+  int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
+  double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)
   double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
   double courant_dx;       // particle spacing for that check (um)
   int store_state;         // keep each evaluation's vest, rho, esph in the per-atom properties below
@@ -82,6 +88,10 @@ class PairSPHTabEOS : public Pair {
   double **bmat;          // first-moment matrix B_i (6 components, symmetric)
   double **gmat;          // normal-difference tensor G_i (9 components)
   double *curv;           // curvature kappa_i (1/um)
+  double **xsph_dv;       // XSPH correction (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij (um/us)
+  double **mls_sum;       // MLS re-initialisation: moment matrix (10) and mass moments (4)
+  bigint mls_fallbacks;   // atoms re-initialised by Shepard since the start, MLS ill-conditioned
+  bigint mls_warned_at;   // the count at the last warning (warned again when it doubles)
   int comm_mode;
 
   struct TableValues {
@@ -96,6 +106,9 @@ class PairSPHTabEOS : public Pair {
   void eos_peratom(int nall);
   void reinit_density();
   template <int KERNEL> void reinit_density_k();
+  template <int KERNEL> void reinit_density_mls();
+  void xsph_velocity();
+  template <int KERNEL> void xsph_velocity_k();
   template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
   void surface_terms();    // normals (summed by the pair loop), curvature, force
   void surface_normals();

@@ -19,7 +19,11 @@ namespace LAMMPS_NS {
 namespace TabEOS {
 // forward: SETUP (rho, esph, vest), RHO, NHAT (unit normals); reverse: DENSITY (the two
 // re-initialisation sums), NORMAL (colour gradient), CURV (B and G of the curvature)
-enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5 };
+// REV_MLS (moment matrix and mass moments of the MLS re-initialisation), REV_XSPH (its correction)
+enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5,
+       REV_MLS = 6, REV_XSPH = 7 };
+constexpr int MLS_NSUM = 14;                 // 10 moment-matrix components + 4 mass moments
+constexpr double MLS_MIN_PIVOT = 1e-3;       // an LDL^T pivot below this x its diagonal: Shepard instead
 constexpr double NORMAL_EPS = 0.1;           // normals with |n| h below this are not used
 constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
 constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature

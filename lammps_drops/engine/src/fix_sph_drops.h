@@ -1,0 +1,36 @@
+/* lammps-drops: fix sph/drops, the SPH integrator of lammps-drops
+ *
+ * fix ID group sph/drops
+ *
+ * fix sph's scheme (docs/equations.md "Time integration"), step for step and bit for bit,
+ * with the positions advanced by v + dv_xsph when pair sph/tabeos computes the XSPH
+ * correction (its xsph keyword); the momentum equation keeps v.  The place for any
+ * position-only update (XSPH today; particle shifting next).
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef LAMMPS_DROPS_FIX_SPH_DROPS_H
+#define LAMMPS_DROPS_FIX_SPH_DROPS_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSPHDrops : public Fix {
+ public:
+  FixSPHDrops(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup_pre_force(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void reset_dt() override;
+
+ protected:
+  double dtv, dtf;
+  class PairSPHTabEOS *tabeos;    // the pair style that provides the XSPH correction, or nullptr
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
