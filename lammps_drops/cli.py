@@ -115,7 +115,7 @@ def _summary_line(s: dict) -> str:
 def cmd_analyze(args) -> int:
     from .analysis.pipeline import analyze
 
-    summary = analyze(args.run_dir, figures_too=not args.no_figures)
+    summary = analyze(args.run_dir, figures_too=not args.no_figures, movie=args.movie or False)
     sys.stdout.write(_summary_line(summary))
     sys.stdout.write(f"{Path(args.run_dir) / 'summary.json'}\n")
     return 0
@@ -167,6 +167,9 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("analyze", help="analyse a run folder: results.h5, figures/*.png, summary.json")
     s.add_argument("run_dir", help="a run folder that has run")
     s.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    s.add_argument("--movie", nargs="?", const="drop", choices=["drop", "speed"], default=None,
+                   help="also write figures/collision.mp4 (ffmpeg) or .gif (Pillow), coloured by drop "
+                        "(the default) or by speed")
     s.set_defaults(func=cmd_analyze)
     return p
 

@@ -44,8 +44,9 @@ def _pair_energy(run_dir: Path):
     return [r["Time"] for r in rows], [r["PotEng"] for r in rows]
 
 
-def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
-    """Analyse a run folder; returns the summary."""
+def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = False) -> dict:
+    """Analyse a run folder; returns the summary.  ``movie`` (True or "drop", or "speed": the
+    colouring) also writes figures/collision.mp4 or .gif (:mod:`lammps_drops.analysis.movie`)."""
     run_dir = Path(run_dir).resolve()
     manifest = read_manifest(run_dir)
     if not manifest:
@@ -135,6 +136,14 @@ def analyze(run_dir: str | Path, figures_too: bool = True) -> dict:
         figures.snapshots(u, fig_dir / "snapshots.png", n_drops, spacing, title)
         figures.velocity_fields(u, fig_dir / "velocity.png", spacing, title)
         figures.time_series(fig_dir / "timeseries.png", ct, fr, en, title, scenario.numerics.support_um)
+    if movie:
+        from .movie import write_movie
+
+        fig_dir = run_dir / "figures"
+        fig_dir.mkdir(exist_ok=True)
+        summary["movie"] = str(write_movie(u, fig_dir, n_drops, spacing,
+                                           f"{scenario.name} ({summary['particles']} particles, {summary['engine']})",
+                                           colour_by="drop" if movie is True else movie))
     write_summary(run_dir / "summary.json", summary)
     wall = time.perf_counter() - t0
     update_manifest(run_dir, analysis={"wall_s": round(wall, 3), "regime": outcome.regime,
