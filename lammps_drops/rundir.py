@@ -1,6 +1,7 @@
 """A run folder: everything LAMMPS needs, written before anything runs.
 
     in.lammps       the deck (runs unchanged with lmp -in in.lammps, or under mpirun)
+    velocity_field.{i}.npy  drop i's velocity field (m/s at its particles), when it has one
     particles.data  the particles (atom_style sph, drop index as molecule id)
     eos.table       the EOS table read by pair style sph/tabeos
     scenario.toml   the resolved scenario it all came from
@@ -45,19 +46,58 @@ def update_manifest(run_dir: str | Path, **fields) -> dict:
     return m
 
 
+#: bytes a particle takes in a dump line (12 columns of run.dump_digits digits, sign, exponent,
+#: separator) beyond the digits, and in a restart file (about 25 doubles an atom)
+DUMP_BYTES_PER_COLUMN = 8
+DUMP_COLUMNS = 12
+RESTART_BYTES_PER_PARTICLE = 200
+
+
+def disk_estimate(scenario: Scenario, particles: int) -> dict:
+    """Bytes the run will write: the dump (frames x particles x line) and the restart files."""
+    steps = scenario.steps()
+    frames = steps["total"] // steps["dump"] + 1
+    line = DUMP_COLUMNS * (scenario.run.dump_digits + DUMP_BYTES_PER_COLUMN)
+    restarts = steps["total"] // steps["restart"] + 1
+    return {"dump": frames * particles * line, "restart": restarts * particles * RESTART_BYTES_PER_PARTICLE,
+            "frames": frames, "restarts": restarts}
+
+
+def check_disk(scenario: Scenario, particles: int, out: Path) -> None:
+    """ScenarioError naming run.dump_interval_us when the run's files would not fit the free space."""
+    import shutil
+
+    need = disk_estimate(scenario, particles)
+    where = out
+    while not where.exists() and where != where.parent:
+        where = where.parent
+    free = shutil.disk_usage(where).free
+    total = need["dump"] + need["restart"]
+    if total > free:
+        raise ScenarioError(
+            f"run.dump_interval_us = {scenario.run.dump_interval_us:.4g}: the run would write about {total / 1e9:.3g} GB "
+            f"({need['frames']} dump frames of {particles} particles, {need['restarts']} restart files) and "
+            f"{where} has {free / 1e9:.3g} GB free; dump less often (run.dump_interval_us, run.restart_interval_us), "
+            "fewer digits (run.dump_digits) or fewer particles")
+
+
 def generate(scenario: Scenario, out_dir: str | Path | None = None, force: bool = False) -> Path:
-    """Write the run folder for ``scenario``; refuses to overwrite a finished run unless ``force``."""
+    """Write the run folder for ``scenario``; refuses to overwrite a finished run unless ``force``,
+    and a run whose dump and restart files would not fit the free disk space, before writing anything."""
     from .engine.datafile import write_data_file
     from .engine.deck import render_deck
 
     t0 = time.perf_counter()
-    digest = scenario.content_hash()
     out = Path(out_dir if out_dir is not None else scenario.run.output_dir)
     old = read_manifest(out)
     if old.get("status") in ("finished", "running") and not force:
         raise ScenarioError(f"{out} holds a {old['status']} run; choose another folder or pass --force")
-    out.mkdir(parents=True, exist_ok=True)
     particles = make_particles(scenario)
+    check_disk(scenario, len(particles), out)
+    out.mkdir(parents=True, exist_ok=True)
+    # a Python velocity field goes into the folder as velocity_field.{i}.npy, referred to by scenario.toml
+    scenario = scenario.with_stored_fields(particles, out)
+    digest = scenario.content_hash()
     eos = scenario.eos()
     num = scenario.numerics
     write_table(eos, out / "eos.table", TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n))

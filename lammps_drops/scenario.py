@@ -14,6 +14,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import hashlib
+import io
 import json
 import math
 import tomllib
@@ -47,6 +48,18 @@ MIN_PARTICLES_PER_DROP = 100
 MACH_FACTOR = 10.0
 #: about 2 KB a particle in LAMMPS and the dumps' buffers: refuse what cannot fit in memory
 MAX_PARTICLES = 5_000_000
+#: resource limits, checked before anything is allocated (each refusal names its field and limit):
+#: time steps of one run (1e8: about a week at 26,000 particles on this machine)
+MAX_STEPS = 100_000_000
+#: EOS table nodes (the default 2001 already interpolates to 1e-14; 200,001 is a 35 MB table file)
+MAX_TABLE_N = 200_001
+#: any particle speed (m/s): far above every SPH regime here, a bound that keeps dt from underflowing
+MAX_SPEED_MPS = 1.0e5
+#: lengths (um): drop diameters and positions up to 1 m, spacings up to 1 cm
+MAX_LENGTH_UM = 1.0e6
+MAX_SPACING_UM = 1.0e4
+#: thermo rows of one run (thermo.csv and the log grow by a line each)
+MAX_THERMO_ROWS = 1_000_000
 
 
 # --------------------------------------------------------------------------- helpers
@@ -78,12 +91,15 @@ def _num(path, value, *, gt=None, ge=None, le=None, integer=False):
     return int(value) if integer else float(value)
 
 
-def _vec3(path, value):
+def _vec3(path, value, bound=None):
+    """A 3-vector of finite numbers, each within +-bound if given."""
     if isinstance(value, np.ndarray):
         value = value.tolist()
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         _fail(path, value, "must be a list of 3 numbers")
-    return tuple(_num(f"{path}[{i}]", v) for i, v in enumerate(value))
+    if bound is None:
+        return tuple(_num(f"{path}[{i}]", v) for i, v in enumerate(value))
+    return tuple(_num(f"{path}[{i}]", v, ge=-bound, le=bound) for i, v in enumerate(value))
 
 
 def _choice(path, value, allowed):
@@ -103,6 +119,42 @@ def _known_keys(path, data: dict, cls):
 
 # --------------------------------------------------------------------------- parts
 
+@dataclass(frozen=True, eq=False)
+class StoredField:
+    """A velocity field (m/s) evaluated at a drop's particles, kept as a ``.npy`` file in the run
+    folder (``file``, relative to scenario.toml) with the SHA-256 of its values (``sha256``).
+    ``generate`` writes it for any Python field, so that a run folder holds all it came from."""
+
+    file: str
+    sha256: str
+    values: np.ndarray = field(repr=False)
+
+    @staticmethod
+    def digest(values: np.ndarray) -> str:
+        return hashlib.sha256(np.ascontiguousarray(values, dtype="<f8").tobytes()).hexdigest()
+
+    @classmethod
+    def load(cls, path: str, spec, base_dir: Path | None) -> "StoredField":
+        """From its TOML table {file, sha256}; ScenarioError naming ``path`` if missing or altered."""
+        if not isinstance(spec, dict) or set(spec) != {"file", "sha256"}:
+            _fail(path, spec, "must be a table {file = \"NAME.npy\", sha256 = \"...\"} (Python: a callable or an (n, 3) array)")
+        name, want = spec["file"], spec["sha256"]
+        if not isinstance(name, str) or not isinstance(want, str):
+            _fail(path, spec, "file and sha256 must be strings")
+        where = Path(name) if base_dir is None else Path(base_dir) / name
+        try:
+            values = np.load(where, allow_pickle=False)
+        except (OSError, ValueError) as exc:
+            _fail(f"{path}.file", name, f"cannot be read from {where} ({exc.__class__.__name__}: {exc})")
+        if cls.digest(values) != want:
+            _fail(f"{path}.sha256", want, f"does not match the values in {where} ({cls.digest(values)[:16]}...): "
+                  "the file was changed after the scenario was written")
+        return cls(name, want, values)
+
+    def to_toml(self) -> dict:
+        return {"file": self.file, "sha256": self.sha256}
+
+
 @dataclass(frozen=True)
 class Drop:
     """One drop: centre (um), diameter (um), and its initial velocity.
@@ -111,8 +163,10 @@ class Drop:
     point ``towards_um``; ``angular_velocity_rad_per_us`` adds a rigid rotation about
     the centre, ``extension_rate_per_us`` an axisymmetric straining flow about the centre,
     v = rate (-x/2, -y/2, z) (1/us x um = m/s; divergence-free: the velocity field of the
-    l = 2 shape mode, which sets a resting drop oscillating), and ``velocity_field`` (Python only: a callable of the positions
-    relative to the centre, in um, returning m/s, or an (n,3) array) adds any field.
+    l = 2 shape mode, which sets a resting drop oscillating), and ``velocity_field`` adds any field:
+    in Python a callable of the positions relative to the centre (um) returning m/s, or an (n, 3)
+    array (m/s) in the drop's particle order; ``generate`` evaluates either and stores it in the run
+    folder as a :class:`StoredField`, which is what scenario.toml refers to.
     """
 
     centre_um: tuple
@@ -125,33 +179,48 @@ class Drop:
     velocity_field: Callable | np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def _validate(self, path: str) -> "Drop":
-        centre = _vec3(f"{path}.centre_um", self.centre_um)
-        diameter = _num(f"{path}.diameter_um", self.diameter_um, gt=0)
-        omega = _vec3(f"{path}.angular_velocity_rad_per_us", self.angular_velocity_rad_per_us)
-        rate = _num(f"{path}.extension_rate_per_us", self.extension_rate_per_us)
+        centre = _vec3(f"{path}.centre_um", self.centre_um, MAX_LENGTH_UM)
+        diameter = _num(f"{path}.diameter_um", self.diameter_um, gt=0, le=MAX_LENGTH_UM)
+        omega = _vec3(f"{path}.angular_velocity_rad_per_us", self.angular_velocity_rad_per_us, MAX_SPEED_MPS)
+        rate = _num(f"{path}.extension_rate_per_us", self.extension_rate_per_us, ge=-MAX_SPEED_MPS, le=MAX_SPEED_MPS)
         towards, speed = self.towards_um, self.speed_mps
         if towards is not None or speed is not None:
-            if self.velocity_mps is not None and towards is not None:
-                raise ScenarioError(f"{path}: give either velocity_mps or towards_um with speed_mps, not both")
             if towards is None or speed is None:
                 raise ScenarioError(f"{path}: towards_um and speed_mps must be given together")
-            towards = _vec3(f"{path}.towards_um", towards)
-            speed = _num(f"{path}.speed_mps", speed, ge=0)
+            towards = _vec3(f"{path}.towards_um", towards, MAX_LENGTH_UM)
+            speed = _num(f"{path}.speed_mps", speed, ge=0, le=MAX_SPEED_MPS)
             d = np.subtract(towards, centre)
             n = np.linalg.norm(d)
             if n == 0:
                 _fail(f"{path}.towards_um", list(towards), "must differ from the drop's centre")
             velocity = tuple(float(v) for v in d / n * speed)
+            # a resolved drop carries the velocity it derived (dataclasses.replace keeps it): only a
+            # different one is a contradiction
+            if self.velocity_mps is not None and not np.allclose(
+                    _vec3(f"{path}.velocity_mps", self.velocity_mps), velocity, rtol=1e-12, atol=1e-12 * (speed + 1)):
+                raise ScenarioError(f"{path}: give either velocity_mps or towards_um with speed_mps, not both")
         elif self.velocity_mps is not None:
-            velocity = _vec3(f"{path}.velocity_mps", self.velocity_mps)
+            velocity = _vec3(f"{path}.velocity_mps", self.velocity_mps, MAX_SPEED_MPS)
         else:
             velocity = (0.0, 0.0, 0.0)
         vf = self.velocity_field
+        if isinstance(vf, dict):
+            _fail(f"{path}.velocity_field", vf, "a stored field needs the scenario file's folder: use Scenario.load")
         if vf is not None and not callable(vf):
-            vf = np.asarray(vf, dtype=float)
-            if vf.ndim != 2 or vf.shape[1] != 3 or not np.all(np.isfinite(vf)):
-                _fail(f"{path}.velocity_field", f"array of shape {vf.shape}", "must be a finite (n, 3) array")
-        return Drop(centre, diameter, velocity, towards, speed, omega, rate, vf)
+            stored = vf if isinstance(vf, StoredField) else None
+            try:
+                arr = np.asarray(stored.values if stored else vf, dtype=float)
+            except (TypeError, ValueError):
+                _fail(f"{path}.velocity_field", type(vf).__name__, "must be a callable, an (n, 3) array of numbers or a stored field")
+            if arr.ndim != 2 or arr.shape[1] != 3 or not np.all(np.isfinite(arr)):
+                _fail(f"{path}.velocity_field", f"array of shape {arr.shape}", "must be a finite (n, 3) array")
+            vf = stored if stored else arr
+        drop = Drop(centre, diameter, velocity, towards, speed, omega, rate, vf)
+        top = drop.max_speed_mps()
+        if not top <= MAX_SPEED_MPS:
+            _fail(path, f"fastest particle {top:.3g} m/s", f"speeds must be <= {MAX_SPEED_MPS:g} m/s (velocity, "
+                  "rotation times radius, extension rate times radius and the velocity field together)")
+        return drop
 
     @property
     def radius_um(self) -> float:
@@ -165,18 +234,36 @@ class Drop:
         if self.extension_rate_per_us:
             v += self.extension_rate_per_us * rel * np.array([-0.5, -0.5, 1.0])
         if self.velocity_field is not None:
-            extra = self.velocity_field(rel) if callable(self.velocity_field) else self.velocity_field
-            extra = np.asarray(extra, dtype=float)
-            if extra.shape != v.shape:
-                raise ScenarioError(f"velocity_field gives shape {extra.shape}; the drop has {len(v)} particles")
-            v += extra
+            v += self.field_values(x_um)
         return v
+
+    def field_values(self, x_um: np.ndarray) -> np.ndarray:
+        """The velocity_field's part of the velocities (m/s) of particles at x_um (n, 3)."""
+        vf = self.velocity_field
+        if callable(vf):
+            try:
+                extra = vf(x_um - np.asarray(self.centre_um))
+            except Exception as exc:  # the user's code: name the field, keep the cause
+                raise ScenarioError(f"velocity_field raised {exc.__class__.__name__}: {exc}") from exc
+        else:
+            extra = vf.values if isinstance(vf, StoredField) else vf
+        try:
+            extra = np.asarray(extra, dtype=float)
+        except (TypeError, ValueError):
+            raise ScenarioError(f"velocity_field gives {type(extra).__name__}, not an (n, 3) array of m/s") from None
+        if extra.shape != (len(x_um), 3) or not np.all(np.isfinite(extra)):
+            raise ScenarioError(f"velocity_field gives shape {extra.shape}"
+                                f"{'' if np.all(np.isfinite(extra)) else ' with non-finite values'}; the drop has "
+                                f"{len(x_um)} particles (a stored field is for the resolution it was made at)")
+        return extra
 
     def max_speed_mps(self) -> float:
         s = float(np.linalg.norm(self.velocity_mps)) + float(np.linalg.norm(self.angular_velocity_rad_per_us)) * self.radius_um
         s += abs(self.extension_rate_per_us) * self.radius_um
-        if self.velocity_field is not None and not callable(self.velocity_field):
-            s += float(np.max(np.linalg.norm(self.velocity_field, axis=1)))
+        vf = self.velocity_field
+        if vf is not None and not callable(vf):
+            arr = vf.values if isinstance(vf, StoredField) else vf
+            s += float(np.max(np.linalg.norm(arr, axis=1), initial=0.0))
         return s
 
 
@@ -299,9 +386,9 @@ class Numerics:
         d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
         d["skin_spacings"] = _num(f"{path}.skin_spacings", self.skin_spacings, gt=0, le=2.0)
         d["table_rho_min"] = _num(f"{path}.table_rho_min", self.table_rho_min, gt=0)
-        d["table_rho_max"] = _num(f"{path}.table_rho_max", self.table_rho_max, gt=d["table_rho_min"])
-        d["table_n"] = _num(f"{path}.table_n", self.table_n, ge=2, integer=True)
-        d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0)
+        d["table_rho_max"] = _num(f"{path}.table_rho_max", self.table_rho_max, gt=d["table_rho_min"], le=100.0)
+        d["table_n"] = _num(f"{path}.table_n", self.table_n, ge=2, le=MAX_TABLE_N, integer=True)
+        d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0, le=1e6)
         d["courant_limit"] = _num(f"{path}.courant_limit", self.courant_limit, gt=d["cfl"], le=4.0)
         if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls"):
             _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0 or reinit_mode = 'mls' "
@@ -310,7 +397,7 @@ class Numerics:
             _fail(f"{path}.kernel", self.kernel, f"must be lucy with pair_style {d['pair_style']} (its fixed kernel)")
         particles = None if self.particles is None else _num(f"{path}.particles", self.particles, ge=1, integer=True)
         if self.spacing_um is not None:
-            spacing = _num(f"{path}.spacing_um", self.spacing_um, gt=0)
+            spacing = _num(f"{path}.spacing_um", self.spacing_um, gt=0, le=MAX_SPACING_UM)
         elif particles is not None:
             if particles > MAX_PARTICLES:
                 _fail(f"{path}.particles", particles, f"must be <= {MAX_PARTICLES} (memory of this machine)")
@@ -393,6 +480,9 @@ class Scenario:
         for i, d in enumerate(drops):
             if isinstance(d, dict):
                 _known_keys(f"drops[{i}]", d, Drop)
+                for key in ("centre_um", "diameter_um"):
+                    if key not in d:
+                        raise ScenarioError(f"drops[{i}].{key}: missing; required in every drop (centre_um and diameter_um)")
                 d = Drop(**d)
             if not isinstance(d, Drop):
                 _fail(f"drops[{i}]", d, "must be a Drop or a table")
@@ -425,13 +515,14 @@ class Scenario:
                       f"must be >= {MACH_FACTOR:g} x the largest expected speed, {v_ref:.4g} m/s ({why}), "
                       f"i.e. >= {MACH_FACTOR * v_ref:.4g} m/s")
         for i, d in enumerate(resolved):
-            est = math.pi / 6 * d.diameter_um**3 / num.spacing_um**3
+            ratio = d.diameter_um / num.spacing_um  # both bounded: the cube cannot overflow
+            est = math.pi / 6 * ratio**3
             if est < MIN_PARTICLES_PER_DROP:
                 raise ScenarioError(
                     f"drops[{i}].diameter_um = {d.diameter_um}: about {est:.0f} particles at spacing "
                     f"{num.spacing_um:.4g} um; need >= {MIN_PARTICLES_PER_DROP} per drop: lower "
                     f"numerics.spacing_um or raise numerics.particles")
-        total = sum(math.pi / 6 * d.diameter_um**3 for d in resolved) / num.spacing_um**3
+        total = sum(math.pi / 6 * (d.diameter_um / num.spacing_um) ** 3 for d in resolved)
         if total > MAX_PARTICLES:
             raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
         try:
@@ -455,17 +546,31 @@ class Scenario:
         object.__setattr__(self, "_timestep", ts)  # immutable scenario: computed once
         if num.dt_us is not None and num.dt_us > ts.dt_us * (1 + 1e-12):
             _fail("numerics.dt_us", num.dt_us, f"must be <= the stability limit {ts.dt_us:.4g} us ({ts.reason})")
+        self._check_step_counts(ts.dt_us)
+
+    def _check_step_counts(self, dt_us: float) -> None:
+        """The resource limits that follow from the time step: steps, thermo rows."""
+        run = self.run
+        steps = run.end_time_us / dt_us
+        if not steps <= MAX_STEPS:
+            _fail("run.end_time_us", run.end_time_us, f"gives {steps:.3g} steps of {dt_us:.3g} us; at most {MAX_STEPS:g} "
+                  "steps in one run (shorten it, or coarsen numerics.spacing_um / numerics.particles)")
+        rows = run.end_time_us / max(run.thermo_interval_us, dt_us)
+        if not rows <= MAX_THERMO_ROWS:
+            _fail("run.thermo_interval_us", run.thermo_interval_us, f"gives {rows:.3g} thermo rows; at most {MAX_THERMO_ROWS:g}")
 
     @staticmethod
     def _largest_speed(drops, mat) -> tuple[float, str]:
         """(m/s, reason): the largest initial particle speed, or the capillary speed
         sqrt(2 sigma / (rho0 R)) of the smallest drop if larger."""
-        v_init = max(d.max_speed_mps() for d in drops)
+        speeds = [d.max_speed_mps() for d in drops]
+        fastest = int(np.argmax(speeds))
+        v_init = speeds[fastest]
         r_min = min(d.radius_um for d in drops)
         v_cap = capillary_speed_mps(mat.surface_tension_npm, mat.make_eos().rho0, r_min)
         if v_cap > v_init:
             return v_cap, f"capillary speed sqrt(2 sigma/(rho0 R)) of the {2 * r_min:g} um drop"
-        return v_init, "the fastest initial particle speed"
+        return v_init, f"the fastest initial particle speed, of drops[{fastest}]"
 
     @staticmethod
     def _part(name, data, cls):
@@ -524,7 +629,9 @@ class Scenario:
                 "restart": max(1, round(self.run.restart_interval_us / dt))}
 
     # ------------------------------------------------------------------ (de)serialise
-    def to_dict(self) -> dict:
+    def to_dict(self, portable: bool = True) -> dict:
+        """The scenario as plain data.  ``portable``: what TOML can hold (a Python velocity field is
+        refused; ``generate`` stores it first); otherwise the fields are kept as Python objects."""
         def clean(obj):
             if isinstance(obj, tuple):
                 return [clean(v) for v in obj]
@@ -534,12 +641,17 @@ class Scenario:
 
         drops = []
         for i, d in enumerate(self.drops):
-            if d.velocity_field is not None:
-                raise ScenarioError(f"drops[{i}].velocity_field is a Python object and cannot be written to TOML")
+            vf = d.velocity_field
+            if portable and vf is not None and not isinstance(vf, StoredField):
+                raise ScenarioError(f"drops[{i}].velocity_field is a Python object and cannot be written to TOML "
+                                    "by itself: generate() stores it in the run folder (velocity_field.{i}.npy)")
             dd = {f.name: getattr(d, f.name) for f in dataclasses.fields(Drop) if f.name != "velocity_field"}
             if d.towards_um is not None:
                 dd.pop("velocity_mps")  # derived from towards_um and speed_mps
-            drops.append(clean(dd))
+            dd = clean(dd)
+            if vf is not None:
+                dd["velocity_field"] = vf.to_toml() if portable else vf
+            drops.append(dd)
         out = {"name": self.name, "description": self.description}
         for part in ("material", "numerics", "run"):
             out[part] = clean(dataclasses.asdict(getattr(self, part)))
@@ -547,14 +659,25 @@ class Scenario:
         return out
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Scenario":
+    def from_dict(cls, data: dict, base_dir: str | Path | None = None) -> "Scenario":
+        """From plain data (a TOML document); a stored velocity field's file is read from ``base_dir``."""
         if not isinstance(data, dict):
             raise ScenarioError("a scenario must be a table")
         _known_keys("", data, cls)
         for key in ("name", "drops"):
             if key not in data:
                 raise ScenarioError(f"missing required key {key!r}")
-        data = copy.deepcopy(data)
+        fields = {}
+        if isinstance(data.get("drops"), list):  # Python objects (fields) are shared, not copied
+            for i, d in enumerate(data["drops"]):
+                if isinstance(d, dict) and "velocity_field" in d:
+                    vf = d["velocity_field"]
+                    fields[i] = StoredField.load(f"drops[{i}].velocity_field", vf, base_dir) if isinstance(vf, dict) else vf
+        data = copy.deepcopy({**data, "drops": [{k: v for k, v in d.items() if k != "velocity_field"}
+                                                if isinstance(d, dict) else d for d in data["drops"]]}
+                             if fields else data)
+        for i, vf in fields.items():
+            data["drops"][i]["velocity_field"] = vf
         return cls(**data)
 
     def to_toml(self) -> str:
@@ -563,19 +686,38 @@ class Scenario:
         return tomli_w.dumps(self.to_dict())
 
     @classmethod
-    def from_toml(cls, text: str) -> "Scenario":
+    def from_toml(cls, text: str, base_dir: str | Path | None = None) -> "Scenario":
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise ScenarioError(f"malformed TOML: {exc}") from None
-        return cls.from_dict(data)
+        return cls.from_dict(data, base_dir)
 
     @classmethod
     def load(cls, path: str | Path) -> "Scenario":
         p = Path(path)
         if not p.is_file():
             raise ScenarioError(f"scenario file {p} does not exist")
-        return cls.from_toml(p.read_text())
+        return cls.from_toml(p.read_text(), base_dir=p.parent)
+
+    def with_stored_fields(self, particles, out_dir: Path) -> "Scenario":
+        """This scenario with every Python velocity field evaluated at its drop's particles and
+        written to ``out_dir/velocity_field.{i}.npy`` (atomically); scenario.toml then refers to it."""
+        from .io.atomic import atomic_write_bytes
+
+        drops, changed = list(self.drops), False
+        for i, d in enumerate(drops):
+            vf = d.velocity_field
+            if vf is None or isinstance(vf, StoredField):
+                continue
+            changed = True
+            values = d.field_values(particles.x_um[particles.drop == i])
+            name = f"velocity_field.{i}.npy"
+            buf = io.BytesIO()
+            np.save(buf, np.ascontiguousarray(values, dtype="<f8"), allow_pickle=False)
+            atomic_write_bytes(Path(out_dir) / name, buf.getvalue())
+            drops[i] = dataclasses.replace(d, velocity_field=StoredField(name, StoredField.digest(values), values))
+        return dataclasses.replace(self, drops=tuple(drops)) if changed else self
 
     def content_hash(self) -> str:
         """SHA-256 (first 16 hex digits) of the canonical JSON of the resolved scenario.
@@ -587,10 +729,9 @@ class Scenario:
         return hashlib.sha256(blob).hexdigest()[:16]
 
     def to_dict_for_hash(self) -> dict:
-        try:
-            d = self.to_dict()
-        except ScenarioError:  # a Python velocity field: hash its description instead
-            d = dataclasses.replace(self, drops=tuple(dataclasses.replace(x, velocity_field=None) for x in self.drops)).to_dict()
+        d = dataclasses.replace(self, drops=tuple(dataclasses.replace(x, velocity_field=None) for x in self.drops)).to_dict()
+        if any(x.velocity_field is not None for x in self.drops):
+            # a field by its values (array or stored: the same hash) or a callable's name
             d["velocity_fields"] = [_describe_field(x.velocity_field) for x in self.drops]
         d["run"].pop("output_dir", None)
         d["run"].pop("ranks", None)
@@ -608,8 +749,9 @@ class Scenario:
         return d
 
     def with_overrides(self, overrides: dict[str, Any]) -> "Scenario":
-        """A new scenario with dotted-key overrides applied, e.g. {"numerics.particles": 3000}."""
-        d = self.to_dict()
+        """A new scenario with dotted-key overrides applied, e.g. {"numerics.particles": 3000}
+        (velocity fields are kept as they are: a stored one fits only its own resolution)."""
+        d = self.to_dict(portable=False)
         for key, value in overrides.items():
             parts = key.split(".")
             target = d
@@ -647,7 +789,7 @@ def _describe_field(vf):
         return None
     if callable(vf):
         return f"callable:{getattr(vf, '__module__', '')}.{getattr(vf, '__qualname__', repr(vf))}"
-    return "array:" + hashlib.sha256(np.ascontiguousarray(vf, dtype=float).tobytes()).hexdigest()[:16]
+    return "array:" + (vf.sha256 if isinstance(vf, StoredField) else StoredField.digest(vf))[:16]
 
 
 def parse_override(text: str) -> tuple[str, Any]:
