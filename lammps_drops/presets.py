@@ -19,7 +19,7 @@ import math
 from .eos import make_eos
 from .errors import ScenarioError
 from .geometry import three_drop_layout
-from .scenario import MACH_FACTOR, Drop, Material, Numerics, RunControl, Scenario, capillary_speed_mps
+from .scenario import MACH_FACTOR, Drop, Material, Numerics, RunControl, Scenario
 
 DIAMETERS_UM = (10.0, 16.0, 30.0)
 PAPER_PARTICLES = 26_656
@@ -52,25 +52,25 @@ def paper_case(name: str, speed_mps: float, end_time_us: float, description: str
                        towards_um=(0.0, 0.0, 0.0), speed_mps=speed_mps)
                   for c, d in zip(centres, DIAMETERS_UM))
     if water:
-        return Scenario(name=name, description=description, drops=drops,
-                        material=water_material(speed_mps, min(DIAMETERS_UM)),
+        return Scenario(name=name, description=description, drops=drops, material=water_material(drops),
                         numerics=Numerics(particles=particles, support_spacings=WATER_SUPPORT_SPACINGS),
                         run=RunControl(end_time_us=end_time_us))
     return Scenario(name=name, description=description, drops=drops, material=Material(eos="paper"),
                     numerics=Numerics(particles=particles), run=RunControl(end_time_us=end_time_us))
 
 
-def water_sound_speed_mps(speed_mps: float, smallest_diameter_um: float,
-                          sigma_npm: float = WATER_SURFACE_TENSION_NPM) -> float:
-    """The reduced sound speed (m/s): MACH_FACTOR times the larger of the impact speed and the
-    capillary speed sqrt(2 sigma / (rho0 R)) of the smallest drop, rounded up to 10 m/s."""
-    v_cap = capillary_speed_mps(sigma_npm, make_eos("tait").rho0, smallest_diameter_um / 2)
-    return 10.0 * math.ceil(MACH_FACTOR * max(speed_mps, v_cap) / 10.0 - 1e-9)
+def water_sound_speed_mps(drops, sigma_npm: float = WATER_SURFACE_TENSION_NPM) -> float:
+    """The reduced sound speed (m/s): MACH_FACTOR times the largest speed the drops will see (their
+    relative speeds, the impact, and the capillary speed of the smallest drop), up to 10 m/s."""
+    probe = Material(eos="tait", surface_tension_npm=sigma_npm)
+    resolved = [d._validate(f"drops[{i}]") for i, d in enumerate(drops)]  # velocities from towards_um
+    v_ref, _ = Scenario._largest_speed(resolved, probe)
+    return 10.0 * math.ceil(MACH_FACTOR * v_ref / 10.0 - 1e-9)
 
 
-def water_material(speed_mps: float, smallest_diameter_um: float) -> Material:
+def water_material(drops) -> Material:
     return Material(eos="tait", viscosity_mpas=WATER_VISCOSITY_MPAS, surface_tension_npm=WATER_SURFACE_TENSION_NPM,
-                    sound_speed_mps=water_sound_speed_mps(speed_mps, smallest_diameter_um))
+                    sound_speed_mps=water_sound_speed_mps(drops))
 
 
 def preset(name: str) -> Scenario:

@@ -279,8 +279,9 @@ class Material:
     continuum surface force (docs/equations.md, "Surface tension"; 0 = off, the paper's model).
     ``sound_speed_mps``: a reduced sound speed (m/s) for long capillary runs, replacing
     the Tait EOS's c0 (tait only); it must be at least ``MACH_FACTOR`` times the
-    largest speed expected (the initial speeds and the capillary speed sqrt(2 sigma /
-    (rho0 R)) of the smallest drop), so that density changes stay below 1 %.
+    largest speed expected (the initial speeds, the relative speed of any two drops, and
+    the capillary speed sqrt(2 sigma / (rho0 R)) of the smallest drop), so that density
+    changes stay below 1 %.
     """
 
     eos: str = "paper"
@@ -344,7 +345,9 @@ class Numerics:
     (tests/test_stability.py).
     ``dt_us``: an explicit time step; refused when above the stability limit.
     ``courant_limit``: sph/tabeos stops the run when dt (c + |v|) / spacing exceeds it at
-    any particle (the step was stable at the start but no longer is).
+    any particle (the step was stable at the start but no longer is); ``mach_limit``: it stops
+    the run when a particle's |v| / c_ref exceeds it (weak compressibility lost; c_ref the EOS's
+    sound speed at rho0, the reduced one for water).
     """
 
     lattice: str = "sc"
@@ -368,6 +371,7 @@ class Numerics:
     table_rho_max: float = 1.5
     table_n: int = 2001
     courant_limit: float = 1.0
+    mach_limit: float = 0.3
 
     def _validate(self, path: str, diameters) -> "Numerics":
         d = {}
@@ -390,6 +394,7 @@ class Numerics:
         d["table_n"] = _num(f"{path}.table_n", self.table_n, ge=2, le=MAX_TABLE_N, integer=True)
         d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0, le=1e6)
         d["courant_limit"] = _num(f"{path}.courant_limit", self.courant_limit, gt=d["cfl"], le=4.0)
+        d["mach_limit"] = _num(f"{path}.mach_limit", self.mach_limit, gt=0, le=1.0)
         if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls"):
             _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0 or reinit_mode = 'mls' "
                   "(only sph/tabeos and fix sph/drops have them)")
@@ -561,16 +566,28 @@ class Scenario:
 
     @staticmethod
     def _largest_speed(drops, mat) -> tuple[float, str]:
-        """(m/s, reason): the largest initial particle speed, or the capillary speed
-        sqrt(2 sigma / (rho0 R)) of the smallest drop if larger."""
+        """(m/s, reason): the largest speed the run is expected to see: a particle's initial speed,
+        the relative speed of two drops (their impact: |v_a - v_b| plus both drops' rotation and
+        straining speeds), or the capillary speed sqrt(2 sigma / (rho0 R)) of the smallest drop."""
         speeds = [d.max_speed_mps() for d in drops]
         fastest = int(np.argmax(speeds))
-        v_init = speeds[fastest]
+        best, why = speeds[fastest], f"the fastest initial particle speed, of drops[{fastest}]"
+        for a in range(len(drops)):
+            for b in range(a + 1, len(drops)):
+                va, vb = np.asarray(drops[a].velocity_mps), np.asarray(drops[b].velocity_mps)
+                own = (speeds[a] - float(np.linalg.norm(va))) + (speeds[b] - float(np.linalg.norm(vb)))
+                rel = float(np.linalg.norm(va - vb)) + own
+                if rel > best:
+                    best, why = rel, f"the relative speed of drops[{a}] and drops[{b}], their impact"
         r_min = min(d.radius_um for d in drops)
         v_cap = capillary_speed_mps(mat.surface_tension_npm, mat.make_eos().rho0, r_min)
-        if v_cap > v_init:
+        if v_cap > best:
             return v_cap, f"capillary speed sqrt(2 sigma/(rho0 R)) of the {2 * r_min:g} um drop"
-        return v_init, f"the fastest initial particle speed, of drops[{fastest}]"
+        return best, why
+
+    def largest_expected_speed_mps(self) -> float:
+        """The largest speed the run is expected to see (m/s; see _largest_speed)."""
+        return self._largest_speed(self.drops, self.material)[0]
 
     @staticmethod
     def _part(name, data, cls):
@@ -738,6 +755,7 @@ class Scenario:
         d["run"].pop("dump_digits", None)  # output precision, not physics
         d["run"].pop("restart_interval_us", None)
         d["numerics"].pop("courant_limit", None)  # a check that stops a run, not a change to it
+        d["numerics"].pop("mach_limit", None)
         for drop in d["drops"]:
             if not drop.get("extension_rate_per_us"):
                 drop.pop("extension_rate_per_us", None)  # absent before it existed

@@ -27,8 +27,10 @@ def test_presets_and_new(capsys):
     # the water family round-trips through TOML with its surface tension and reduced sound speed
     assert main(["new", "water-coalescence"]) == 0
     w = Scenario.from_toml(capsys.readouterr().out)
-    assert w.material.surface_tension_npm == 0.072 and w.material.sound_speed_mps == 150.0
-    assert w.eos().c0 == 150.0
+    # the reduced sound speed: 10 x the drops' largest relative speed (27.5 m/s, two drops closing
+    # at 15 m/s each from directions 133 degrees apart), rounded up to 10 m/s
+    assert w.material.surface_tension_npm == 0.072 and w.material.sound_speed_mps == 280.0
+    assert w.eos().c0 == 280.0
 
 
 def test_bad_input_exit_code_2(tmp_path, caplog):

@@ -209,3 +209,17 @@ def test_tiny_laplace_drop(tmp_path):
     # without surface tension nothing pushes: the drop stays at P = 0 to round-off
     dp0, _ = _resting_drop_pressure(tmp_path, 0.0)
     assert abs(dp0) < 1e-6 * laplace
+
+
+def test_a_run_past_the_mach_limit_stops_naming_the_atom(tmp_path):
+    """numerics.mach_limit: |v| / c_ref above it stops the run (atom, step, Mach), as the Courant check."""
+    from lammps_drops.engine.runner import run_folder
+    from lammps_drops.errors import LammpsRunError
+    from lammps_drops.rundir import generate
+
+    sc = _one_drop(eos="tait", surface_tension_npm=0.072, viscosity_mpas=1.0, sound_speed_mps=60.0)
+    sc = sc.with_overrides({"drops[0].velocity_mps": [6.0, 0.0, 0.0], "numerics.mach_limit": 0.05,
+                            "run.end_time_us": 0.01})  # Mach 0.1 from the start
+    out = generate(sc, tmp_path / "m")
+    with pytest.raises(LammpsRunError, match=r"Mach number 0\.1 > 0\.05 at atom \d+ .* at step 0"):
+        run_folder(out, progress=False)

@@ -78,6 +78,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "seed": 12345,
         "dump_digits": scenario.run.dump_digits,
         "courant_limit": repr(num.courant_limit),
+        "mach_limit": repr(num.mach_limit),
         "skin_um": repr(num.skin_spacings * num.spacing_um),
     }
 

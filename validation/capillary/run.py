@@ -248,7 +248,7 @@ def weber_scenario(we: float, ppd: float, d_small_um: float = 10.0, d_large_um: 
     xs, xl = -(0.5 * d_small_um + 0.5 * dx), 0.5 * d_large_um + 0.5 * dx
     drops = (Drop(centre_um=(xs, 0.0, 0.0), diameter_um=d_small_um, velocity_mps=(us, 0.0, 0.0)),
              Drop(centre_um=(xl, 0.0, 0.0), diameter_um=d_large_um, velocity_mps=(-ul, 0.0, 0.0)))
-    return Scenario(name=f"weber-{we:g}", drops=drops, material=water(water_sound_speed_mps(max(us, ul), d_small_um)),
+    return Scenario(name=f"weber-{we:g}", drops=drops, material=water(water_sound_speed_mps(drops)),
                     numerics=numerics(dx, 0.02), run=RunControl(end_time_us=end_us, dump_interval_us=end_us / 40))
 
 

@@ -56,7 +56,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   pvector[0] = 0.0;
   store_state = 0;
   resume_pending = 0;
-  courant_max = courant_dx = 0.0;
+  courant_max = courant_dx = mach_max = 0.0;
   for (int &k : state_index) k = -1;
 
   cut = hsmooth = inv_wdp = inv_cut = delta_pre = nullptr;
@@ -184,7 +184,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   const int nall = atom->nlocal + atom->nghost;
   const bool one_type = (atom->ntypes == 1);    // type-pair constants are loop constants
   eos_peratom(nall);
-  if (courant_max > 0.0) check_courant(atom->nlocal);
+  if (courant_max > 0.0 || mach_max > 0.0) check_limits(atom->nlocal);
 
   // one-type runs take the loop compiled for their set of terms; the others the loop that
   // tests each term's switch at run time
@@ -207,37 +207,56 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 }
 
 /* ----------------------------------------------------------------------
-   Courant number dt (c_i + |v_i|) / dx over all atoms; above courant_max the explicit
-   integration is unstable: stop, naming the atom, rather than produce garbage.
+   Courant number dt (c_i + |v_i|) / dx and Mach number |v_i| / c_ref over all atoms: above
+   courant_max the explicit integration is unstable, above mach_max the weakly compressible
+   model no longer holds (density changes grow as Mach^2): stop, naming the atom, rather than
+   produce garbage.  One pass over the atoms for both.
 ------------------------------------------------------------------------- */
 
-void PairSPHTabEOS::check_courant(int nlocal)
+void PairSPHTabEOS::check_limits(int nlocal)
 {
   struct {
     double value;
     int rank;
-  } mine = {0.0, comm->me}, all;
-  int worst = -1;
+  } mine[2] = {{0.0, comm->me}, {0.0, comm->me}}, all[2];
+  int worst[2] = {-1, -1};
   double **v = atom->v;
   for (int i = 0; i < nlocal; i++) {
-    const double s = patom[i].c + std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    if (!(s <= mine.value)) {    // also catches NaN
-      mine.value = std::isfinite(s) ? s : HUGE_VAL;
-      worst = i;
+    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double s = patom[i].c + speed;
+    if (!(s <= mine[0].value)) {    // also catches NaN
+      mine[0].value = std::isfinite(s) ? s : HUGE_VAL;
+      worst[0] = i;
+    }
+    if (!(speed <= mine[1].value)) {
+      mine[1].value = std::isfinite(speed) ? speed : HUGE_VAL;
+      worst[1] = i;
     }
   }
-  mine.value *= update->dt / courant_dx;
-  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
-  if (all.value > courant_max) {
-    if (comm->me == all.rank)
+  mine[0].value *= update->dt / courant_dx;
+  mine[1].value /= c_ref;
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  auto speed_of = [&](int i) { return std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]); };
+  if (courant_max > 0.0 && all[0].value > courant_max) {
+    if (comm->me == all[0].rank)
       error->one(FLERR,
                  "sph/tabeos: Courant number {:.4g} > {} at atom {} (|v| = {:.5g} m/s, c = {:.5g} m/s) "
                  "at step {}: the time step is no longer stable; lower numerics.cfl or set numerics.dt_us",
-                 all.value, courant_max, atom->tag[worst],
-                 std::sqrt(v[worst][0] * v[worst][0] + v[worst][1] * v[worst][1] + v[worst][2] * v[worst][2]),
-                 patom[worst].c, update->ntimestep);
+                 all[0].value, courant_max, atom->tag[worst[0]], speed_of(worst[0]), patom[worst[0]].c,
+                 update->ntimestep);
     error->all(FLERR, "sph/tabeos: Courant number {:.4g} > {}: the time step is no longer stable",
-               all.value, courant_max);
+               all[0].value, courant_max);
+  }
+  if (mach_max > 0.0 && all[1].value > mach_max) {
+    if (comm->me == all[1].rank)
+      error->one(FLERR,
+                 "sph/tabeos: Mach number {:.3g} > {} at atom {} (|v| = {:.5g} m/s, c_ref = {:.5g} m/s) at step {} "
+                 "(t = {:.6g} us): the flow is no longer weakly compressible; raise material.sound_speed_mps "
+                 "(or numerics.mach_limit, knowingly)",
+                 all[1].value, mach_max, atom->tag[worst[1]], speed_of(worst[1]), c_ref, update->ntimestep,
+                 update->atime + (update->ntimestep - update->atimestep) * update->dt);
+    error->all(FLERR, "sph/tabeos: Mach number {:.3g} > {}: the flow is no longer weakly compressible",
+               all[1].value, mach_max);
   }
 }
 
@@ -292,7 +311,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
      [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA]
-     [reinit N sum|shepard|mls] [xsph EPS] [courant LIMIT DX] [store | resume]
+     [reinit N sum|shepard|mls] [xsph EPS] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -374,6 +393,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       if (courant_max <= 0.0 || courant_dx <= 0.0)
         error->all(FLERR, "pair_style sph/tabeos: courant needs LIMIT > 0 and DX > 0");
       iarg += 3;
+    } else if (kw == "mach") {
+      need(1, "mach");
+      mach_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (mach_max <= 0.0) error->all(FLERR, "pair_style sph/tabeos: mach LIMIT must be > 0");
+      iarg += 2;
     } else if (kw == "store") {
       store_state = 1;
       iarg += 1;
@@ -384,7 +408,7 @@ void PairSPHTabEOS::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
-                 "csound, astress, delta, tension, reinit, xsph, courant, store, resume",
+                 "csound, astress, delta, tension, reinit, xsph, courant, mach, store, resume",
                  kw);
     }
   }

@@ -60,6 +60,7 @@ class PairSPHTabEOS : public Pair {
   double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)
   double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
   double courant_dx;       // particle spacing for that check (um)
+  double mach_max;         // stop when |v| / c_ref exceeds this (0 = off)
   int store_state;         // keep each evaluation's vest, rho, esph in the per-atom properties below
   int resume_pending;      // the first setup evaluates the stored state, not the current one
 
@@ -116,7 +117,7 @@ class PairSPHTabEOS : public Pair {
   void surface_force();
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();
-  void check_courant(int nlocal);
+  void check_limits(int nlocal);    // Courant and Mach numbers
   // the terms of the pair loop, as bits; FEAT_RUNTIME: tested at run time
   enum { FEAT_AV = 1, FEAT_ASTRESS4 = 2, FEAT_DELTA = 4, FEAT_MORRIS = 8, FEAT_COLOUR = 16, FEAT_ALL = 31 };
   static constexpr int FEAT_RUNTIME = -1;
