@@ -75,6 +75,8 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
     if opt.xsph_eps:
         words += ["xsph", repr(opt.xsph_eps)]
+    if opt.shift_coeff:
+        words += ["shift", repr(opt.shift_coeff), repr(opt.shift_uref_mps), repr(opt.shift_threshold), repr(opt.shift_dp_um)]
     return " ".join(words) + f"\npair_coeff 1 1 {opt.support_um!r}\n"
 
 
@@ -97,6 +99,8 @@ def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, s
     write_data_file(data, particles, margin_um=2 * opt.support_um)
     # the XSPH correction of the last evaluation, through fix pair (owned atoms)
     xsph = "fix xsph all pair 1 sph/tabeos xsph 0\n" if opt.xsph_eps else ""
+    if opt.shift_coeff:
+        xsph += "fix shift all pair 1 sph/tabeos shift 0 surface 0\n"
     lmp = open_lammps()
     try:
         run_commands(lmp, system_commands(data) + pair_style_line(opt, str(table)) + f"""
@@ -114,12 +118,19 @@ run {steps}
             ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
             dv = np.array(lmp.numpy.extract_fix("xsph", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)
             out["xsph"] = dv[np.argsort(ids)]
+        if opt.shift_coeff:
+            from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+
+            ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
+            sh = np.array(lmp.numpy.extract_fix("shift", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)[np.argsort(ids)]
+            out["shift"], out["surface"] = sh[:, :3], sh[:, 3]
         return out
     finally:
         lmp.close()
 
 
-def reference_evaluation(particles: ParticleSet, opt: PairOptions, eos, skin_um: float = 0.3) -> dict:
+def reference_evaluation(particles: ParticleSet, opt: PairOptions, eos, skin_um: float = 0.3,
+                         dt_us: float = 1e-4) -> dict:
     """f, drho, desph of one evaluation of the reference rates (vest = v, as at a LAMMPS setup)."""
     s = State.from_particles(particles)
     pairs = PairList(opt.support_um, skin_um)
@@ -129,6 +140,8 @@ def reference_evaluation(particles: ParticleSet, opt: PairOptions, eos, skin_um:
     out = {"f": f, "drho": drho, "desph": desph, "pe": rates.pair_energy}
     if opt.xsph_eps:
         out["xsph"] = rates.xsph_correction(s.x, s.v, s.rho, s.mass, pairs)
+    if opt.shift_coeff:
+        out["shift"], out["surface"] = rates.shift(s.x, s.rho, s.mass, pairs, dt_us)
     return out
 
 
@@ -166,12 +179,13 @@ class EvalCase:
     eos: str
 
     def options(self, spacing_um: float, support_spacings: float = 2.6) -> PairOptions:
-        """Every option switched on that the case allows: astress, delta and XSPH (eps' 0.5) with
-        both viscosities, beta with artificial viscosity; with Morris, physical water's viscosity
+        """Every option switched on that the case allows: astress, delta, XSPH (eps' 0.5) and particle
+        shifting (A 2, U 30 m/s) with both viscosities, beta with artificial viscosity; with Morris, physical water's viscosity
         1 mPa s and surface tension 72 mN/m (the CSF surface force)."""
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
-                           astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, rho_min=0.5, rho_max=1.5)
+                           astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, shift_coeff=2.0, shift_uref_mps=30.0,
+                           shift_threshold=0.75, shift_dp_um=spacing_um, rho_min=0.5, rho_max=1.5)
         if self.viscosity == "artificial":
             return replace(base, alpha=0.1, beta=0.2)
         return replace(base, mu=1.0, tension=72.0)
@@ -189,7 +203,9 @@ def compare_one_evaluation(case: EvalCase, particles: ParticleSet, workdir: Path
     opt = case.options(particles.spacing_um)
     lam = lammps_state(particles, opt, eos, workdir)
     ref = reference_evaluation(particles, opt, eos)
-    out = {k: rel_error(lam[k], ref[k]) for k in ("f", "drho", "desph", "xsph")}
+    out = {k: rel_error(lam[k], ref[k]) for k in ("f", "drho", "desph", "xsph", "shift")}
+    out["surface_mismatch"] = int(np.count_nonzero(lam["surface"] != ref["surface"]))
+    out["surface_count"] = int(np.count_nonzero(ref["surface"] == 2))
     # the surface energy sigma A (zero without tension): relative difference of the totals
     out["pe"] = abs(lam["pe"] - ref["pe"]) / abs(ref["pe"]) if ref["pe"] else abs(lam["pe"])
     out["rms_f"] = float(np.sqrt(np.mean(ref["f"] ** 2)))

@@ -338,6 +338,11 @@ class Numerics:
     "mls" (the paper's Eq. 6, first-order moving least squares, exact for a linear density).
     ``xsph_eps``: eps' of the paper's XSPH correction (Eq. 7), the particles move with
     v + (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij (0 = off; eps' = 2 x Monaghan's epsilon).
+    ``shifting``: the particle-shifting coefficient A (0 = off): each step every particle moves by
+    -A h U dt grad C (U the largest expected speed, grad C the kernel-sum gradient with its tensile
+    correction), only along the surface where the smallest eigenvalue of the kernel's moment matrix
+    is below ``surface_threshold`` (1 inside the liquid, about 0.5 at a free surface);
+    positions only, so mass and momentum are unchanged.
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -361,6 +366,8 @@ class Numerics:
     reinit_every: int = 30
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
+    shifting: float = 0.0
+    surface_threshold: float = 0.75
     astress_eps: float = 0.2
     astress_n: float = 4.0
     delta: float = 0.1
@@ -385,6 +392,8 @@ class Numerics:
         d["reinit_every"] = _num(f"{path}.reinit_every", self.reinit_every, ge=0, integer=True)
         d["reinit_mode"] = _choice(f"{path}.reinit_mode", self.reinit_mode, REINIT_MODES)
         d["xsph_eps"] = _num(f"{path}.xsph_eps", self.xsph_eps, ge=0, le=2.0)
+        d["shifting"] = _num(f"{path}.shifting", self.shifting, ge=0, le=20.0)
+        d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
         d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
@@ -395,9 +404,9 @@ class Numerics:
         d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0, le=1e6)
         d["courant_limit"] = _num(f"{path}.courant_limit", self.courant_limit, gt=d["cfl"], le=4.0)
         d["mach_limit"] = _num(f"{path}.mach_limit", self.mach_limit, gt=0, le=1.0)
-        if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls"):
-            _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0 or reinit_mode = 'mls' "
-                  "(only sph/tabeos and fix sph/drops have them)")
+        if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls" or d["shifting"]):
+            _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0, shifting > 0 or "
+                  "reinit_mode = 'mls' (only sph/tabeos and fix sph/drops have them)")
         if d["pair_style"] in BUILTIN_STYLES and d["kernel"] != "lucy":
             _fail(f"{path}.kernel", self.kernel, f"must be lucy with pair_style {d['pair_style']} (its fixed kernel)")
         particles = None if self.particles is None else _num(f"{path}.particles", self.particles, ge=1, integer=True)
@@ -761,6 +770,9 @@ class Scenario:
                 drop.pop("extension_rate_per_us", None)  # absent before it existed
         if not d["numerics"].get("xsph_eps"):
             d["numerics"].pop("xsph_eps", None)  # absent before it existed
+        if not d["numerics"].get("shifting"):
+            d["numerics"].pop("shifting", None)
+            d["numerics"].pop("surface_threshold", None)
         if not d["material"].get("surface_tension_npm"):
             d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
         d.pop("description", None)

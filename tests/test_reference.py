@@ -114,7 +114,10 @@ def test_density_reinitialisation_matches_lammps(tmp_path, mode):
     # re-initialised every step; the plain sum (Eq. 5) lowers surface densities (docs/equations.md),
     # so a wider table, and few steps: at this resolution it collapses the surface within 40 steps
     # in both engines
-    sc = cv.head_on_scenario(600, steps=6, dump_every=3, reinit_every=1, reinit_mode=mode, table_rho_min=0.25)
+    # the collapse flings surface particles at Mach 0.5 by step 3 (the Mach guard's 0.3 would stop
+    # it); the comparison is of the two engines, so the guard is lifted knowingly
+    sc = cv.head_on_scenario(600, steps=6, dump_every=3, reinit_every=1, reinit_mode=mode, table_rho_min=0.25,
+                             mach_limit=1.0)
     lam, ref = cv.run_both(sc, tmp_path)
     rows = cv.compare_dumps(lam, ref)
     for r in rows:

@@ -22,6 +22,7 @@ class PairOptions:
     tension          CSF surface tension (``tension``), pg/us^2 = mN/m
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
+    shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
     rho_min, rho_max the EOS table range (pg/um^3); a density outside stops the run, as in LAMMPS
     """
 
@@ -39,6 +40,10 @@ class PairOptions:
     reinit_every: int = 0
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
+    shift_coeff: float = 0.0
+    shift_uref_mps: float = 1.0
+    shift_threshold: float = 0.75
+    shift_dp_um: float = 1.0
     rho_min: float = 0.0
     rho_max: float = float("inf")
 
@@ -57,6 +62,9 @@ class PairOptions:
             bad("csound_mps", self.csound_mps, "must be None (local) or > 0")
         if self.astress_eps > 0 and not (self.astress_n > 0 and 0 < self.astress_dp_um < self.support_um):
             bad("astress", (self.astress_n, self.astress_dp_um), "needs N > 0 and 0 < DP < support_um")
+        if self.shift_coeff < 0 or not (self.shift_uref_mps > 0 and 0 < self.shift_threshold <= 1 and self.shift_dp_um > 0):
+            bad("shift", (self.shift_coeff, self.shift_uref_mps, self.shift_threshold, self.shift_dp_um),
+                "needs A >= 0, U > 0, 0 < THRESHOLD <= 1, DP > 0")
         if self.reinit_every < 0:
             bad("reinit_every", self.reinit_every, "must be >= 0 steps")
         if self.reinit_mode not in REINIT_MODES:
@@ -72,7 +80,9 @@ class PairOptions:
             return cls(support_um=num.support_um, kernel=num.kernel, alpha=num.alpha, beta=num.beta,
                        mu=mat.viscosity_mpas, astress_eps=num.astress_eps, astress_n=num.astress_n,
                        astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension, reinit_every=num.reinit_every,
-                       reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, **table)
+                       reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
+                       shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,
+                       shift_dp_um=num.spacing_um, **table)
         if num.pair_style == "sph/taitwater":
             # LAMMPS's style: Lucy kernel, Tait EOS, artificial viscosity with the constant c0, nothing else
             return cls(support_um=num.support_um, kernel="lucy", alpha=num.alpha,

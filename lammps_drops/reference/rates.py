@@ -54,6 +54,14 @@ class Rates:
         #: atoms the MLS re-initialisation left to Shepard since the start (LAMMPS: compute pair)
         self.mls_fallbacks = 0
 
+    def shift(self, x, rho, mass, pairs: PairList, dt_us: float):
+        """(dr (um), flags): the particle shift of this state (reference/shifting.py)."""
+        from .shifting import shift
+
+        o = self.opt
+        return shift(x, rho, mass, pairs, self.kernel, self.H, self.h, o.shift_coeff, o.shift_uref_mps, dt_us,
+                     o.shift_threshold, o.shift_dp_um)
+
     def xsph_correction(self, x, vest, rho, mass, pairs: PairList) -> np.ndarray:
         """The paper's Eq. 7 (um/us): dv_i = (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij with
         rho_ij = (rho_i + rho_j)/2, over the velocities the evaluation saw."""

@@ -8,7 +8,8 @@ Time integration is that of LAMMPS's ``fix sph`` (docs/equations.md), dt_f = dt/
 
 At setup vest = v and the rates are computed once (no re-initialisation), as in a
 LAMMPS ``run``.  Step n (from 1) re-initialises when n % N == 0.  dv_xsph (the paper's Eq. 7)
-is that of the last evaluation, as in ``fix sph/drops``; without XSPH it is zero.
+is that of the last evaluation, as in ``fix sph/drops``; without XSPH it is zero.  With particle
+shifting, x += dr after the drift, dr also that of the last evaluation.
 """
 from __future__ import annotations
 
@@ -43,6 +44,7 @@ class State:
     desph: np.ndarray = None
     step: int = 0
     xsph: np.ndarray | None = None
+    shift: np.ndarray | None = None
     eos_values: PerAtomEOS | None = field(default=None, repr=False)
 
     @classmethod
@@ -92,6 +94,8 @@ class Solver:
                                                                  self.pairs, s.ids)
         if self.options.xsph_eps:
             s.xsph = self.rates.xsph_correction(s.x, s.vest, s.rho, s.mass, self.pairs)
+        if self.options.shift_coeff:
+            s.shift = self.rates.shift(s.x, s.rho, s.mass, self.pairs, self.dt)[0]
 
     def step(self) -> None:
         if not self._set_up:
@@ -104,6 +108,8 @@ class Solver:
         s.vest = s.v + dt * acc
         s.v += dtf * acc
         s.x += dt * (s.v + s.xsph) if s.xsph is not None else dt * s.v
+        if s.shift is not None:
+            s.x += s.shift  # positions only: mass and momentum as they were
         s.step += 1
         self.pairs.update(s.x)
         n = self.options.reinit_every

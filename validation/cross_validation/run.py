@@ -9,7 +9,7 @@ Regenerates RESULTS.md, results.json and the PNG figures beside this file (or in
   (b) a 500-step head-on two-drop collision: positions within 1e-7 spacing, densities 1e-8 relative
   (c) the coalescence preset at about 4,000 particles (its 10 um drop needs 100) over the paper's 0.27 us: histories within 1 %
   (d) (b) with LAMMPS on 2 MPI ranks
-  (e) (b) as physical water: Tait, 1 mPa s, surface tension 0.072 N/m (CSF), c0 = 160 m/s
+  (e) (b) as physical water: Tait, 1 mPa s, surface tension 0.072 N/m (CSF), c0 = 300 m/s, particle shifting A = 2
   (f) one step that re-initialises the density (sum, Shepard, first-order MLS), every kernel: <= 1e-9
   (g) (b) with the paper's whole scheme (XSPH eps' = 0.5, MLS re-initialisation), on 1 and 2 ranks
   and the reference solver's speed beside LAMMPS's on the same machine and run.
@@ -78,8 +78,8 @@ def part_b(work: Path, n: int, steps: int, ranks: int, water: bool = False, pape
     if water:
         from lammps_drops.scenario import Material
 
-        material = Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=160.0)
-    numerics = {"support_spacings": 3.0} if water else {}
+        material = Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=300.0)
+    numerics = {"support_spacings": 3.0, "shifting": 2.0} if water else {}
     if paper_scheme:
         numerics.update(xsph_eps=0.5, reinit_mode="mls")
     sc = cv.head_on_scenario(n, steps=steps, dump_every=max(1, steps // 10), material=material, **numerics)
@@ -186,15 +186,18 @@ def report(res: dict, out: Path) -> str:
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
           "(alpha 0.1, beta 0.2) or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF; its "
           "surface energy sigma A is the pe column, relative difference), and the paper's XSPH velocity "
-          "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair). "
-          "Tolerance 1e-9.", "",
-          "| kernel | viscosity | EOS | f | drho | desph | xsph | pe | RMS f (pg um/us^2) | within 1e-9 |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+          "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair), and "
+          "particle shifting (A = 2, U = 30 m/s, dt = 1e-4 us; the shift column, and the free-surface flags: "
+          "how many particles the engines flag differently, of how many at the surface). Tolerance 1e-9.", "",
+          "| kernel | viscosity | EOS | f | drho | desph | xsph | shift | flags differing (at surface) | pe | "
+          "RMS f (pg um/us^2) | within 1e-9 |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in a:
-        worst = max(r["f"], r["drho"], r["desph"], r["xsph"], r.get("pe", 0.0))
+        worst = max(r["f"], r["drho"], r["desph"], r["xsph"], r["shift"], r.get("pe", 0.0))
         L.append(f"| {r['kernel']} | {r['viscosity']}{' + tension' if r['viscosity'] == 'morris' else ''} | {r['eos']} | "
-                 f"{r['f']:.1e} | {r['drho']:.1e} | {r['desph']:.1e} | {r['xsph']:.1e} | {r.get('pe', 0.0):.1e} | "
-                 f"{r['rms_f']:.3g} | {_ok(worst, TOL_EVAL)} |")
+                 f"{r['f']:.1e} | {r['drho']:.1e} | {r['desph']:.1e} | {r['xsph']:.1e} | {r['shift']:.1e} | "
+                 f"{r['surface_mismatch']} ({r['surface_count']}) | {r.get('pe', 0.0):.1e} | "
+                 f"{r['rms_f']:.3g} | {_ok(worst, TOL_EVAL) if r['surface_mismatch'] == 0 else '**NO**'} |")
     L += ["", "The paper's EOS is exact in the table (node at rho0, cubic pieces), so its rows show summation "
           "order only (1e-13); Tait and shock Mie-Grueneisen add the table's Hermite interpolation of the "
           "sound speed (1e-11).", ""]
@@ -214,7 +217,8 @@ def report(res: dict, out: Path) -> str:
     for key, title in (("b", "(b) Head-on two-drop collision, LAMMPS on 1 rank"),
                        ("d", "(d) The same collision, LAMMPS on 2 MPI ranks"),
                        ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, 1 mPa s, "
-                             "Tait with c0 = 160 m/s, support 3 spacings), LAMMPS on 1 rank"),
+                             "Tait with c0 = 300 m/s: 10 x the drops' closing speed, support 3 spacings, particle shifting "
+                             "A = 2 with free-surface detection), LAMMPS on 1 rank"),
                        ("g1", "(g) The same collision with the paper's whole scheme (XSPH eps' = 0.5, MLS "
                               "re-initialisation every 30 steps), LAMMPS on 1 rank"),
                        ("g2", "(g) The paper's whole scheme, LAMMPS on 2 MPI ranks")):
@@ -310,7 +314,7 @@ def main(argv=None) -> int:
 
 def _failures(res: dict) -> list[str]:
     bad = [f"(a) {r['kernel']}/{r['viscosity']}/{r['eos']}" for r in res["a"]
-           if max(r["f"], r["drho"], r["desph"], r["xsph"]) > TOL_EVAL]
+           if max(r["f"], r["drho"], r["desph"], r["xsph"], r["shift"]) > TOL_EVAL or r["surface_mismatch"]]
     bad += [f"(f) {r['kernel']}/{r['mode']}" for r in res["f"] if max(r["rho"], r["f"], r["v"]) > TOL_EVAL]
     for key in ("b", "d", "e", "g1", "g2"):
         bad += [f"({key}) step {r['step']}" for r in res[key]

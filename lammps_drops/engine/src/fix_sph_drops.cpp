@@ -69,6 +69,7 @@ void FixSPHDrops::initial_integrate(int)
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   // the XSPH correction of the last evaluation (this atom order: no exchange since then)
   const double *const *dvx = tabeos ? tabeos->xsph_correction() : nullptr;
+  const double *const *dr = tabeos ? tabeos->shift_displacement() : nullptr;    // positions only
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -84,6 +85,8 @@ void FixSPHDrops::initial_integrate(int)
       for (int k = 0; k < 3; k++) x[i][k] += dtv * (v[i][k] + dvx[i][k]);
     else
       for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
+    if (dr)
+      for (int k = 0; k < 3; k++) x[i][k] += dr[i][k];
   }
 }
 

@@ -4,8 +4,8 @@
  *
  * fix sph's scheme (docs/equations.md "Time integration"), step for step and bit for bit,
  * with the positions advanced by v + dv_xsph when pair sph/tabeos computes the XSPH
- * correction (its xsph keyword); the momentum equation keeps v.  The place for any
- * position-only update (XSPH today; particle shifting next).
+ * correction (its xsph keyword), and then shifted by its particle shift (its shift keyword);
+ * the momentum equation keeps v, so neither changes mass or momentum.
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  */

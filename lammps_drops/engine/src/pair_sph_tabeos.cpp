@@ -49,6 +49,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
+  shift_coeff = shift_uref = shift_threshold = shift_dp = 0.0;
   mls_fallbacks = mls_warned_at = 0;
   // compute pair sph/tabeos: [1] atoms the MLS re-initialisation left to Shepard, since the start
   nextra = 1;
@@ -67,6 +68,8 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   nmax = 0;
   pressure = rho_sum = vol_sum = curv = nullptr;
   cgrad = nhat = bmat = gmat = xsph_dv = mls_sum = nullptr;
+  shift_sum = shift_normal = shift_dr = shift_inv_wdp = nullptr;
+  surface_flag = shift_covered = nullptr;
   comm_mode = COMM_SETUP;
 }
 
@@ -80,6 +83,7 @@ PairSPHTabEOS::~PairSPHTabEOS()
     memory->destroy(inv_wdp);
     memory->destroy(inv_cut);
     memory->destroy(delta_pre);
+    memory->destroy(shift_inv_wdp);
   }
   memory->destroy(pressure);
   memory->destroy(rho_sum);
@@ -91,6 +95,11 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(curv);
   memory->destroy(xsph_dv);
   memory->destroy(mls_sum);
+  memory->destroy(shift_sum);
+  memory->destroy(shift_normal);
+  memory->destroy(shift_dr);
+  memory->destroy(surface_flag);
+  memory->destroy(shift_covered);
   delete[] pvector;
 }
 
@@ -152,6 +161,18 @@ void PairSPHTabEOS::grow_peratom()
     memory->destroy(xsph_dv);
     memory->create(xsph_dv, nmax, 3, "sph/tabeos:xsph_dv");
   }
+  if (shift_coeff > 0.0) {
+    memory->destroy(shift_sum);
+    memory->destroy(shift_normal);
+    memory->destroy(shift_dr);
+    memory->destroy(surface_flag);
+    memory->destroy(shift_covered);
+    memory->create(shift_sum, nmax, SHIFT_NSUM, "sph/tabeos:shift_sum");
+    memory->create(shift_normal, nmax, 3, "sph/tabeos:shift_normal");
+    memory->create(shift_dr, nmax, 3, "sph/tabeos:shift_dr");
+    memory->create(surface_flag, nmax, "sph/tabeos:surface_flag");
+    memory->create(shift_covered, nmax, "sph/tabeos:shift_covered");
+  }
   if (reinit_mode == REINIT_MLS) {
     memory->destroy(mls_sum);
     memory->create(mls_sum, nmax, MLS_NSUM, "sph/tabeos:mls_sum");
@@ -192,6 +213,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   run_pair_loop(feat);    // with surface tension it also sums the colour gradient
   if (tension_sigma > 0.0) surface_terms();
   if (xsph_eps > 0.0) xsph_velocity();
+  if (shift_coeff > 0.0) shift_positions();
 
   if (vflag_fdotr) virial_fdotr_compute();
 
@@ -311,7 +333,8 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
      [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA]
-     [reinit N sum|shepard|mls] [xsph EPS] [courant LIMIT DX] [mach LIMIT] [store | resume]
+     [reinit N sum|shepard|mls] [xsph EPS]
+     [shift A U THRESHOLD DP] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -393,6 +416,16 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       if (courant_max <= 0.0 || courant_dx <= 0.0)
         error->all(FLERR, "pair_style sph/tabeos: courant needs LIMIT > 0 and DX > 0");
       iarg += 3;
+    } else if (kw == "shift") {
+      need(4, "shift");
+      shift_coeff = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      shift_uref = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      shift_threshold = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+      shift_dp = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+      if (shift_coeff < 0.0 || shift_uref <= 0.0 || !(shift_threshold > 0.0 && shift_threshold <= 1.0) || shift_dp <= 0.0)
+        error->all(FLERR, "pair_style sph/tabeos: shift A U THRESHOLD DP needs A >= 0, U > 0 (um/us), "
+                          "0 < THRESHOLD <= 1, DP > 0 (um)");
+      iarg += 5;
     } else if (kw == "mach") {
       need(1, "mach");
       mach_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -408,7 +441,7 @@ void PairSPHTabEOS::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
-                 "csound, astress, delta, tension, reinit, xsph, courant, mach, store, resume",
+                 "csound, astress, delta, tension, reinit, xsph, shift, courant, mach, store, resume",
                  kw);
     }
   }
@@ -430,6 +463,7 @@ void PairSPHTabEOS::allocate()
   memory->create(inv_wdp, n + 1, n + 1, "pair:inv_wdp");
   memory->create(inv_cut, n + 1, n + 1, "pair:inv_cut");
   memory->create(delta_pre, n + 1, n + 1, "pair:delta_pre");
+  memory->create(shift_inv_wdp, n + 1, n + 1, "pair:shift_inv_wdp");
 
 }
 
@@ -475,6 +509,8 @@ double PairSPHTabEOS::init_one(int i, int j)
   inv_wdp[i][j] = inv_wdp[j][i] = (wdp > 0.0) ? 1.0 / wdp : 0.0;
   inv_cut[i][j] = inv_cut[j][i] = 1.0 / cut[i][j];
   delta_pre[i][j] = delta_pre[j][i] = 2.0 * delta_coeff * hsmooth[i][j] * c_ref;
+  const double wsp = (shift_coeff > 0.0) ? kernel_w(shift_dp, cut[i][j]) : 0.0;
+  shift_inv_wdp[i][j] = shift_inv_wdp[j][i] = (wsp > 0.0) ? 1.0 / wsp : 0.0;
   return cut[i][j];
 }
 
@@ -489,6 +525,11 @@ int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_f
   } else if (comm_mode == COMM_NHAT) {
     for (int ii = 0; ii < n; ii++)
       for (int k = 0; k < 3; k++) buf[m++] = nhat[list_[ii]][k];
+  } else if (comm_mode == COMM_SHIFT) {
+    for (int ii = 0; ii < n; ii++) {
+      for (int k = 0; k < 3; k++) buf[m++] = shift_normal[list_[ii]][k];
+      buf[m++] = surface_flag[list_[ii]];
+    }
   } else {
     const double *esph = atom->esph;
     double **vest = atom->vest;
@@ -514,6 +555,11 @@ void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
   } else if (comm_mode == COMM_NHAT) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 3; k++) nhat[i][k] = buf[m++];
+  } else if (comm_mode == COMM_SHIFT) {
+    for (int i = first; i < last; i++) {
+      for (int k = 0; k < 3; k++) shift_normal[i][k] = buf[m++];
+      surface_flag[i] = buf[m++];
+    }
   } else {
     double *esph = atom->esph;
     double **vest = atom->vest;
@@ -541,6 +587,10 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
       for (int k = 0; k < MLS_NSUM; k++) buf[m++] = mls_sum[i][k];
     } else if (comm_mode == REV_XSPH) {
       for (int k = 0; k < 3; k++) buf[m++] = xsph_dv[i][k];
+    } else if (comm_mode == REV_SHIFT) {
+      for (int k = 0; k < SHIFT_NSUM; k++) buf[m++] = shift_sum[i][k];
+    } else if (comm_mode == REV_COVER) {
+      buf[m++] = shift_covered[i];
     } else {
       buf[m++] = rho_sum[i];
       buf[m++] = vol_sum[i];
@@ -563,6 +613,10 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
       for (int k = 0; k < MLS_NSUM; k++) mls_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_XSPH) {
       for (int k = 0; k < 3; k++) xsph_dv[j][k] += buf[m++];
+    } else if (comm_mode == REV_SHIFT) {
+      for (int k = 0; k < SHIFT_NSUM; k++) shift_sum[j][k] += buf[m++];
+    } else if (comm_mode == REV_COVER) {
+      shift_covered[j] += buf[m++];
     } else {
       rho_sum[j] += buf[m++];
       vol_sum[j] += buf[m++];
@@ -582,6 +636,14 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
     ncol = 3;
     return (void *) xsph_dv;
   }
+  if (strcmp(name, "shift") == 0 && shift_coeff > 0.0) {    // the last evaluation's shift (um)
+    ncol = 3;
+    return (void *) shift_dr;
+  }
+  if (strcmp(name, "surface") == 0 && shift_coeff > 0.0) {    // 0 inside, 1 near, 2 at the free surface
+    ncol = 0;
+    return (void *) surface_flag;
+  }
   return nullptr;
 }
 
@@ -593,6 +655,7 @@ double PairSPHTabEOS::memory_usage()
   const double csf = (tension_sigma > 0.0) ? 22.0 * nmax * sizeof(double) : 0.0;
   const double xsph = (xsph_eps > 0.0) ? 3.0 * nmax * sizeof(double) : 0.0;
   const double mls = (reinit_mode == REINIT_MLS) ? double(MLS_NSUM) * nmax * sizeof(double) : 0.0;
-  return 3.0 * nmax * sizeof(double) + csf + xsph + mls + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
+  const double shift = (shift_coeff > 0.0) ? double(SHIFT_NSUM + 8) * nmax * sizeof(double) : 0.0;
+  return 3.0 * nmax * sizeof(double) + csf + xsph + mls + shift + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
          peos.capacity() * sizeof(PairEOS) + pacc.capacity() * sizeof(PairAcc);
 }

@@ -41,6 +41,8 @@ class PairSPHTabEOS : public Pair {
   // the XSPH velocity correction of the last evaluation (owned atoms, um/us), or nullptr
   // when XSPH is off: fix sph/drops moves the atoms with v + this
   const double *const *xsph_correction() const { return (xsph_eps > 0.0) ? xsph_dv : nullptr; }
+  // the particle shift of the last evaluation (owned atoms, um), or nullptr without shifting
+  const double *const *shift_displacement() const { return (shift_coeff > 0.0) ? shift_dr : nullptr; }
 
  protected:
   // --- settings -----------------------------------------------------------
@@ -58,6 +60,10 @@ class PairSPHTabEOS : public Pair {
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
   double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)
+  double shift_coeff;      // particle shifting coefficient A (0 = off): dr = -A h U dt grad C
+  double shift_uref;       // its reference speed U (um/us)
+  double shift_threshold;  // free-surface candidates: smallest eigenvalue of B below this
+  double shift_dp;         // the initial spacing (um): W(dp) of the tensile correction, the cap
   double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
   double courant_dx;       // particle spacing for that check (um)
   double mach_max;         // stop when |v| / c_ref exceeds this (0 = off)
@@ -89,6 +95,12 @@ class PairSPHTabEOS : public Pair {
   double **bmat;          // first-moment matrix B_i (6 components, symmetric)
   double **gmat;          // normal-difference tensor G_i (9 components)
   double *curv;           // curvature kappa_i (1/um)
+  double **shift_sum;     // shifting gradient, colour gradient, B (SHIFT_NSUM per atom)
+  double **shift_normal;  // outward unit normal of free-surface candidates, else 0
+  double **shift_dr;      // the shift of the last evaluation (um)
+  double *surface_flag;   // 0 inside, 1 near the free surface, 2 at it (the scan found it open)
+  double *shift_covered;  // neighbours in a candidate's outward cone
+  double **shift_inv_wdp; // 1 / W(shift_dp) per type pair
   double **xsph_dv;       // XSPH correction (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij (um/us)
   double **mls_sum;       // MLS re-initialisation: moment matrix (10) and mass moments (4)
   bigint mls_fallbacks;   // atoms re-initialised by Shepard since the start, MLS ill-conditioned
@@ -109,6 +121,8 @@ class PairSPHTabEOS : public Pair {
   template <int KERNEL> void reinit_density_k();
   template <int KERNEL> void reinit_density_mls();
   void xsph_velocity();
+  void shift_positions();
+  template <int KERNEL> void shift_positions_k();
   template <int KERNEL> void xsph_velocity_k();
   template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
   void surface_terms();    // normals (summed by the pair loop), curvature, force

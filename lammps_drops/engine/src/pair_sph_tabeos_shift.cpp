@@ -1,0 +1,143 @@
+/* lammps-drops: pair style sph/tabeos, particle shifting and free-surface detection (see
+ * pair_sph_tabeos.h, docs/equations.md "Particle shifting")
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include "pair_sph_tabeos_impl.h"
+
+#include "comm.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace LAMMPS_NS::TabEOS;
+
+namespace {
+// the smallest eigenvalue of a symmetric 3x3 matrix (packed xx xy xz yy yz zz), closed form
+double smallest_eigenvalue(const double *B)
+{
+  const double p1 = B[1] * B[1] + B[2] * B[2] + B[4] * B[4];
+  const double q = (B[0] + B[3] + B[5]) / 3.0;
+  if (p1 == 0.0) return std::min(B[0], std::min(B[3], B[5]));
+  const double a = B[0] - q, d = B[3] - q, f = B[5] - q;
+  const double p = std::sqrt((a * a + d * d + f * f + 2.0 * p1) / 6.0);
+  if (!(p > 0.0)) return q;
+  // r = det((B - q I) / p) / 2, in [-1, 1] up to round-off
+  const double det = a * (d * f - B[4] * B[4]) - B[1] * (B[1] * f - B[4] * B[2]) + B[2] * (B[1] * B[4] - d * B[2]);
+  const double r = std::max(-1.0, std::min(1.0, det / (2.0 * p * p * p)));
+  const double phi = std::acos(r) / 3.0;
+  return q + 2.0 * p * std::cos(phi + 2.0 * PI / 3.0);
+}
+}    // namespace
+
+void PairSPHTabEOS::shift_positions()
+{
+  switch (kernel) {
+    case KERNEL_LUCY:
+      shift_positions_k<KERNEL_LUCY>();
+      break;
+    case KERNEL_WENDLAND:
+      shift_positions_k<KERNEL_WENDLAND>();
+      break;
+    default:
+      shift_positions_k<KERNEL_CUBIC>();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   after eos_peratom (V_j = m_j / rho_j of this evaluation):
+   1. per atom: g_i = sum_j V_j (1 + R (W_ij / W(dp))^4) r_ij F_ij (shifting gradient),
+      c_i = sum_j V_j r_ij F_ij (colour gradient, into the liquid), B_i = -sum_j V_j F_ij r_ij r_ij^T
+   2. lambda_i = the smallest eigenvalue of B_i (1 inside, about 0.5 at the surface); a candidate
+      when lambda_i < threshold; outward normal n_i = -c_i / |c_i|
+   3. a candidate is a free-surface particle when no neighbour lies within 50 degrees of n_i
+      (the scan of Marrone et al. 2010, its cone form; not 45: on a lattice, neighbours lie
+      exactly 45 degrees from an axis-aligned normal, and round-off would decide)
+   4. dr_i = -A h U dt g_i, only its tangential part for candidates, at most 0.1 dp
+------------------------------------------------------------------------- */
+
+template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int *type = atom->type;
+  double **x = atom->x;
+  const PairEOS *pe = peos.data();
+  for (int i = 0; i < nall; i++) {
+    for (int k = 0; k < SHIFT_NSUM; k++) shift_sum[i][k] = 0.0;
+    surface_flag[i] = 0.0;
+  }
+  each_pair([](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              const double iH = inv_cut[itype][jtype];
+              double F, W;
+              Kernel<KERNEL>::fw(std::sqrt(rsq) * iH, iH, F, W);
+              const double fw = W * shift_inv_wdp[itype][jtype];
+              const double corr = 1.0 + SHIFT_TENSILE_R * (fw * fw) * (fw * fw);
+              const double d[3] = {dx, dy, dz};
+              const double b[6] = {-F * dx * dx, -F * dx * dy, -F * dx * dz, -F * dy * dy, -F * dy * dz, -F * dz * dz};
+              double *si = shift_sum[i];
+              const double vj = pe[j].vol;
+              for (int k = 0; k < 3; k++) {
+                si[k] += vj * corr * F * d[k];
+                si[3 + k] += vj * F * d[k];
+              }
+              for (int k = 0; k < 6; k++) si[6 + k] += vj * b[k];
+              if (to_j) {    // grad_j W_ji = -r_ij F; B is even in r_ij
+                double *sj = shift_sum[j];
+                const double vi = pe[i].vol;
+                for (int k = 0; k < 3; k++) {
+                  sj[k] -= vi * corr * F * d[k];
+                  sj[3 + k] -= vi * F * d[k];
+                }
+                for (int k = 0; k < 6; k++) sj[6 + k] += vi * b[k];
+              }
+            });
+  comm_mode = REV_SHIFT;
+  if (force->newton_pair) comm->reverse_comm(this, SHIFT_NSUM);
+
+  // 2. candidates and their outward normals, to the ghosts too (the scan needs n_j)
+  for (int i = 0; i < nlocal; i++) {
+    const double *c = shift_sum[i] + 3;
+    const double mag = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    const bool cand = smallest_eigenvalue(shift_sum[i] + 6) < shift_threshold;
+    for (int k = 0; k < 3; k++) shift_normal[i][k] = (cand && mag > 0.0) ? -c[k] / mag : 0.0;
+    surface_flag[i] = cand ? 1.0 : 0.0;
+  }
+  comm_mode = COMM_SHIFT;
+  comm->forward_comm(this, 4);
+
+  // 3. the scan: a neighbour within 50 degrees of a candidate's outward normal covers it
+  for (int i = 0; i < nall; i++) shift_covered[i] = 0.0;
+  each_pair([](int, int) { return true; },
+            [&](int i, int j, int, int, double dx, double dy, double dz, double rsq, bool to_j) {
+              const double r = std::sqrt(rsq);
+              // x_j - x_i = -r_ij seen from i; x_i - x_j = r_ij seen from j
+              if (surface_flag[i] > 0.0 &&
+                  -(dx * shift_normal[i][0] + dy * shift_normal[i][1] + dz * shift_normal[i][2]) > SCAN_COS * r)
+                shift_covered[i] += 1.0;
+              if (to_j && surface_flag[j] > 0.0 &&
+                  (dx * shift_normal[j][0] + dy * shift_normal[j][1] + dz * shift_normal[j][2]) > SCAN_COS * r)
+                shift_covered[j] += 1.0;
+            });
+  comm_mode = REV_COVER;
+  if (force->newton_pair) comm->reverse_comm(this, 1);
+
+  // 4. the shift of each owned atom
+  const double dt = update->dt;
+  for (int i = 0; i < nlocal; i++) {
+    if (surface_flag[i] > 0.0 && shift_covered[i] == 0.0) surface_flag[i] = 2.0;
+    const double h = hsmooth[type[i]][type[i]];
+    const double a = -shift_coeff * h * shift_uref * dt;
+    double dr[3] = {a * shift_sum[i][0], a * shift_sum[i][1], a * shift_sum[i][2]};
+    if (surface_flag[i] > 0.0) {    // near the free surface only along it
+      const double *n = shift_normal[i];
+      const double dn = dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2];
+      for (int k = 0; k < 3; k++) dr[k] -= dn * n[k];
+    }
+    const double len = std::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]);
+    const double cap = SHIFT_MAX_FRACTION * shift_dp;
+    const double scale = (len > cap) ? cap / len : 1.0;
+    for (int k = 0; k < 3; k++) shift_dr[i][k] = scale * dr[k];
+  }
+  (void) x;
+}

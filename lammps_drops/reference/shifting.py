@@ -1,0 +1,68 @@
+"""Particle shifting with free-surface detection, as ``shift A U THRESHOLD DP`` of sph/tabeos
+(docs/equations.md, "Particle shifting"), vectorised over the pair list.
+
+    g_i = sum_j V_j (1 + R (W_ij / W(dp))^4) r_ij F_ij      shifting gradient (R = 0.2)
+    c_i = sum_j V_j r_ij F_ij                               colour gradient (into the liquid)
+    B_i = -sum_j V_j F_ij r_ij r_ij^T                       (the identity inside the liquid)
+    candidate: lambda_min(B_i) < THRESHOLD; outward normal n_i = -c_i / |c_i|
+    free surface: a candidate with no neighbour within 50 degrees of n_i (not 45: on a lattice,
+    neighbours lie exactly 45 degrees from an axis-aligned normal, and round-off would decide)
+    dr_i = -A h U dt g_i; for candidates only its part along the surface; |dr_i| <= 0.1 dp
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .neighbours import PairList
+
+TENSILE_R = 0.2
+MAX_FRACTION = 0.1
+SCAN_COS = float(np.cos(np.radians(50.0)))
+
+
+def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp: float):
+    """(g, n, flags, lam): the shifting gradient, outward normals (0 off the candidates), flags
+    (0 inside, 1 near the surface, 2 at it) and the smallest eigenvalue of B per atom."""
+    i, j = pairs.i, pairs.j
+    d = x[i] - x[j]
+    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    F, W = kernel.f(r, H), kernel.w(r, H)
+    fw = W / float(kernel.w(dp, H))
+    corr = 1.0 + TENSILE_R * (fw * fw) ** 2
+    buf, on_i, on_j = pairs.buffer(12)
+    upper = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
+    for half, other, sign in ((on_i, j, 1.0), (on_j, i, -1.0)):
+        v = vol[other]
+        half[:, 0:3] = sign * (v * corr * F)[:, None] * d
+        half[:, 3:6] = sign * (v * F)[:, None] * d
+        for k, (a, b) in enumerate(upper):
+            half[:, 6 + k] = -v * F * d[:, a] * d[:, b]
+    sums = pairs.scatter(buf)
+    g, c = sums[:, 0:3], sums[:, 3:6]
+    B = np.empty((len(x), 3, 3))
+    for k, (a, b) in enumerate(upper):
+        B[:, a, b] = B[:, b, a] = sums[:, 6 + k]
+    lam = np.linalg.eigvalsh(B)[:, 0]
+    cand = lam < threshold
+    mag = np.linalg.norm(c, axis=1)
+    n = np.where((cand & (mag > 0))[:, None], -c / np.where(mag > 0, mag, 1.0)[:, None], 0.0)
+    # the scan: x_j - x_i within 50 degrees of n_i covers i
+    covered = np.zeros(len(x))
+    for a, b, sign in ((i, j, -1.0), (j, i, 1.0)):  # x_b - x_a = sign * r_ij
+        hit = cand[a] & (sign * np.einsum("ij,ij->i", d, n[a]) > SCAN_COS * r) & (r < H)
+        np.add.at(covered, a[hit], 1.0)
+    flags = np.where(cand, np.where(covered == 0, 2.0, 1.0), 0.0)
+    return g, n, flags, lam
+
+
+def shift(x, rho, mass, pairs: PairList, kernel, H: float, h: float, coeff: float, u_ref: float, dt: float,
+          threshold: float, dp: float):
+    """(dr (um), flags) of one evaluation."""
+    g, n, flags, _ = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp)
+    dr = -coeff * h * u_ref * dt * g
+    near = flags > 0
+    dr[near] -= np.einsum("ij,ij->i", dr[near], n[near])[:, None] * n[near]
+    length = np.linalg.norm(dr, axis=1)
+    cap = MAX_FRACTION * dp
+    scale = np.where(length > cap, cap / np.where(length > 0, length, 1.0), 1.0)
+    return dr * scale[:, None], flags
