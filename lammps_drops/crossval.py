@@ -185,7 +185,7 @@ class EvalCase:
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
                            astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, shift_coeff=2.0, shift_uref_mps=30.0,
-                           shift_threshold=0.75, shift_dp_um=spacing_um, rho_min=0.5, rho_max=1.5)
+                           shift_threshold=0.95, shift_dp_um=spacing_um, rho_min=0.5, rho_max=1.5)
         if self.viscosity == "artificial":
             return replace(base, alpha=0.1, beta=0.2)
         return replace(base, mu=1.0, tension=72.0)

@@ -367,7 +367,7 @@ class Numerics:
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
     shifting: float = 0.0
-    surface_threshold: float = 0.75
+    surface_threshold: float = 0.95
     astress_eps: float = 0.2
     astress_n: float = 4.0
     delta: float = 0.1
@@ -593,6 +593,31 @@ class Scenario:
         if v_cap > best:
             return v_cap, f"capillary speed sqrt(2 sigma/(rho0 R)) of the {2 * r_min:g} um drop"
         return best, why
+
+    def viscosities_mpas(self) -> dict:
+        """Dynamic viscosities (mPa s): ``physical`` (material.viscosity_mpas, Morris's term),
+        ``artificial`` (Monaghan's term acts as a kinematic viscosity of about alpha h c0 / 10 in 3-D,
+        h the smoothing length, c0 the EOS's sound speed at rho0; times rho0) and ``effective``, their
+        sum.  Delta-SPH diffuses density, not momentum, and is not counted; neither is the
+        smoothing that particle shifting adds, which has no closed form."""
+        eos = self.eos()
+        num = self.numerics
+        h = num.support_um if num.kernel == "lucy" else 0.5 * num.support_um  # as the pair styles' h
+        nu_art = num.alpha * h * eos.c0 / 10.0 if num.pair_style != "sdpd/taitwater/isothermal" else 0.0  # um^2/us
+        physical = self.material.viscosity_mpas
+        artificial = eos.rho0 * nu_art
+        return {"physical": physical, "artificial": artificial, "effective": physical + artificial}
+
+    def ohnesorge(self) -> dict | None:
+        """Oh = mu / sqrt(rho0 sigma d) of the smallest drop, physical and effective (with the
+        artificial viscosity, viscosities_mpas); None without surface tension."""
+        sigma = self.material.surface_tension
+        if not sigma > 0:
+            return None
+        d = min(x.diameter_um for x in self.drops)
+        scale = math.sqrt(self.eos().rho0 * sigma * d)
+        mu = self.viscosities_mpas()
+        return {"diameter_um": d, "physical": mu["physical"] / scale, "effective": mu["effective"] / scale}
 
     def largest_expected_speed_mps(self) -> float:
         """The largest speed the run is expected to see (m/s; see _largest_speed)."""

@@ -29,7 +29,7 @@ def _ball(jitter=0.0, seed=0, radius=R):
                        rho=np.ones(n), e=np.zeros(n), spacing_um=SPACING)
 
 
-def _lammps(tmp_path, p, shift="shift 2.0 30.0 0.75 1.0", steps=0, dt=1e-4, extra=""):
+def _lammps(tmp_path, p, shift="shift 2.0 30.0 0.95 1.0", steps=0, dt=1e-4, extra=""):
     """Run ``steps`` steps; the shift and the flags of the last evaluation (None without shifting)."""
     write_table(make_eos("paper"), tmp_path / "t.table")
     write_data_file(tmp_path / "p.data", p, margin_um=4.0)
@@ -56,7 +56,7 @@ run {steps}
 
 
 def _reference(p, dt=1e-4):
-    opt = PairOptions(support_um=H, shift_coeff=2.0, shift_uref_mps=30.0, shift_threshold=0.75, shift_dp_um=1.0)
+    opt = PairOptions(support_um=H, shift_coeff=2.0, shift_uref_mps=30.0, shift_threshold=0.95, shift_dp_um=1.0)
     pairs = PairList(H, 0.3)
     pairs.build(p.x_um)
     return Rates(opt, make_eos("paper")).shift(p.x_um, p.rho, np.full(len(p), p.mass_pg), pairs, dt)
@@ -105,7 +105,7 @@ def test_shifting_keeps_momentum_and_regularises_a_disordered_drop(tmp_path):
                     mass_pg=p.mass_pg, rho=p.rho, e=p.e, spacing_um=SPACING)
     p.v_mps[:] -= p.v_mps.mean(axis=0)
     out = {}
-    for label, shift in (("on", "shift 4.0 30.0 0.75 1.0"), ("off", "")):
+    for label, shift in (("on", "shift 4.0 30.0 0.95 1.0"), ("off", "")):
         (tmp_path / label).mkdir()
         out[label] = _lammps(tmp_path / label, p, shift=shift, steps=2000, dt=1.4e-4)
     v = out["on"]["v"]

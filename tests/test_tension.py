@@ -223,3 +223,18 @@ def test_a_run_past_the_mach_limit_stops_naming_the_atom(tmp_path):
     out = generate(sc, tmp_path / "m")
     with pytest.raises(LammpsRunError, match=r"Mach number 0\.1 > 0\.05 at atom \d+ .* at step 0"):
         run_folder(out, progress=False)
+
+
+def test_effective_viscosity_and_ohnesorge_count_the_artificial_viscosity():
+    """mu_art = rho0 alpha h c0 / 10 (Monaghan's term in 3-D), h = H/2 for the cubic kernel; Oh of the
+    smallest drop with sigma in pg/us^2: here by hand, 10 um drop, c0 60 m/s, H = 3 x 0.5 um."""
+    sc = Scenario(name="t", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=10.0),),
+                  material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=60.0),
+                  numerics=Numerics(spacing_um=0.5, support_spacings=3.0, alpha=0.1), run=RunControl(end_time_us=0.1))
+    mu = sc.viscosities_mpas()
+    assert mu["artificial"] == pytest.approx(0.1 * 0.75 * 60.0 / 10.0, rel=1e-12)  # 0.45 mPa s
+    assert mu["effective"] == pytest.approx(1.45, rel=1e-12)
+    oh = sc.ohnesorge()
+    assert oh["physical"] == pytest.approx(1.0 / (1.0 * 72.0 * 10.0) ** 0.5, rel=1e-12)  # 0.0373
+    assert oh["effective"] == pytest.approx(1.45 / (720.0) ** 0.5, rel=1e-12)
+    assert Scenario(name="p", drops=sc.drops, numerics=sc.numerics, run=sc.run).ohnesorge() is None  # no sigma

@@ -113,6 +113,10 @@ def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = F
         "max_speed_mps": v_top,
         "mach_max": v_top / c_ref,
         "sound_speed_mps": c_ref,
+        # physical, artificial (about alpha h c0 / 10) and effective viscosity, and the Ohnesorge
+        # number of the smallest drop with each (null without surface tension): Scenario.viscosities_mpas
+        "viscosity_mpas": scenario.viscosities_mpas(),
+        "ohnesorge": scenario.ohnesorge(),
         "particles": int(u.atoms.n_atoms),
         "frames": int(u.trajectory.n_frames),
         "dump_interval_us": float(manifest["dt_us"]) * int(manifest["steps"]["dump"]),

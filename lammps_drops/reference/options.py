@@ -42,7 +42,7 @@ class PairOptions:
     xsph_eps: float = 0.0
     shift_coeff: float = 0.0
     shift_uref_mps: float = 1.0
-    shift_threshold: float = 0.75
+    shift_threshold: float = 0.95
     shift_dp_um: float = 1.0
     rho_min: float = 0.0
     rho_max: float = float("inf")
