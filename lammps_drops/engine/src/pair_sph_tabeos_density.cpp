@@ -22,36 +22,29 @@ using namespace LAMMPS_NS::TabEOS;
 
 void PairSPHTabEOS::reinit_density()
 {
-  const bool mls = (reinit_mode == REINIT_MLS);
-  switch (kernel) {
-    case KERNEL_LUCY:
-      mls ? reinit_density_mls<KERNEL_LUCY>() : reinit_density_k<KERNEL_LUCY>();
-      break;
-    case KERNEL_WENDLAND:
-      mls ? reinit_density_mls<KERNEL_WENDLAND>() : reinit_density_k<KERNEL_WENDLAND>();
-      break;
-    default:
-      mls ? reinit_density_mls<KERNEL_CUBIC>() : reinit_density_k<KERNEL_CUBIC>();
+  // m_i and m_i/rho_i once per atom (eos_peratom refreshes both after the re-initialisation)
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) {
+    peos[i].m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    peos[i].vol = peos[i].m / atom->rho[i];
   }
+  const bool mls = (reinit_mode == REINIT_MLS);
+  with_kernel(kernel, [this, mls](auto k) {
+    if (mls)
+      this->reinit_density_mls<decltype(k)::value>();
+    else
+      this->reinit_density_k<decltype(k)::value>();
+  });
 }
 
 template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
 {
   double *rho = atom->rho;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
-  const int use_rmass = atom->rmass_flag;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const int *type = atom->type;
 
-  // m_i and m_i/rho_i once per atom (eos_peratom refreshes both after the re-initialisation)
-  for (int i = 0; i < nall; i++) {
-    peos[i].m = use_rmass ? rmass[i] : mass[type[i]];
-    peos[i].vol = peos[i].m / rho[i];
-    rho_sum[i] = vol_sum[i] = 0.0;
-  }
+  for (int i = 0; i < nall; i++) rho_sum[i] = vol_sum[i] = 0.0;
   const PairEOS *pe = peos.data();
   each_pair(
       [&](int i, int itype) {
@@ -130,18 +123,12 @@ bool solve_ldlt4(const double *Sp, const double *c, double &z0)
 template <int KERNEL> void PairSPHTabEOS::reinit_density_mls()
 {
   double *rho = atom->rho;
-  const double *mass = atom->mass;
-  const double *rmass = atom->rmass;
-  const int use_rmass = atom->rmass_flag;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int *type = atom->type;
 
-  for (int i = 0; i < nall; i++) {
-    peos[i].m = use_rmass ? rmass[i] : mass[type[i]];
-    peos[i].vol = peos[i].m / rho[i];
+  for (int i = 0; i < nall; i++)
     for (int k = 0; k < MLS_NSUM; k++) mls_sum[i][k] = 0.0;
-  }
   const PairEOS *pe = peos.data();
   // one neighbour's share: A += V W [1 r][1 r]^T (00 01 02 03 11 12 13 22 23 33), b += m W [1 r]
   auto add = [](double *a, double vw, double mw, double x, double y, double z) {

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace LAMMPS_NS {
 namespace TabEOS {
@@ -115,6 +116,21 @@ kernel_block(int n, const double *__restrict rsq, const double *__restrict dvdr,
   for (int k = 0; k < n; k++) {
     const double muij = hs * std::min(dvdr[k], 0.0) / (rsq[k] + eps);
     avterm[k] = (-alpha * csum[k] * muij + 2.0 * beta * muij * muij) / rhosum[k];
+  }
+}
+// call f(std::integral_constant<int, KERNEL>{}) for the run-time kernel: one switch for every
+// pass compiled per kernel
+template <typename Fn> inline void with_kernel(int kernel, Fn &&fn)
+{
+  switch (kernel) {
+    case PairSPHTabEOS::KERNEL_LUCY:
+      fn(std::integral_constant<int, PairSPHTabEOS::KERNEL_LUCY>{});
+      break;
+    case PairSPHTabEOS::KERNEL_WENDLAND:
+      fn(std::integral_constant<int, PairSPHTabEOS::KERNEL_WENDLAND>{});
+      break;
+    default:
+      fn(std::integral_constant<int, PairSPHTabEOS::KERNEL_CUBIC>{});
   }
 }
 }    // namespace TabEOS

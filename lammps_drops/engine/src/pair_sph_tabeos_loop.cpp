@@ -245,14 +245,5 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
 
 void PairSPHTabEOS::run_pair_loop(int feat)
 {
-  switch (kernel) {
-    case KERNEL_LUCY:
-      run_pair_loop_k<KERNEL_LUCY>(feat);
-      break;
-    case KERNEL_WENDLAND:
-      run_pair_loop_k<KERNEL_WENDLAND>(feat);
-      break;
-    default:
-      run_pair_loop_k<KERNEL_CUBIC>(feat);
-  }
+  with_kernel(kernel, [this, feat](auto k) { this->run_pair_loop_k<decltype(k)::value>(feat); });
 }

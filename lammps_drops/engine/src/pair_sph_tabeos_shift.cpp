@@ -31,16 +31,7 @@ double smallest_eigenvalue(const double *B)
 
 void PairSPHTabEOS::shift_positions()
 {
-  switch (kernel) {
-    case KERNEL_LUCY:
-      shift_positions_k<KERNEL_LUCY>();
-      break;
-    case KERNEL_WENDLAND:
-      shift_positions_k<KERNEL_WENDLAND>();
-      break;
-    default:
-      shift_positions_k<KERNEL_CUBIC>();
-  }
+  with_kernel(kernel, [this](auto k) { this->shift_positions_k<decltype(k)::value>(); });
 }
 
 /* ----------------------------------------------------------------------

@@ -19,16 +19,7 @@ using namespace LAMMPS_NS::TabEOS;
 void PairSPHTabEOS::surface_terms()
 {
   surface_normals();
-  switch (kernel) {
-    case KERNEL_LUCY:
-      surface_curvature<KERNEL_LUCY>();
-      break;
-    case KERNEL_WENDLAND:
-      surface_curvature<KERNEL_WENDLAND>();
-      break;
-    default:
-      surface_curvature<KERNEL_CUBIC>();
-  }
+  with_kernel(kernel, [this](auto k) { this->surface_curvature<decltype(k)::value>(); });
   surface_force();
 }
 

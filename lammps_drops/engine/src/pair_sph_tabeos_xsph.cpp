@@ -20,16 +20,7 @@ using namespace LAMMPS_NS::TabEOS;
 
 void PairSPHTabEOS::xsph_velocity()
 {
-  switch (kernel) {
-    case KERNEL_LUCY:
-      xsph_velocity_k<KERNEL_LUCY>();
-      break;
-    case KERNEL_WENDLAND:
-      xsph_velocity_k<KERNEL_WENDLAND>();
-      break;
-    default:
-      xsph_velocity_k<KERNEL_CUBIC>();
-  }
+  with_kernel(kernel, [this](auto k) { this->xsph_velocity_k<decltype(k)::value>(); });
 }
 
 template <int KERNEL> void PairSPHTabEOS::xsph_velocity_k()
