@@ -7,7 +7,8 @@
     candidate: lambda_min(B_i) < THRESHOLD; outward normal n_i = -c_i / |c_i|
     free surface: a candidate with no neighbour within 50 degrees of n_i (not 45: on a lattice,
     neighbours lie exactly 45 degrees from an axis-aligned normal, and round-off would decide)
-    dr_i = -A h U dt g_i; for candidates only its part along the surface; |dr_i| <= 0.1 dp
+    dr_i = -A h U dt g_i less w(lambda_i) times its part along n_i, w = smoothstep from 0 at THRESHOLD
+    to 1 at THRESHOLD - RAMP (continuous in lambda: no round-off decides a shift); |dr_i| <= 0.1 dp
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from .neighbours import PairList
 
 TENSILE_R = 0.2
 MAX_FRACTION = 0.1
+RAMP = 0.1
 SCAN_COS = float(np.cos(np.radians(50.0)))
 
 
@@ -58,10 +60,11 @@ def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp
 def shift(x, rho, mass, pairs: PairList, kernel, H: float, h: float, coeff: float, u_ref: float, dt: float,
           threshold: float, dp: float):
     """(dr (um), flags) of one evaluation."""
-    g, n, flags, _ = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp)
+    g, n, flags, lam = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp)
     dr = -coeff * h * u_ref * dt * g
-    near = flags > 0
-    dr[near] -= np.einsum("ij,ij->i", dr[near], n[near])[:, None] * n[near]
+    t = np.clip((threshold - lam) / RAMP, 0.0, 1.0)
+    w = t * t * (3.0 - 2.0 * t)
+    dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates
     length = np.linalg.norm(dr, axis=1)
     cap = MAX_FRACTION * dp
     scale = np.where(length > cap, cap / np.where(length > 0, length, 1.0), 1.0)

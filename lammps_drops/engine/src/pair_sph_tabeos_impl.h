@@ -26,6 +26,7 @@ enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL 
 constexpr int SHIFT_NSUM = 12;               // shifting gradient (3), colour gradient (3), B (6)
 constexpr double SHIFT_TENSILE_R = 0.2;      // 1 + R (W/W(dp))^4: the shift's tensile correction
 constexpr double SHIFT_MAX_FRACTION = 0.1;   // no particle moves more than this x dp in a step
+constexpr double SHIFT_RAMP = 0.1;           // the normal part goes from all to none over this much of lambda
 constexpr double SCAN_COS = 0.64278760968653925;    // cos(50 deg): the free-surface scan's cone
 constexpr int MLS_NSUM = 14;                 // 10 moment-matrix components + 4 mass moments
 constexpr double MLS_MIN_PIVOT = 1e-3;       // an LDL^T pivot below this x its diagonal: Shepard instead

@@ -43,7 +43,8 @@ void PairSPHTabEOS::shift_positions()
    3. a candidate is a free-surface particle when no neighbour lies within 50 degrees of n_i
       (the scan of Marrone et al. 2010, its cone form; not 45: on a lattice, neighbours lie
       exactly 45 degrees from an axis-aligned normal, and round-off would decide)
-   4. dr_i = -A h U dt g_i, only its tangential part for candidates, at most 0.1 dp
+   4. dr_i = -A h U dt g_i less w(lambda_i) times its part along n_i (w: 0 at THRESHOLD, 1 below
+      THRESHOLD - SHIFT_RAMP, a smoothstep between), at most 0.1 dp
 ------------------------------------------------------------------------- */
 
 template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
@@ -90,7 +91,8 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
   for (int i = 0; i < nlocal; i++) {
     const double *c = shift_sum[i] + 3;
     const double mag = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    const bool cand = smallest_eigenvalue(shift_sum[i] + 6) < shift_threshold;
+    const double lam = smallest_eigenvalue(shift_sum[i] + 6);
+    const bool cand = lam < shift_threshold;
     for (int k = 0; k < 3; k++) shift_normal[i][k] = (cand && mag > 0.0) ? -c[k] / mag : 0.0;
     surface_flag[i] = cand ? 1.0 : 0.0;
   }
@@ -120,9 +122,13 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
     const double h = hsmooth[type[i]][type[i]];
     const double a = -shift_coeff * h * shift_uref * dt;
     double dr[3] = {a * shift_sum[i][0], a * shift_sum[i][1], a * shift_sum[i][2]};
-    if (surface_flag[i] > 0.0) {    // near the free surface only along it
+    if (surface_flag[i] > 0.0) {
+      // near the free surface along it: the normal part removed with weight 0 at THRESHOLD, 1 from
+      // THRESHOLD - SHIFT_RAMP down, a smoothstep between, so that the shift is continuous in lambda
+      // and no round-off decides it (a step there parted the engines by 1e-5 spacings in 400 steps)
+      const double t = std::max(0.0, std::min(1.0, (shift_threshold - smallest_eigenvalue(shift_sum[i] + 6)) / SHIFT_RAMP));
       const double *n = shift_normal[i];
-      const double dn = dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2];
+      const double dn = t * t * (3.0 - 2.0 * t) * (dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2]);
       for (int k = 0; k < 3; k++) dr[k] -= dn * n[k];
     }
     const double len = std::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]);
