@@ -19,7 +19,7 @@ import math
 from .eos import make_eos
 from .errors import ScenarioError
 from .geometry import three_drop_layout
-from .scenario import MACH_FACTOR, Drop, Material, Numerics, RunControl, Scenario
+from .scenario import MACH_FACTOR, Collision, Drop, Material, Numerics, RunControl, Scenario
 
 DIAMETERS_UM = (10.0, 16.0, 30.0)
 PAPER_PARTICLES = 26_656
@@ -73,11 +73,45 @@ def water_material(drops) -> Material:
                     sound_speed_mps=water_sound_speed_mps(drops))
 
 
+#: the binary family (issue 18): water drops of Ashgriz & Poo's (1990) sizes (a few hundred um to
+#: 1 mm), 32 particles across the smaller drop, 3 capillary times sqrt(rho d_s^3 / sigma)
+BINARY_DIAMETER_UM = 300.0
+BINARY_PARTICLES_ACROSS = 32
+BINARY_CAPILLARY_TIMES = 3.0
+BINARY_ALPHA = 0.02
+BINARY_SHIFTING = 2.0
+
+
+def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_um: float = BINARY_DIAMETER_UM,
+           particles_across: float = BINARY_PARTICLES_ACROSS, name: str = "binary") -> Scenario:
+    """Two water drops colliding (``collision``: We, B, ratio; centre of mass at rest), the reduced
+    sound speed 'auto' (follows We), support 3 spacings, artificial viscosity 0.02 and particle
+    shifting 2 (see BINARY_ALPHA); the spacing is d_s / ``particles_across``,
+    fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it."""
+    ds = ratio * diameter_large_um
+    t_cap = math.sqrt(1.0 * ds**3 / (WATER_SURFACE_TENSION_NPM * 1e3))  # us: rho0 1 pg/um^3, sigma in pg/us^2
+    return Scenario(
+        name=name,
+        description=(f"two water drops ({diameter_large_um:g} um, ratio {ratio:g}) at We = {we:g}, B = {b:g}; "
+                     f"{particles_across:g} particles across the smaller drop; {BINARY_CAPILLARY_TIMES:g} capillary times"),
+        collision=Collision(diameter_large_um=diameter_large_um, ratio=ratio, we=we, b=b),
+        material=Material(eos="tait", viscosity_mpas=WATER_VISCOSITY_MPAS, surface_tension_npm=WATER_SURFACE_TENSION_NPM,
+                          sound_speed_mps="auto"),
+        # at 300 um Monaghan's viscosity at alpha 0.1 would be 5.6 mPa s (32 across), 5.6 x water's: alpha 0.02
+        # (1.1 mPa s) with particle shifting against the tearing (validation/capillary, issue 17)
+        numerics=Numerics(spacing_um=ds / particles_across, support_spacings=WATER_SUPPORT_SPACINGS,
+                          alpha=BINARY_ALPHA, shifting=BINARY_SHIFTING),
+        run=RunControl(end_time_us=BINARY_CAPILLARY_TIMES * t_cap))
+
+
 def preset(name: str) -> Scenario:
     """A preset scenario by name; ScenarioError lists the names if unknown.
 
     The paper's model: "coalescence", "fragmentation", "flocculation".  The same drops and
-    speeds as physical water: "water-coalescence", "water-fragmentation", "water-flocculation"."""
+    speeds as physical water: "water-coalescence", "water-fragmentation", "water-flocculation".
+    A binary water-drop collision by We, B and the size ratio: "binary" (:func:`binary`)."""
+    if name == "binary":
+        return binary()
     water = name.startswith("water-")
     try:
         speed, end, text = PAPER_CASES[name.removeprefix("water-")]
@@ -91,4 +125,4 @@ def preset(name: str) -> Scenario:
 
 
 def preset_names() -> tuple[str, ...]:
-    return tuple(PAPER_CASES) + tuple(f"water-{n}" for n in PAPER_CASES)
+    return tuple(PAPER_CASES) + tuple(f"water-{n}" for n in PAPER_CASES) + ("binary",)

@@ -281,7 +281,8 @@ class Material:
     the Tait EOS's c0 (tait only); it must be at least ``MACH_FACTOR`` times the
     largest speed expected (the initial speeds, the relative speed of any two drops, and
     the capillary speed sqrt(2 sigma / (rho0 R)) of the smallest drop), so that density
-    changes stay below 1 %.
+    changes stay below 1 %.  ``"auto"``: exactly that, rounded up to 10 m/s, resolved for each
+    scenario (so that it follows a changed collision; scenario.toml keeps "auto").
     """
 
     eos: str = "paper"
@@ -299,11 +300,14 @@ class Material:
             make_eos(self.eos, **params)
         except EOSError as exc:
             raise ScenarioError(f"{path}.eos_params: {exc}") from None
-        visc = _num(f"{path}.viscosity_mpas", self.viscosity_mpas, ge=0)
+        visc = _num(f"{path}.viscosity_mpas", self.viscosity_mpas, ge=0, le=1e6)  # honey: 1e4
         sigma = _num(f"{path}.surface_tension_npm", self.surface_tension_npm, ge=0, le=10.0)
         c = self.sound_speed_mps
-        if c is not None:
-            c = _num(f"{path}.sound_speed_mps", c, gt=0)
+        if c == "auto":  # resolved by the Scenario, which knows the drops
+            if self.eos != "tait":
+                _fail(f"{path}.sound_speed_mps", c, "'auto' is for eos 'tait' only")
+        elif c is not None:
+            c = _num(f"{path}.sound_speed_mps", c, gt=0, le=MAX_SPEED_MPS)
             if self.eos != "tait":
                 _fail(f"{path}.sound_speed_mps", c, f"is implemented for eos 'tait' only (sets its c0_ref), "
                       f"not {self.eos!r}: leave it out or use eos = 'tait'")
@@ -317,8 +321,9 @@ class Material:
         return convert(self.surface_tension_npm, "surface_tension", "pg/us^2", frm="N/m")
 
     def make_eos(self) -> EOS:
+        """The EOS; with sound_speed_mps = 'auto' (not yet resolved) its physical sound speed."""
         params = dict(self.eos_params)
-        if self.sound_speed_mps is not None:
+        if self.sound_speed_mps is not None and self.sound_speed_mps != "auto":
             params["c0_ref"] = self.sound_speed_mps
         return make_eos(self.eos, **params)
 
@@ -429,6 +434,53 @@ class Numerics:
 
 
 @dataclass(frozen=True)
+class Collision:
+    """Two drops given by the parameters of binary-collision experiments (Ashgriz & Poo 1990;
+    Qian & Law 1997) instead of by ``drops``: the larger drop's diameter ``diameter_large_um``,
+    the diameter ratio ``ratio`` = d_s / d_l (<= 1), the Weber number ``we`` = rho0 U^2 d_s / sigma
+    (U the relative speed, m/s) and the impact parameter ``b`` = offset / ((d_s + d_l) / 2), the
+    offset of the centres normal to U.  The drops move along x, the smaller one from -x, the
+    offset along y; the centre of mass is at the origin and at rest; before contact the surfaces
+    are ``gap_um`` apart along x (default: one particle spacing).  Needs surface tension."""
+
+    diameter_large_um: float
+    ratio: float = 1.0
+    we: float = 10.0
+    b: float = 0.0
+    gap_um: float | None = None
+
+    def _validate(self, path: str) -> "Collision":
+        d = _num(f"{path}.diameter_large_um", self.diameter_large_um, gt=0, le=MAX_LENGTH_UM)
+        ratio = _num(f"{path}.ratio", self.ratio, gt=0, le=1.0)
+        we = _num(f"{path}.we", self.we, ge=0, le=1e5)
+        b = _num(f"{path}.b", self.b, ge=0)
+        if not b < 1.0:
+            _fail(f"{path}.b", b, "must be < 1 (at b >= 1 the drops miss each other)")
+        gap = None if self.gap_um is None else _num(f"{path}.gap_um", self.gap_um, gt=0, le=MAX_LENGTH_UM)
+        return Collision(d, ratio, we, b, gap)
+
+    def diameters_um(self) -> tuple[float, float]:
+        """(d_small, d_large) in um."""
+        return self.ratio * self.diameter_large_um, self.diameter_large_um
+
+    def relative_speed_mps(self, rho0: float, sigma_pg_us2: float) -> float:
+        """U = sqrt(We sigma / (rho0 d_s)), micro units in and out (um/us = m/s)."""
+        return math.sqrt(self.we * sigma_pg_us2 / (rho0 * self.diameters_um()[0]))
+
+    def make_drops(self, rho0: float, sigma_pg_us2: float, spacing_um: float) -> tuple[Drop, Drop]:
+        ds, dl = self.diameters_um()
+        ms, ml = ds**3, dl**3
+        M = ms + ml
+        U = self.relative_speed_mps(rho0, sigma_pg_us2)
+        offset = self.b * 0.5 * (ds + dl)
+        gap = spacing_um if self.gap_um is None else self.gap_um
+        dx = math.sqrt((0.5 * (ds + dl)) ** 2 - offset**2) + gap  # x distance of the centres
+        small = Drop(centre_um=(-dx * ml / M, offset * ml / M, 0.0), diameter_um=ds, velocity_mps=(U * ml / M, 0.0, 0.0))
+        large = Drop(centre_um=(dx * ms / M, -offset * ms / M, 0.0), diameter_um=dl, velocity_mps=(-U * ms / M, 0.0, 0.0))
+        return small, large
+
+
+@dataclass(frozen=True)
 class RunControl:
     """End time (us), dump, thermo and restart-file intervals (us), output folder, MPI ranks, and
     the significant digits of floats in the trajectory dump (10: compact; 17: every bit of a double).
@@ -475,17 +527,20 @@ class TimeStep:
 
 @dataclass(frozen=True)
 class Scenario:
+    """A scenario: ``drops``, or a binary ``collision`` (:class:`Collision`) that makes them."""
+
     name: str
-    drops: tuple
+    drops: tuple = ()
     material: Material = field(default_factory=Material)
     numerics: Numerics = field(default_factory=Numerics)
     run: RunControl = field(default_factory=RunControl)
     description: str = ""
+    collision: Collision | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip() or any(c in self.name for c in "/\\ \t\n"):
             _fail("name", self.name, "must be a non-empty word without spaces or slashes")
-        drops = self.drops
+        drops = self._collision_drops() if self.collision is not None else self.drops
         if isinstance(drops, Drop):
             drops = (drops,)
         if not isinstance(drops, (list, tuple)) or not drops:
@@ -522,6 +577,10 @@ class Scenario:
                   f"must be 0 with numerics.pair_style = {num.pair_style} (only tabeos has surface tension)")
         if num.pair_style == "sph/taitwater" and mat.viscosity_mpas:
             _fail("material.viscosity_mpas", mat.viscosity_mpas, "must be 0 with sph/taitwater (use sph/taitwater/morris)")
+        object.__setattr__(self, "_sound_auto", mat.sound_speed_mps == "auto")
+        if mat.sound_speed_mps == "auto":
+            v_ref, _ = self._largest_speed(resolved, mat)
+            mat = dataclasses.replace(mat, sound_speed_mps=10.0 * math.ceil(MACH_FACTOR * v_ref / 10.0 - 1e-9))
         if mat.sound_speed_mps is not None:
             v_ref, why = self._largest_speed(resolved, mat)
             if mat.sound_speed_mps < MACH_FACTOR * v_ref * (1 - 1e-9):  # round-off of |v|
@@ -560,18 +619,41 @@ class Scenario:
         object.__setattr__(self, "_timestep", ts)  # immutable scenario: computed once
         if num.dt_us is not None and num.dt_us > ts.dt_us * (1 + 1e-12):
             _fail("numerics.dt_us", num.dt_us, f"must be <= the stability limit {ts.dt_us:.4g} us ({ts.reason})")
-        self._check_step_counts(ts.dt_us)
+        self._check_step_counts(ts.dt_us, ts.reason)
 
-    def _check_step_counts(self, dt_us: float) -> None:
-        """The resource limits that follow from the time step: steps, thermo rows."""
+    def _check_step_counts(self, dt_us: float, why: str = "") -> None:
+        """The resource limits that follow from the time step (``why``: its reason): steps, thermo rows."""
         run = self.run
         steps = run.end_time_us / dt_us
         if not steps <= MAX_STEPS:
             _fail("run.end_time_us", run.end_time_us, f"gives {steps:.3g} steps of {dt_us:.3g} us; at most {MAX_STEPS:g} "
-                  "steps in one run (shorten it, or coarsen numerics.spacing_um / numerics.particles)")
+                  f"steps in one run (shorten it, or coarsen numerics.spacing_um / numerics.particles; the time "
+                  f"step is {why})")
         rows = run.end_time_us / max(run.thermo_interval_us, dt_us)
         if not rows <= MAX_THERMO_ROWS:
             _fail("run.thermo_interval_us", run.thermo_interval_us, f"gives {rows:.3g} thermo rows; at most {MAX_THERMO_ROWS:g}")
+
+    def _collision_drops(self) -> tuple:
+        """The two drops of ``collision`` (validated), from the material and the spacing."""
+        coll = self.collision
+        if isinstance(coll, dict):
+            _known_keys("collision", coll, Collision)
+            if "diameter_large_um" not in coll:
+                raise ScenarioError("collision.diameter_large_um: missing; required in a collision")
+            coll = Collision(**coll)
+        if not isinstance(coll, Collision):
+            _fail("collision", coll, "must be a table (diameter_large_um, ratio, we, b, gap_um)")
+        if self.drops:
+            _fail("drops", f"{len(self.drops)} drops", "give either drops or collision, not both")
+        coll = coll._validate("collision")
+        object.__setattr__(self, "collision", coll)
+        mat = self.material if isinstance(self.material, Material) else self._part("material", self.material, Material)
+        mat = mat._validate("material")
+        if not mat.surface_tension_npm > 0:
+            _fail("collision.we", coll.we, "needs material.surface_tension_npm > 0 (We = rho U^2 d / sigma)")
+        num = self.numerics if isinstance(self.numerics, Numerics) else self._part("numerics", self.numerics, Numerics)
+        num = num._validate("numerics", list(coll.diameters_um()))
+        return coll.make_drops(mat.make_eos().rho0, mat.surface_tension, num.spacing_um)
 
     @staticmethod
     def _largest_speed(drops, mat) -> tuple[float, str]:
@@ -662,9 +744,10 @@ class Scenario:
         if limit == acoustic:
             reason = f"acoustic: {self.numerics.cfl} x spacing {s:.4g} um / (c_max {c_max:.5g} + v_max {v_max:.4g} m/s)"
         elif limit == viscous:
-            reason = f"viscous: 0.125 spacing^2 rho0/mu, mu = {mu} mPa s"
+            reason = f"viscous: 0.125 spacing^2 rho0/mu, mu = material.viscosity_mpas = {mu} mPa s"
         else:
-            reason = f"capillary: 0.25 sqrt(rho0 spacing^3 / (2 pi sigma)), sigma = {self.material.surface_tension_npm} N/m"
+            reason = (f"capillary: 0.25 sqrt(rho0 spacing^3 / (2 pi sigma)), sigma = material.surface_tension_npm = "
+                      f"{self.material.surface_tension_npm} N/m")
         dt = limit if self.numerics.dt_us is None else min(self.numerics.dt_us, limit)
         if self.numerics.dt_us is not None and self.numerics.dt_us <= limit:
             reason = f"numerics.dt_us given, below the limit {limit:.4g} us ({reason})"
@@ -706,7 +789,12 @@ class Scenario:
         out = {"name": self.name, "description": self.description}
         for part in ("material", "numerics", "run"):
             out[part] = clean(dataclasses.asdict(getattr(self, part)))
-        out["drops"] = drops
+        if getattr(self, "_sound_auto", False):
+            out["material"]["sound_speed_mps"] = "auto"
+        if self.collision is not None:
+            out["collision"] = clean(dataclasses.asdict(self.collision))  # the drops follow from it
+        else:
+            out["drops"] = drops
         return out
 
     @classmethod
@@ -716,8 +804,8 @@ class Scenario:
             raise ScenarioError("a scenario must be a table")
         _known_keys("", data, cls)
         for key in ("name", "drops"):
-            if key not in data:
-                raise ScenarioError(f"missing required key {key!r}")
+            if key not in data and not (key == "drops" and "collision" in data):
+                raise ScenarioError(f"missing required key {key!r}" + (" (or collision)" if key == "drops" else ""))
         fields = {}
         if isinstance(data.get("drops"), list):  # Python objects (fields) are shared, not copied
             for i, d in enumerate(data["drops"]):
@@ -780,7 +868,11 @@ class Scenario:
         return hashlib.sha256(blob).hexdigest()[:16]
 
     def to_dict_for_hash(self) -> dict:
-        d = dataclasses.replace(self, drops=tuple(dataclasses.replace(x, velocity_field=None) for x in self.drops)).to_dict()
+        if self.collision is not None:  # its drops have no velocity fields
+            d = self.to_dict()
+        else:
+            d = dataclasses.replace(self, drops=tuple(dataclasses.replace(x, velocity_field=None)
+                                                      for x in self.drops)).to_dict()
         if any(x.velocity_field is not None for x in self.drops):
             # a field by its values (array or stored: the same hash) or a callable's name
             d["velocity_fields"] = [_describe_field(x.velocity_field) for x in self.drops]
@@ -790,7 +882,7 @@ class Scenario:
         d["run"].pop("restart_interval_us", None)
         d["numerics"].pop("courant_limit", None)  # a check that stops a run, not a change to it
         d["numerics"].pop("mach_limit", None)
-        for drop in d["drops"]:
+        for drop in d.get("drops", []):
             if not drop.get("extension_rate_per_us"):
                 drop.pop("extension_rate_per_us", None)  # absent before it existed
         if not d["numerics"].get("xsph_eps"):

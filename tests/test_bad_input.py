@@ -18,6 +18,9 @@ from lammps_drops.rundir import generate
 from lammps_drops.scenario import Scenario
 
 BASE = preset("water-coalescence").with_overrides({"numerics.particles": 4000, "run.end_time_us": 0.01}).to_dict()
+#: a binary collision (the collision section instead of drops), coarse: 10 particles across
+BINARY = preset("binary").with_overrides({"numerics.spacing_um": 30.0, "run.end_time_us": 5.0}).to_dict()
+BASES = {"water-coalescence": BASE, "binary": BINARY}
 BAD_VALUES = [None, float("nan"), float("inf"), -float("inf"), 0, 0.0, -1, -1.5, 1e300, -1e300, 2**63, -(2**63),
               "", "x", True, [], [1.0], {}, {"a": 1}]
 
@@ -32,7 +35,7 @@ def _paths(tree, prefix=""):
             yield from _paths(v, path)
 
 
-PATHS = [p for p, _, _ in _paths(BASE)]
+PATHS = [(name, p) for name, base in BASES.items() for p, _, _ in _paths(base)]
 
 
 def _mutate(data, path, how, value):
@@ -69,19 +72,19 @@ def _named(message: str, path: str) -> bool:
 
 @st.composite
 def mutations(draw):
-    path = draw(st.sampled_from(PATHS))
+    base, path = draw(st.sampled_from(PATHS))
     how = draw(st.sampled_from(["value", "value", "value", "delete", "unknown key"]))
     value = draw(st.sampled_from(BAD_VALUES)) if how == "value" else None
     toml = draw(st.booleans())
-    return path, how, value, toml
+    return base, path, how, value, toml
 
 
 @settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
                                                                     HealthCheck.too_slow])
 @given(case=mutations())
 def test_any_mutation_generates_or_is_refused_naming_the_field(tmp_path_factory, case):
-    path, how, value, toml = case
-    data = _mutate(BASE, path, how, value)
+    base, path, how, value, toml = case
+    data = _mutate(BASES[base], path, how, value)
     try:
         if toml:
             try:
@@ -93,7 +96,7 @@ def test_any_mutation_generates_or_is_refused_naming_the_field(tmp_path_factory,
             scenario = Scenario.from_dict(data)
         out = generate(scenario, tmp_path_factory.mktemp("m") / "run")
     except ScenarioError as exc:
-        assert _named(str(exc), path), f"{path} ({how} {value!r}): {exc}"
+        assert _named(str(exc), path), f"{base}: {path} ({how} {value!r}): {exc}"
         event(f"refused ({how})")
         return
     event(f"generated ({how})")

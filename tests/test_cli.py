@@ -20,7 +20,7 @@ def test_presets_and_new(capsys):
     assert main(["presets"]) == 0
     out = capsys.readouterr().out
     names = ["flocculation", "coalescence", "fragmentation"]
-    assert [line.split()[0] for line in out.splitlines()] == names + [f"water-{n}" for n in names]
+    assert [line.split()[0] for line in out.splitlines()] == names + [f"water-{n}" for n in names] + ["binary"]
     assert main(["new", "fragmentation"]) == 0
     s = Scenario.from_toml(capsys.readouterr().out)
     assert s.name == "fragmentation"

@@ -44,6 +44,23 @@ def _pair_energy(run_dir: Path):
     return [r["Time"] for r in rows], [r["PotEng"] for r in rows]
 
 
+def _binary_outcome(scenario, fr, last, counts, mass_pg: float) -> dict:
+    """classify_binary on the last frame's fragments, with the collision's parameters."""
+    from .regime import classify_binary
+
+    small, large = scenario.drops
+    outcome = classify_binary(masses_pg=fr.results.fragment_mass_pg[last],
+                              small_counts=fr.results.fragment_drop_counts[last][:, 0],
+                              centres_um=fr.results.fragment_centre_um[last],
+                              small_drop_mass_pg=counts[0] * mass_pg,
+                              impact_velocity_mps=np.subtract(small.velocity_mps, large.velocity_mps))
+    c = scenario.collision
+    return {"outcome": outcome.regime, "reason": outcome.reason, "we": c.we, "b": c.b, "ratio": c.ratio,
+            "diameter_large_um": c.diameter_large_um,
+            "relative_speed_mps": float(np.linalg.norm(np.subtract(small.velocity_mps, large.velocity_mps))),
+            "at_us": float(fr.results.time_us[-1])}
+
+
 def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = False) -> dict:
     """Analyse a run folder; returns the summary.  ``movie`` (True or "drop", or "speed": the
     colouring) also writes figures/collision.mp4 or .gif (:mod:`lammps_drops.analysis.movie`)."""
@@ -82,6 +99,8 @@ def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = F
                        final_penetration=ct.results.penetration[-1], final_gap_um=ct.results.gap_um[-1],
                        film_um=scenario.numerics.support_um)
 
+    binary = _binary_outcome(scenario, fr, last, counts, float(manifest["mass_pg"])) if scenario.collision else None
+
     v_top, c_ref = float(np.max(en.results.max_speed_mps)), scenario.eos().c0
 
     def finite(x):  # NaN (never, no particles) and inf (no gap: a drop without a body) as null
@@ -94,8 +113,11 @@ def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = F
         "scenario_hash": manifest.get("scenario_hash"),
         "engine": manifest.get("engine", "lammps"),
         "status": manifest.get("status"),
-        "regime": outcome.regime,
-        "regime_reason": outcome.reason,
+        # a binary collision (scenario.collision) is named by classify_binary; the general rule stays beside it
+        "regime": binary["outcome"] if binary else outcome.regime,
+        "regime_reason": binary["reason"] if binary else outcome.reason,
+        "regime_general": outcome.regime,
+        "collision": binary,
         "pair_outcomes": outcome.pairs,
         "fragments": int(fr.results.n_fragments[-1]),
         "fragments_min_particles": MIN_FRAGMENT_PARTICLES,

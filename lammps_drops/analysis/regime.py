@@ -90,3 +90,46 @@ def classify(*, radii_um, final_drop_counts: np.ndarray, n_satellites: int, pair
         return Outcome("flocculation", "; ".join(why), verdict)
     return Outcome("bouncing/separation", "drops touched, then none share a fragment or are pressed together",
                    verdict)
+
+
+#: the binary-collision outcomes (classify_binary)
+BINARY_OUTCOMES = ("coalescence", "reflexive separation", "stretching separation", "disintegration")
+#: a main drop holds at least this fraction of the smaller initial drop's mass
+MAIN_DROP_FRACTION = 0.5
+
+
+def classify_binary(*, masses_pg, small_counts, centres_um, small_drop_mass_pg: float,
+                    impact_velocity_mps) -> Outcome:
+    """The outcome of a binary collision (scenario.collision), issue 18's rule, from the fragments
+    of one frame a stated time after contact:
+
+    - *main drops*: fragments of at least MAIN_DROP_FRACTION (0.5) of the smaller initial drop's
+      mass; every other fragment is a satellite (counted in the reason).
+    - no main drop: ``disintegration``; one: ``coalescence``.
+    - two or more: a separation.  Of the two heaviest main drops, S is the one holding the larger
+      share of the smaller drop's particles and L the other.  If S is still on the side it came
+      from, (x_S - x_L) . (v_small - v_large)_initial < 0, the drops came back the way they came:
+      ``reflexive separation`` (head-on they cannot pass each other, so a head-on separation is
+      always this); if S has passed L, they carried on along their paths: ``stretching
+      separation``.  Positions, not velocities: separated drops can drift back together (a run
+      at 12 particles per diameter did), and where they went is what the regime names.
+
+    ``masses_pg`` (k,), ``small_counts`` (k,) particles of the smaller initial drop in each
+    fragment, ``centres_um`` (k, 3) of the fragments; ``impact_velocity_mps`` the initial
+    v_small - v_large."""
+    m = np.asarray(masses_pg, float)
+    main = np.flatnonzero(m >= MAIN_DROP_FRACTION * small_drop_mass_pg)
+    satellites = len(m) - len(main)
+    tail = f"; {satellites} satellite(s) below {MAIN_DROP_FRACTION} x the smaller drop's mass"
+    if len(main) == 0:
+        return Outcome("disintegration", "no fragment holds half the smaller drop's mass" + tail)
+    if len(main) == 1:
+        return Outcome("coalescence", "one main drop" + tail)
+    a, b = main[np.argsort(m[main])[::-1][:2]]
+    share = np.asarray(small_counts, float) / m  # the smaller drop's particles per unit mass
+    s_, l_ = (a, b) if share[a] >= share[b] else (b, a)
+    x = np.asarray(centres_um, float)
+    side = float(np.dot(x[s_] - x[l_], np.asarray(impact_velocity_mps, float)))
+    kind = "reflexive separation" if side < 0 else "stretching separation"
+    return Outcome(kind, f"{len(main)} main drops; the smaller drop's is {'behind' if side < 0 else 'past'} the "
+                         "other's along the impact" + tail)

@@ -1,0 +1,72 @@
+"""Binary collisions by their experimental parameters (issue 18): the collision section, the
+binary preset, and the outcome rule on constructed cases."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from lammps_drops import Scenario, preset
+from lammps_drops.analysis.regime import classify_binary
+from lammps_drops.errors import ScenarioError
+
+
+@pytest.mark.parametrize("we, b, ratio", [(40.0, 0.0, 1.0), (20.0, 0.5, 1.0), (34.7, 0.0, 0.5), (80.0, 0.9, 0.75)])
+def test_collision_makes_the_drops_of_its_parameters(we, b, ratio):
+    sc = preset("binary").with_overrides({"collision.we": we, "collision.b": b, "collision.ratio": ratio})
+    small, large = sc.drops
+    ds, dl = small.diameter_um, large.diameter_um
+    assert ds == pytest.approx(ratio * 300.0) and dl == 300.0
+    m = np.array([ds**3, dl**3])
+    x, v = np.array([small.centre_um, large.centre_um]), np.array([small.velocity_mps, large.velocity_mps])
+    # centre of mass at the origin and at rest (round-off of 150 um and 3 m/s)
+    assert np.allclose(m @ x / m.sum(), 0.0, atol=1e-12) and np.allclose(m @ v / m.sum(), 0.0, atol=1e-14)
+    U = np.linalg.norm(v[0] - v[1])
+    assert 1.0 * U**2 * ds / 72.0 == pytest.approx(we, rel=1e-12)  # We = rho U^2 d_s / sigma, micro units
+    offset = abs(x[0, 1] - x[1, 1])
+    assert offset / (0.5 * (ds + dl)) == pytest.approx(b, abs=1e-12)  # B, normal to U (along y)
+    # surfaces one spacing apart along x before contact: |dx| = sqrt(S^2 - offset^2) + spacing
+    assert abs(x[1, 0] - x[0, 0]) == pytest.approx(math.sqrt((0.5 * (ds + dl)) ** 2 - offset**2) + sc.numerics.spacing_um)
+    # and the reduced sound speed follows We ('auto': 10 x U, up to 10 m/s)
+    assert sc.material.sound_speed_mps == 10.0 * math.ceil(U - 1e-9)
+
+
+def test_collision_round_trips_through_toml_keeping_auto():
+    sc = preset("binary").with_overrides({"collision.we": 60.0})
+    text = sc.to_toml()
+    assert 'sound_speed_mps = "auto"' in text and "[collision]" in text and "[[drops]]" not in text
+    back = Scenario.from_toml(text)
+    assert back.content_hash() == sc.content_hash() and back.drops == sc.drops
+
+
+@pytest.mark.parametrize("change, field", [({"collision.b": 1.0}, "collision.b"), ({"collision.ratio": 1.5}, "collision.ratio"),
+                                           ({"material.surface_tension_npm": 0.0}, "collision.we"),
+                                           ({"collision.we": -1.0}, "collision.we")])
+def test_bad_collisions_are_refused_naming_the_field(change, field):
+    with pytest.raises(ScenarioError, match=field.replace(".", r"\.")):
+        preset("binary").with_overrides(change)
+
+
+def _outcome(masses, small_counts, centres, impact=(3.0, 0.0, 0.0), small_mass=1000.0):
+    return classify_binary(masses_pg=masses, small_counts=small_counts, centres_um=centres,
+                           small_drop_mass_pg=small_mass, impact_velocity_mps=impact).regime
+
+
+def test_outcome_rule_on_constructed_cases():
+    # one merged drop with two satellites below half the smaller drop's mass
+    assert _outcome([1980.0, 10.0, 10.0], [990, 5, 5], [[0, 0, 0], [50, 0, 0], [-50, 0, 0]]) == "coalescence"
+    # head-on: the smaller drop's half is back on the side it came from (-x): reflexive
+    assert _outcome([1000.0, 1000.0], [950, 50], [[-40, 0, 0], [40, 0, 0]]) == "reflexive separation"
+    # off-centre: the smaller drop has passed the larger along the impact (+x): stretching
+    assert _outcome([1000.0, 1000.0], [950, 50], [[60, 30, 0], [-60, -30, 0]]) == "stretching separation"
+    # with a satellite between them the two heaviest still decide
+    assert _outcome([990.0, 990.0, 20.0], [970, 20, 10], [[80, 0, 0], [-80, 0, 0], [0, 0, 0]]) == \
+        "stretching separation"
+    # nothing holds half the smaller drop: disintegration
+    assert _outcome([400.0, 400.0, 400.0, 400.0, 400.0], [200] * 5, [[0, 0, 0]] * 5) == "disintegration"
+    # exactly half counts as a main drop; the heavier is then L by its smaller share of d_s
+    assert _outcome([500.0, 1500.0], [400, 100], [[-10, 0, 0], [10, 0, 0]]) == "reflexive separation"
+    # the smaller drop's side is read along the impact direction, whichever way it points
+    assert _outcome([1000.0, 1000.0], [950, 50], [[40, 0, 0], [-40, 0, 0]], impact=(-3.0, 0.0, 0.0)) == \
+        "reflexive separation"
