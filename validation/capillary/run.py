@@ -28,6 +28,7 @@ import numpy as np
 
 from lammps_drops.analysis import frames
 from lammps_drops.eos import make_eos
+from lammps_drops.experiments import ashgriz_poo_reflexive_we
 from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import (DIAMETERS_UM, PAPER_CASES, PAPER_PARTICLES, WATER_SUPPORT_SPACINGS, WATER_SURFACE_TENSION_NPM,
                                   preset, water_sound_speed_mps)
@@ -253,12 +254,8 @@ def weber_scenario(we: float, ppd: float, d_small_um: float = 10.0, d_large_um: 
 
 
 def ashgriz_poo_threshold(ratio: float) -> float:
-    """Ashgriz & Poo (1990), reflexive separation of a head-on collision (impact parameter 0):
-    We_c = 3 [7 (1 + D^3)^(2/3) - 4 (1 + D^2)] D (1 + D^3)^2 / (D^6 eta1 + eta2) with
-    D = d_small/d_large and, at zero impact parameter, eta1 = 1, eta2 = D^3.
-    18.7 for equal drops, 24.2 for D = 0.625."""
-    D = ratio
-    return 3 * (7 * (1 + D**3) ** (2 / 3) - 4 * (1 + D * D)) * D * (1 + D**3) ** 2 / (D**6 + D**3)
+    """Ashgriz & Poo's head-on reflexive-separation threshold (lammps_drops.experiments)."""
+    return ashgriz_poo_reflexive_we(ratio)
 
 
 def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.0, ranks: int = 1,
