@@ -19,7 +19,7 @@ import math
 from .eos import make_eos
 from .errors import ScenarioError
 from .geometry import three_drop_layout
-from .scenario import MACH_FACTOR, Collision, Drop, Material, Numerics, RunControl, Scenario
+from .scenario import Collision, Drop, Material, Numerics, RunControl, Scenario, reduced_sound_speed_mps
 
 DIAMETERS_UM = (10.0, 16.0, 30.0)
 PAPER_PARTICLES = 26_656
@@ -64,8 +64,7 @@ def water_sound_speed_mps(drops, sigma_npm: float = WATER_SURFACE_TENSION_NPM) -
     relative speeds, the impact, and the capillary speed of the smallest drop), up to 10 m/s."""
     probe = Material(eos="tait", surface_tension_npm=sigma_npm)
     resolved = [d._validate(f"drops[{i}]") for i, d in enumerate(drops)]  # velocities from towards_um
-    v_ref, _ = Scenario._largest_speed(resolved, probe)
-    return 10.0 * math.ceil(MACH_FACTOR * v_ref / 10.0 - 1e-9)
+    return reduced_sound_speed_mps(Scenario._largest_speed(resolved, probe)[0])
 
 
 def water_material(drops) -> Material:

@@ -71,6 +71,12 @@ def capillary_speed_mps(sigma_npm: float, rho0: float, radius_um: float) -> floa
     return math.sqrt(2.0 * sigma / (rho0 * radius_um))
 
 
+def reduced_sound_speed_mps(largest_speed_mps: float) -> float:
+    """The reduced sound speed (m/s) of ``sound_speed_mps = "auto"`` and the water presets:
+    MACH_FACTOR times the largest expected speed, rounded up to 10 m/s."""
+    return 10.0 * math.ceil(MACH_FACTOR * largest_speed_mps / 10.0 - 1e-9)
+
+
 def _fail(path: str, value, allowed: str):
     raise ScenarioError(f"{path} = {value!r}: {allowed}")
 
@@ -580,7 +586,7 @@ class Scenario:
         object.__setattr__(self, "_sound_auto", mat.sound_speed_mps == "auto")
         if mat.sound_speed_mps == "auto":
             v_ref, _ = self._largest_speed(resolved, mat)
-            mat = dataclasses.replace(mat, sound_speed_mps=10.0 * math.ceil(MACH_FACTOR * v_ref / 10.0 - 1e-9))
+            mat = dataclasses.replace(mat, sound_speed_mps=reduced_sound_speed_mps(v_ref))
         if mat.sound_speed_mps is not None:
             v_ref, why = self._largest_speed(resolved, mat)
             if mat.sound_speed_mps < MACH_FACTOR * v_ref * (1 - 1e-9):  # round-off of |v|
