@@ -4,10 +4,16 @@
     python validation/paper/run.py                 # paper resolution, 1/8 and 4x, sensitivities (hours)
     python validation/paper/run.py --scales 0.125 1 # a subset of the resolution study
     python validation/paper/run.py --tiny          # minutes: checks the study runs, not its physics
+    python validation/paper/run.py --reuse-recorded # run only what results.json has no record of
 
 Regenerates REPORT.md and its figures beside this file (or in --out).  Runs live in --work
 (default runs/paper-study, not in git); a run whose folder already holds a finished,
 analysed run of the same scenario is not run again, so an interrupted study continues.
+Each case runs with the presets' options ("ours") and with the paper's whole scheme (XSPH,
+Eq. 7, and MLS re-initialisation, Eq. 6; eps' = 0.5, and 0.25 at 1 x).  With
+--reuse-recorded, a run whose folder is missing takes the observation results.json recorded
+for it, if the recorded scenario hash is the one it would run (runs/ is not in git; a
+4 x flocculation run takes 35 min on this machine).
 """
 from __future__ import annotations
 
@@ -27,7 +33,7 @@ from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import DIAMETERS_UM, PAPER_PARTICLES, paper_case, preset
 from lammps_drops.rundir import read_manifest
 from lammps_drops.study import NotRun, run_and_analyze
-from lammps_drops.scenario import Drop, Numerics, RunControl, Scenario
+from lammps_drops.scenario import PAPER_SCHEME, Drop, Numerics, RunControl, Scenario
 
 log = logging.getLogger("paper")
 HERE = Path(__file__).resolve().parent
@@ -68,6 +74,22 @@ SENSITIVITY = {
 }
 
 
+#: the schemes each case runs with: the presets' options, and the paper's XSPH + MLS at two eps'
+SCHEMES = {"ours": {}, "paper": PAPER_SCHEME, "paper-eps0.25": {**PAPER_SCHEME, "numerics.xsph_eps": 0.25}}
+SCHEME_LABELS = {"ours": "ours (Shepard, no XSPH)", "paper": "paper's scheme, eps' 0.5",
+                 "paper-eps0.25": "paper's scheme, eps' 0.25"}
+#: eps' = 0.25 beside 0.5 at the paper's resolution only
+SCHEME_SCALES = {"paper-eps0.25": (1.0,)}
+
+
+def case_key(name: str, scale: float, scheme: str = "ours") -> str:
+    return f"{name}@{scale:g}" + ("" if scheme == "ours" else f"@{scheme}")
+
+
+def case_folder(work: Path, name: str, scale: float, scheme: str = "ours") -> Path:
+    return work / (f"{name}-x{scale:g}" + ("" if scheme == "ours" else f"-{scheme}"))
+
+
 def case_scenario(name: str, scale: float, changes: dict | None = None) -> Scenario:
     """A paper case at ``scale`` times the paper's particle count, with optional changes."""
     changes = dict(changes or {})
@@ -105,7 +127,7 @@ def _bridge_time(folder: Path) -> float | None:
     return float(t[hit[0]]) if len(hit) else None
 
 
-def observe(name: str, folder: Path, summary: dict) -> dict:
+def observe(name: str, folder: Path, summary: dict, sc: Scenario) -> dict:
     onsets = [v for v in summary["contact_onset_us"].values() if v is not None]
     m = read_manifest(folder)
     spacing = m["spacing_um"]
@@ -119,7 +141,30 @@ def observe(name: str, folder: Path, summary: dict) -> dict:
             "fragments": summary["fragments"], "satellites": summary["satellites"],
             "particles": summary["particles"], "wall_s": m.get("lammps_wall_s"),
             "analysis_s": m.get("analysis", {}).get("wall_s"), "ranks": m.get("ranks"), "failed": summary.get("failed"),
-            "commit": (m.get("versions", {}).get("git_commit") or "")[:7]}
+            "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "hash": sc.content_hash()}
+
+
+class Record:
+    """What the results.json being replaced recorded, reusable where its scenario hash matches."""
+
+    def __init__(self, path: Path, enabled: bool):
+        self.old = json.loads(path.read_text()) if enabled and path.is_file() else {}
+
+    def case(self, key: str, sc: Scenario) -> dict | None:
+        o = (self.old.get("cases") or {}).get(key)
+        if o and o.get("hash") == sc.content_hash():
+            return {**o, "recorded": True}
+        return None
+
+    def sensitivity(self, label: str, name: str, sc: Scenario) -> str | None:
+        h = (self.old.get("sensitivity_hashes") or {}).get(label, {}).get(name)
+        return self.old["sensitivity"][label][name] if h == sc.content_hash() else None
+
+    def tension(self, sc: Scenario) -> dict | None:
+        for t in self.old.get("tension") or []:
+            if t.get("hash") == sc.content_hash():
+                return {**t, "recorded": True}
+        return None
 
 
 def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: Path, reinit: str,
@@ -132,11 +177,7 @@ def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: 
     tension branch of the EOS then pulls the drop together: its cohesion, if any, shows there."""
     import h5py
 
-    n = int(round(PAPER_PARTICLES * scale * (diameter_um**3 / sum(d**3 for d in DIAMETERS_UM))))
-    sc = Scenario(name=f"resting-{diameter_um:g}", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=diameter_um),),
-                  numerics=Numerics(particles=max(n, 200), reinit_mode=reinit,
-                                    table_rho_min=0.25),
-                  run=RunControl(end_time_us=end_us))
+    sc = tension_scenario(diameter_um, scale, end_us, reinit)
     folder = work / f"resting-{diameter_um:g}-{reinit}-x{scale:g}"
     try:
         summary = run_and_analyze(sc, folder, 1, reuse_only)
@@ -152,7 +193,15 @@ def resting_drop_tension(diameter_um: float, scale: float, end_us: float, work: 
     dp = None if summary.get("failed") else float(np.mean(inner))  # a collapsing drop has no Laplace pressure
     return {"diameter_um": diameter_um, "reinit": reinit, "particles": read_manifest(folder)["particles"],
             "dp_kpa": dp, "dp_spread_kpa": float(np.std(inner)), "sigma_eff_mn_per_m": None if dp is None else dp * R / 2,
-            "laplace_water_kpa": 2 * 72.0 / R, "failed": summary.get("failed")}
+            "laplace_water_kpa": 2 * 72.0 / R, "failed": summary.get("failed"), "hash": sc.content_hash()}
+
+
+def tension_scenario(diameter_um: float, scale: float, end_us: float, reinit: str) -> Scenario:
+    """A resting drop of the paper's model, its share of the paper's particles at ``scale``."""
+    n = int(round(PAPER_PARTICLES * scale * (diameter_um**3 / sum(d**3 for d in DIAMETERS_UM))))
+    return Scenario(name=f"resting-{diameter_um:g}", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=diameter_um),),
+                    numerics=Numerics(particles=max(n, 200), reinit_mode=reinit, table_rho_min=0.25),
+                    run=RunControl(end_time_us=end_us))
 
 
 # ----------------------------------------------------------------------------- report
@@ -215,6 +264,7 @@ def report(res: dict) -> str:
                       f"![{name} snapshots](figures/{name}/snapshots.png)", "",
                       f"![{name} velocity](figures/{name}/velocity.png)", "",
                       f"![{name} time series](figures/{name}/timeseries.png)", ""]
+    L += schemes_section(res)
     L += convergence(res)
     L += discussion(res)
     if res.get("sensitivity"):
@@ -244,6 +294,88 @@ def report(res: dict) -> str:
             L.append(f"| {v:g} | {1000 * (2 * v) ** 2 * 10e-6 / 0.072:.3g} | {1000 * (2 * v) ** 2 * 30e-6 / 0.072:.3g} |")
         L.append("")
     return "\n".join(L)
+
+
+def _observations(name: str, o: dict | None) -> list[tuple[str, str, str, str]]:
+    """(observation, paper's value, ours, agree) rows of one run, as in the per-scale tables."""
+    pc = PAPER[name]
+    if o is None:
+        return []
+    sp = o["speeds"]
+    return [("regime", pc.regime, o["regime"] + (" (failed)" if o["failed"] else ""), "yes" if o["regime"] == pc.regime else "no"),
+            ("first contact (us)", _fmt(pc.contact_us), _fmt(o["contact_us"]), _agree(o["contact_us"], pc.contact_us)),
+            ("bridge (us)", _fmt(pc.bridge_us), _fmt(o["bridge_us"]), _agree(o["bridge_us"], pc.bridge_us)),
+            (f"interior speed at {sp['time_us']:.3g} us", _fmt(pc.interior_mps), _fmt(sp["interior_mps"]),
+             _agree(sp["interior_mps"], pc.interior_mps)),
+            (f"{pc.contact_label} speed, mean", _fmt(pc.contact_mps), _fmt(sp["contact_mps"]),
+             _agree(sp["contact_mps"], pc.contact_mps)),
+            ("fragments, satellites", "ligaments, satellites" if name == "fragmentation" else "-",
+             f"{o['fragments']}, {o['satellites']}", "-"),
+            ("LAMMPS wall time (ranks)", "-", f"{_fmt(o['wall_s'], ' s')} ({o.get('ranks')})", "-")]
+
+
+def schemes_section(res: dict) -> list[str]:
+    """The paper's whole scheme (XSPH + MLS) beside the presets' options, scale by scale."""
+    schemes = [s for s in res.get("schemes", ["ours"]) if any(
+        res["cases"].get(case_key(n, sc, s)) for n in PAPER for sc in res["scales"])]
+    if len(schemes) < 2:
+        return []
+    recorded = sorted({o["commit"] for o in res["cases"].values() if o and o.get("recorded")})
+    L = ["## The paper's whole scheme beside ours", "",
+         "ours: the presets' options (Shepard re-initialisation every 30 steps, no XSPH, delta-SPH 0.1, artificial "
+         "stress 0.2, alpha 0.1).  The paper's scheme: the same with the XSPH correction of its Eq. 7 and the "
+         "first-order MLS re-initialisation of its Eq. 6 (`--scheme paper`; eps' of Eq. 7 is twice Monaghan's "
+         "epsilon, whose usual 0.5 is eps' = 1; the paper gives no value).  'agree' as above: within 50 % of "
+         "the paper's figure, the same regime."
+         + (f"  Cells marked * are observations recorded at commit(s) {', '.join(recorded)} and reused because "
+            "the scenario's content hash is the one this study would run (--reuse-recorded).  The plugin built at "
+            "8053c1a and today's give the presets' options the same state to the last bit (SHA-1 of x, v, rho, "
+            "esph and f after 300 steps of a perturbed two-drop state: 10621d2d98b893bf for both, checked "
+            "2026-12-15)." if recorded else ""), ""]
+    tally = {}
+    for scale in res["scales"]:
+        cols = [s for s in schemes if any(res["cases"].get(case_key(n, scale, s)) for n in PAPER)]
+        if len(cols) < 2:
+            continue
+        L += [f"### At {scale:g} x", "",
+              "| case | observation | paper | " + " | ".join(SCHEME_LABELS[c] for c in cols) + " |",
+              "|---|---|---|" + "---|" * len(cols)]
+        for name in PAPER:
+            per = {c: _observations(name, res["cases"].get(case_key(name, scale, c))) for c in cols}
+            ref = next(rows for rows in per.values() if rows)
+            for k, (label, paper_value, _, _) in enumerate(ref):
+                cells = []
+                for c in cols:
+                    rows = per[c]
+                    if not rows:
+                        cells.append("not run")
+                        continue
+                    star = "*" if res["cases"][case_key(name, scale, c)].get("recorded") else ""
+                    _, _, ours, agree = rows[k]
+                    cells.append(f"{ours}{star}" + (f" ({agree})" if agree != "-" else ""))
+                    if agree != "-":
+                        hit, total = tally.get((c, scale), (0, 0))
+                        tally[(c, scale)] = (hit + (agree == "yes"), total + 1)
+                L.append(f"| {name if k == 0 else ''} | {label} | {paper_value} | " + " | ".join(cells) + " |")
+        L.append("")
+    if tally:
+        L += ["### Which of the paper's observations each scheme reproduces", "",
+              "Count of 'agree' over the regimes, contact and bridge times and the two speeds the paper gives "
+              "(observations it does not give are not counted).", "",
+              "| scheme | " + " | ".join(f"{s:g} x" for s in res["scales"]) + " |", "|---|" + "---|" * len(res["scales"])]
+        for c in schemes:
+            cells = [f"{tally[(c, s)][0]} of {tally[(c, s)][1]}" if (c, s) in tally else "-" for s in res["scales"]]
+            L.append(f"| {SCHEME_LABELS[c]} | " + " | ".join(cells) + " |")
+        L.append("")
+        for scale in res["scales"]:
+            for name, pc in PAPER.items():
+                got = {c: res["cases"].get(case_key(name, scale, c)) for c in schemes}
+                regimes = {c: o["regime"] for c, o in got.items() if o}
+                if len(set(regimes.values())) > 1:
+                    L.append(f"- {name} at {scale:g} x (the paper: {pc.regime}): "
+                             + "; ".join(f"{SCHEME_LABELS[c]} -> {r}" for c, r in regimes.items()) + ".")
+        L.append("")
+    return L
 
 
 def convergence(res: dict) -> list[str]:
@@ -376,6 +508,10 @@ def main(argv=None) -> int:
     p.add_argument("--reuse-only", action="store_true",
                    help="run nothing: report the finished runs in --work, and mark the others 'not run'")
     p.add_argument("--ranks", type=int, default=2, help="MPI ranks of the runs at scale >= 1")
+    p.add_argument("--schemes", nargs="+", choices=list(SCHEMES), default=list(SCHEMES),
+                   help="ours: the presets' options; paper, paper-eps0.25: the paper's XSPH + MLS (eps' 0.25 at 1 x only)")
+    p.add_argument("--reuse-recorded", action="store_true",
+                   help="where a run's folder is missing, take results.json's record of the same scenario (hash)")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "paper-study")
     p.add_argument("--out", type=Path, default=HERE)
     args = p.parse_args(argv)
@@ -388,19 +524,30 @@ def main(argv=None) -> int:
            "commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                                     cwd=HERE).stdout.strip(), "scales": scales, "cases": {}}
     args.work.mkdir(parents=True, exist_ok=True)
-    for scale in scales:
+    record = Record(args.out / "results.json", args.reuse_recorded)
+    res["schemes"] = args.schemes
+    # scale by scale, the finest last: an interrupted study has the cheap comparisons first
+    for scale, scheme in [(sc_, sch) for sc_ in scales for sch in args.schemes]:
+        if scheme in SCHEME_SCALES and (args.tiny or scale not in SCHEME_SCALES[scheme]):  # tiny: ours, paper
+            continue
         for name in PAPER:
-            sc = case_scenario(name, scale)
+            sc = case_scenario(name, scale, SCHEMES[scheme])
             if end.get(name):
                 sc = sc.with_overrides({"run.end_time_us": end[name]})
-            folder = args.work / f"{name}-x{scale:g}"
+            folder = case_folder(args.work, name, scale, scheme)
+            key = case_key(name, scale, scheme)
+            old = record.case(key, sc) if not (folder / "manifest.json").is_file() else None
+            if old is not None:
+                log.info("%s: the observation recorded at %s (same scenario hash)", key, old["commit"])
+                res["cases"][key] = old
+                continue
             try:
                 summary = run_and_analyze(sc, folder, args.ranks if scale >= 1 else 1, args.reuse_only)
             except NotRun:
-                res["cases"][f"{name}@{scale:g}"] = None
+                res["cases"][key] = None
                 continue
-            res["cases"][f"{name}@{scale:g}"] = observe(name, folder, summary)
-            if scale == 1.0:
+            res["cases"][key] = observe(name, folder, summary, sc)
+            if scale == 1.0 and scheme == "ours":
                 fig = args.out / "figures" / name
                 fig.mkdir(parents=True, exist_ok=True)
                 for png in (folder / "figures").glob("*.png"):
@@ -409,25 +556,42 @@ def main(argv=None) -> int:
         s_scale = min(scales)
         res["sensitivity_scale"] = s_scale
         res["sensitivity"] = {}
+        res["sensitivity_hashes"] = {}
         items = list(SENSITIVITY.items())[:2] if args.tiny else SENSITIVITY.items()
         for label, change in [("presets as they are", {})] + list(items):
-            row = {}
+            row, hashes = {}, {}
             for name in PAPER:
                 sc = case_scenario(name, s_scale, change)
                 if end.get(name):
                     sc = sc.with_overrides({"run.end_time_us": end[name]})
+                hashes[name] = sc.content_hash()
                 slug = label.replace(" ", "_").replace(".", "p")
+                folder = args.work / f"sens-{name}-{slug}-x{s_scale:g}"
+                old = record.sensitivity(label, name, sc) if not (folder / "manifest.json").is_file() else None
+                if old is not None:
+                    row[name] = old
+                    res["recorded_parts"] = sorted(set(res.get("recorded_parts", [])) | {"sensitivity"})
+                    continue
                 try:
-                    summary = run_and_analyze(sc, args.work / f"sens-{name}-{slug}-x{s_scale:g}", 1, args.reuse_only)
+                    summary = run_and_analyze(sc, folder, 1, args.reuse_only)
                 except NotRun:
                     row[name] = "not run"
                     continue
                 row[name] = summary["regime"] + (" (failed)" if summary.get("failed") else "")
             res["sensitivity"][label] = row
-    res["tension"] = [] if args.no_tension else [resting_drop_tension(d, min(scales) if args.tiny else 1.0, 0.05 if args.tiny else 0.2,
-                                           args.work, reinit, args.reuse_only)
-                                      for reinit in ("shepard", "sum") for d in DIAMETERS_UM]
-    res["tension"] = [t for t in res["tension"] if t is not None]
+            res["sensitivity_hashes"][label] = hashes
+    res["tension"] = []
+    t_scale, t_end = (min(scales), 0.05) if args.tiny else (1.0, 0.2)
+    for reinit in ([] if args.no_tension else ("shepard", "sum")):
+        for d in DIAMETERS_UM:
+            folder = args.work / f"resting-{d:g}-{reinit}-x{t_scale:g}"
+            old = (record.tension(tension_scenario(d, t_scale, t_end, reinit))
+                   if not (folder / "manifest.json").is_file() else None)
+            t = old or resting_drop_tension(d, t_scale, t_end, args.work, reinit, args.reuse_only)
+            if t is not None:
+                res["tension"].append(t)
+    if any(t.get("recorded") for t in res["tension"]):
+        res["recorded_parts"] = sorted(set(res.get("recorded_parts", [])) | {"tension"})
     res["wall_s"] = time.perf_counter() - t0
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out / "REPORT.md", report(res))
