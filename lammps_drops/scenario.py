@@ -550,7 +550,7 @@ class Scenario:
         if isinstance(drops, Drop):
             drops = (drops,)
         if not isinstance(drops, (list, tuple)) or not drops:
-            _fail("drops", drops, "must be a non-empty list of drops")
+            _fail("drops", drops, "must be a non-empty list of drops, or give a collision instead")
         resolved = []
         for i, d in enumerate(drops):
             if isinstance(d, dict):
