@@ -141,6 +141,7 @@ def _versions() -> dict:
         except md.PackageNotFoundError:
             v[pkg] = None
     v["git_commit"] = _git_commit()
+    v["git_dirty"] = _git_dirty()  # the commit alone does not name the code when the tree was changed
     return v
 
 
@@ -151,5 +152,17 @@ def _git_commit() -> str | None:
         r = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
                            cwd=Path(__file__).resolve().parent)
         return r.stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _git_dirty() -> bool | None:
+    """Whether the checkout lammps_drops runs from has uncommitted changes to tracked files."""
+    import subprocess
+
+    try:
+        r = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True,
+                           timeout=5, cwd=Path(__file__).resolve().parent)
+        return bool(r.stdout.strip()) if r.returncode == 0 else None
     except (OSError, subprocess.SubprocessError):
         return None

@@ -374,7 +374,12 @@ def schemes_section(res: dict) -> list[str]:
                 if len(set(regimes.values())) > 1:
                     L.append(f"- {name} at {scale:g} x (the paper: {pc.regime}): "
                              + "; ".join(f"{SCHEME_LABELS[c]} -> {r}" for c, r in regimes.items()) + ".")
-        L.append("")
+                elif regimes and next(iter(regimes.values())) != pc.regime:
+                    L.append(f"- {name} at {scale:g} x: every scheme run gives {next(iter(regimes.values()))}, "
+                             f"the paper {pc.regime}: the full scheme does not recover it at this resolution.")
+        L += ["- Wall times compare only within a column, and only between rows made in one session: the cells "
+              "marked * were timed in other sessions, and the paper's scheme ran at 1 x and 4 x while other "
+              "work shared the 2 cores.", ""]
     return L
 
 
