@@ -130,13 +130,15 @@ def figure(res: dict, path: Path) -> None:
 
     marker = {"coalescence": ("o", "C0"), "reflexive separation": ("s", "C3"), "stretching separation": ("^", "C2"),
               "disintegration": ("x", "k"), "failed": ("X", "0.5")}
+    label = {"failed": "stopped (Mach > 0.3 or density out of the table)"}
     fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
     seen = set()
     for k, t in enumerate(res["thresholds"]):
         y = t["ratio"] + 0.02 * (k % 3 - 1) * (len(res["ppds"]) > 1)
         for r in t["runs"]:
             m, c = marker[r["outcome"]]
-            ax.plot(r["we"], y, m, color=c, ms=8, label=r["outcome"] if r["outcome"] not in seen else None)
+            ax.plot(r["we"], y, m, color=c, ms=8,
+                    label=label.get(r["outcome"], r["outcome"]) if r["outcome"] not in seen else None)
             seen.add(r["outcome"])
         if t["bracket"]:
             ax.plot(t["bracket"], [y, y], "-", color="0.3", lw=3, alpha=0.5,
@@ -147,8 +149,16 @@ def figure(res: dict, path: Path) -> None:
         ax.plot([we, we], [ratio - 0.08, ratio + 0.08], "k--", lw=1.5,
                 label="Ashgriz & Poo (1990), water, Oh ~ 0.003" if "ap" not in seen else None)
         seen.add("ap")
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    across = ", ".join(f"{p:g}" for p in res["ppds"])
     ax.set(xscale="log", xlabel="We = rho U^2 d_s / sigma", ylabel="size ratio d_s / d_l", ylim=(0.3, 1.2),
-           title="Head-on collisions of 300 um water drops: outcome against We")
+           title=f"Head-on collisions of 300 um water drops: outcome against We\n({across} particles across the smaller drop)")
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    lo, hi = min(ax.get_xlim()[0], 5.0), max(ax.get_xlim()[1], 100.0)  # the experiments' range at least
+    ax.set_xticks([t for t in (2, 5, 10, 20, 50, 100, 200, 500) if lo <= t <= hi])
+    ax.set_xlim(lo, hi)
     ax.legend(fontsize=7, loc="lower right")
     ax.grid(alpha=0.3, which="both")
     save_png(fig, path)
@@ -173,10 +183,11 @@ def report(res: dict) -> str:
          "on the side it came from).  Oh = mu / sqrt(rho sigma d_s): water's, and the run's effective one with "
          "the artificial viscosity alpha h c0 / 10 added (`summary.json`).", "",
          "Ashgriz & Poo's threshold is for water drops in air with Oh about 0.003; viscosity raises it, so "
-         "a run whose effective Oh is several times water's should separate only above it.", ""]
+         "a run whose effective Oh is several times water's should separate only above it.  A run that stops "
+         "(Mach above 0.3) stopped between two dumps: its table row shows its last dumped frame.", ""]
     for t in res["thresholds"]:
         L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", "",
-              "| We | U (m/s) | outcome | fragments (satellites) | Mach max | Oh water | Oh effective | particles | wall |",
+              "| We | U (m/s) | outcome | fragments (satellites) | Mach max in the dumps | Oh water | Oh effective | particles | wall |",
               "|---|---|---|---|---|---|---|---|---|"]
         for r in t["runs"]:
             out = r["outcome"] + (f" ({r['failed'][:90]})" if r["failed"] else "")

@@ -272,12 +272,12 @@ void PairSPHTabEOS::check_limits(int nlocal)
   if (mach_max > 0.0 && all[1].value > mach_max) {
     if (comm->me == all[1].rank)
       error->one(FLERR,
-                 "sph/tabeos: Mach number {:.3g} > {} at atom {} (|v| = {:.5g} m/s, c_ref = {:.5g} m/s) at step {} "
+                 "sph/tabeos: Mach number {:.4g} > {} at atom {} (|v| = {:.5g} m/s, c_ref = {:.5g} m/s) at step {} "
                  "(t = {:.6g} us): the flow is no longer weakly compressible; raise material.sound_speed_mps "
                  "(or numerics.mach_limit, knowingly)",
                  all[1].value, mach_max, atom->tag[worst[1]], speed_of(worst[1]), c_ref, update->ntimestep,
                  update->atime + (update->ntimestep - update->atimestep) * update->dt);
-    error->all(FLERR, "sph/tabeos: Mach number {:.3g} > {}: the flow is no longer weakly compressible",
+    error->all(FLERR, "sph/tabeos: Mach number {:.4g} > {}: the flow is no longer weakly compressible",
                all[1].value, mach_max);
   }
 }
