@@ -3,17 +3,16 @@ drop (or by speed), the time in us and in the paper's ms on each frame.
 
 Rendered with matplotlib's animation module (already a dependency, and the figures' look):
 MP4 through ffmpeg when ffmpeg is installed, else an animated GIF through Pillow, which
-matplotlib itself depends on.  Written atomically: a temporary file, then a rename.
+matplotlib itself depends on.  Written atomically (io.atomic.atomic_path).
 """
 from __future__ import annotations
 
 import logging
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ..io.atomic import atomic_path
 from .figures import DROP_COLOURS, _limits, _marker_area, _plt, _time_label
 
 log = logging.getLogger(__name__)
@@ -64,17 +63,10 @@ def write_movie(universe, fig_dir: Path, n_drops: int, spacing_um: float, title:
         path, writer = fig_dir / "collision.mp4", animation.FFMpegWriter(fps=FPS, bitrate=2400)
     else:
         path, writer = fig_dir / "collision.gif", animation.PillowWriter(fps=FPS)
-    fd, tmp = tempfile.mkstemp(dir=fig_dir, prefix=".movie-", suffix=path.suffix)
-    os.close(fd)
     try:
-        anim.save(tmp, writer=writer, dpi=90)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would hide it from the group
-        os.replace(tmp, path)
+        with atomic_path(path, keep_suffix=True) as tmp:
+            anim.save(str(tmp), writer=writer, dpi=90)
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
         plt.close(fig)
     log.info("wrote %s (%d frames, %s)", path, n, "ffmpeg" if path.suffix == ".mp4" else "Pillow")
     return path

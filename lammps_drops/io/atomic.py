@@ -12,11 +12,14 @@ from pathlib import Path
 
 
 @contextlib.contextmanager
-def atomic_path(path: str | os.PathLike):
-    """Yield a temporary path beside ``path``; on success it is renamed onto ``path``."""
+def atomic_path(path: str | os.PathLike, keep_suffix: bool = False):
+    """Yield a temporary path beside ``path``; on success it is renamed onto ``path``.  With
+    ``keep_suffix`` the temporary name ends in ``path``'s suffix too (for writers that choose the
+    format by it, as matplotlib's animation writers do)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp" + (path.suffix if keep_suffix else ""),
+                               dir=path.parent)
     os.close(fd)
     umask = os.umask(0)
     os.umask(umask)
