@@ -19,7 +19,8 @@ import math
 from .eos import make_eos
 from .errors import ScenarioError
 from .geometry import three_drop_layout
-from .scenario import Collision, Drop, Material, Numerics, RunControl, Scenario, reduced_sound_speed_mps
+from .scenario import (Collision, Drop, Material, Numerics, RunControl, Scenario, capillary_time_us,
+                       reduced_sound_speed_mps)
 
 DIAMETERS_UM = (10.0, 16.0, 30.0)
 PAPER_PARTICLES = 26_656
@@ -88,7 +89,7 @@ def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_
     shifting 2 (see BINARY_ALPHA); the spacing is d_s / ``particles_across``,
     fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it."""
     ds = ratio * diameter_large_um
-    t_cap = math.sqrt(1.0 * ds**3 / (WATER_SURFACE_TENSION_NPM * 1e3))  # us: rho0 1 pg/um^3, sigma in pg/us^2
+    t_cap = capillary_time_us(WATER_SURFACE_TENSION_NPM, make_eos("tait").rho0, ds)
     return Scenario(
         name=name,
         description=(f"two water drops ({diameter_large_um:g} um, ratio {ratio:g}) at We = {we:g}, B = {b:g}; "

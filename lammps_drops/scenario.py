@@ -71,6 +71,13 @@ def capillary_speed_mps(sigma_npm: float, rho0: float, radius_um: float) -> floa
     return math.sqrt(2.0 * sigma / (rho0 * radius_um))
 
 
+def capillary_time_us(sigma_npm: float, rho0: float, diameter_um: float) -> float:
+    """sqrt(rho0 d^3 / sigma) (us), the time scale of a drop's capillary motion; sigma in N/m,
+    rho0 in pg/um^3 (Ashgriz & Poo's and Qian & Law's time unit, with d the smaller drop)."""
+    sigma = convert(sigma_npm, "surface_tension", "pg/us^2", frm="N/m")
+    return math.sqrt(rho0 * diameter_um**3 / sigma)
+
+
 def reduced_sound_speed_mps(largest_speed_mps: float) -> float:
     """The reduced sound speed (m/s) of ``sound_speed_mps = "auto"`` and the water presets:
     MACH_FACTOR times the largest expected speed, rounded up to 10 m/s."""

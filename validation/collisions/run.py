@@ -37,6 +37,7 @@ from lammps_drops.experiments import ashgriz_poo_reflexive_we
 from lammps_drops.io import atomic_write_text
 from lammps_drops.presets import binary
 from lammps_drops.rundir import read_manifest
+from lammps_drops.scenario import capillary_time_us
 from lammps_drops.study import NotRun, run_and_analyze
 
 log = logging.getLogger("collisions")
@@ -52,8 +53,7 @@ SEPARATED = ("reflexive separation", "stretching separation", "disintegration")
 def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | None = None):
     sc = binary(we=we, b=0.0, ratio=ratio, particles_across=ppd, name=f"headon-r{ratio:g}-we{we:.4g}-ppd{ppd:g}")
     if end_capillary_times is not None:
-        ds = ratio * sc.collision.diameter_large_um
-        t_cap = math.sqrt(ds**3 / 72.0)  # us: rho0 1 pg/um^3, sigma 72 pg/us^2
+        t_cap = capillary_time_us(sc.material.surface_tension_npm, sc.eos().rho0, sc.drops[0].diameter_um)
         sc = sc.with_overrides({"run.end_time_us": end_capillary_times * t_cap})
     return sc
 
