@@ -92,7 +92,9 @@ def test_the_shift_is_along_the_surface_where_the_surface_is_near(tmp_path):
     near = lam["surface"] > 0
     c = -p.x_um[near] / np.linalg.norm(p.x_um[near], axis=1)[:, None]  # inward radial, ~ the normal
     radial = np.abs(np.einsum("ij,ij->i", lam["shift"][near], c))
-    # the normal is the colour gradient's direction, close to radial: the radial part is small
+    # the normal is the colour gradient's direction, close to radial: the radial part is small.
+    # Measured: median radial fraction 0.138-0.146 (seeds 3-5); without the projection the same
+    # particles' shift is 0.964 radial.  0.3 lies between, with room both ways
     assert np.median(radial / np.maximum(np.linalg.norm(lam["shift"][near], axis=1), 1e-300)) < 0.3
     assert np.max(np.abs(lam["shift"][~near])) > 0  # inside a jittered drop something shifts
 
