@@ -25,6 +25,14 @@ log = logging.getLogger(__name__)
 MLS_MIN_PIVOT = 1e-3
 
 
+def pair_geometry(x, pairs: PairList):
+    """(d, rsq, r) of the pair list: r_ij = x_i - x_j, |r_ij|^2, |r_ij|; computed once per state and
+    shared by the rates, the XSPH correction and the shift (the reference solver's step)."""
+    d = x[pairs.i] - x[pairs.j]
+    rsq = np.einsum("ij,ij->i", d, d)
+    return d, rsq, np.sqrt(rsq)
+
+
 @dataclass
 class PerAtomEOS:
     """P (kPa), c (m/s), P/rho^2 and the artificial-stress factor R of every atom."""
@@ -54,20 +62,21 @@ class Rates:
         #: atoms the MLS re-initialisation left to Shepard since the start (LAMMPS: compute pair)
         self.mls_fallbacks = 0
 
-    def shift(self, x, rho, mass, pairs: PairList, dt_us: float):
-        """(dr (um), flags): the particle shift of this state (reference/shifting.py)."""
+    def shift(self, x, rho, mass, pairs: PairList, dt_us: float, geom=None):
+        """(dr (um), flags): the particle shift of this state (reference/shifting.py); ``geom``
+        the state's pair_geometry, if already computed."""
         from .shifting import shift
 
         o = self.opt
         return shift(x, rho, mass, pairs, self.kernel, self.H, self.h, o.shift_coeff, o.shift_uref_mps, dt_us,
-                     o.shift_threshold, o.shift_dp_um)
+                     o.shift_threshold, o.shift_dp_um, geom=geom)
 
-    def xsph_correction(self, x, vest, rho, mass, pairs: PairList) -> np.ndarray:
+    def xsph_correction(self, x, vest, rho, mass, pairs: PairList, geom=None) -> np.ndarray:
         """The paper's Eq. 7 (um/us): dv_i = (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij with
         rho_ij = (rho_i + rho_j)/2, over the velocities the evaluation saw."""
         i, j = pairs.i, pairs.j
-        d = x[i] - x[j]
-        w = self.kernel.w(np.sqrt(np.einsum("ij,ij->i", d, d)), self.H)
+        _, _, r = pair_geometry(x, pairs) if geom is None else geom
+        w = self.kernel.w(r, self.H)
         k = self.opt.xsph_eps * w / (rho[i] + rho[j])
         dv = vest[j] - vest[i]
         buf, on_i, on_j = pairs.buffer(3)
@@ -126,14 +135,13 @@ class Rates:
         return rho_sum / (sums[:, 1] + vol * self.w0)
 
     # ------------------------------------------------------------------ the rates
-    def evaluate(self, x, vest, rho, esph, mass, pairs: PairList, ids=None):
-        """(f (n,3), drho (n,), desph (n,), PerAtomEOS) for positions x, velocity estimates vest."""
+    def evaluate(self, x, vest, rho, esph, mass, pairs: PairList, ids=None, geom=None):
+        """(f (n,3), drho (n,), desph (n,), PerAtomEOS) for positions x, velocity estimates vest;
+        ``geom`` the state's pair_geometry, if already computed."""
         opt = self.opt
         at = self.per_atom_eos(rho, esph, mass, ids)
         i, j = pairs.i, pairs.j
-        d = x[i] - x[j]
-        rsq = np.einsum("ij,ij->i", d, d)
-        r = np.sqrt(rsq)
+        d, rsq, r = pair_geometry(x, pairs) if geom is None else geom
         F = self.kernel.f(r, self.H)
         mi, mj = mass[i], mass[j]
         rhoi, rhoj = rho[i], rho[j]

@@ -22,12 +22,13 @@ RAMP = 0.1
 SCAN_COS = float(np.cos(np.radians(50.0)))
 
 
-def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp: float):
+def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp: float, geom=None):
     """(g, n, flags, lam): the shifting gradient, outward normals (0 off the candidates), flags
     (0 inside, 1 near the surface, 2 at it) and the smallest eigenvalue of B per atom."""
+    from .rates import pair_geometry
+
     i, j = pairs.i, pairs.j
-    d = x[i] - x[j]
-    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    d, _, r = pair_geometry(x, pairs) if geom is None else geom  # geom: the state's, if computed
     F, W = kernel.f(r, H), kernel.w(r, H)
     fw = W / float(kernel.w(dp, H))
     corr = 1.0 + TENSILE_R * (fw * fw) ** 2
@@ -58,9 +59,9 @@ def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp
 
 
 def shift(x, rho, mass, pairs: PairList, kernel, H: float, h: float, coeff: float, u_ref: float, dt: float,
-          threshold: float, dp: float):
+          threshold: float, dp: float, geom=None):
     """(dr (um), flags) of one evaluation."""
-    g, n, flags, lam = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp)
+    g, n, flags, lam = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp, geom)
     dr = -coeff * h * u_ref * dt * g
     t = np.clip((threshold - lam) / RAMP, 0.0, 1.0)
     w = t * t * (3.0 - 2.0 * t)

@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import ReferenceRunError
 from .neighbours import PairList
 from .options import PairOptions
-from .rates import PerAtomEOS, Rates
+from .rates import PerAtomEOS, Rates, pair_geometry
 
 log = logging.getLogger(__name__)
 
@@ -90,12 +90,13 @@ class Solver:
         s = self.state
         if reinit:
             s.rho = self.rates.summed_density(s.x, s.rho, s.mass, self.pairs)
+        geom = pair_geometry(s.x, self.pairs)  # once per state, for the rates, XSPH and the shift
         s.f, s.drho, s.desph, s.eos_values = self.rates.evaluate(s.x, s.vest, s.rho, s.esph, s.mass,
-                                                                 self.pairs, s.ids)
+                                                                 self.pairs, s.ids, geom=geom)
         if self.options.xsph_eps:
-            s.xsph = self.rates.xsph_correction(s.x, s.vest, s.rho, s.mass, self.pairs)
+            s.xsph = self.rates.xsph_correction(s.x, s.vest, s.rho, s.mass, self.pairs, geom=geom)
         if self.options.shift_coeff:
-            s.shift = self.rates.shift(s.x, s.rho, s.mass, self.pairs, self.dt)[0]
+            s.shift = self.rates.shift(s.x, s.rho, s.mass, self.pairs, self.dt, geom=geom)[0]
 
     def step(self) -> None:
         if not self._set_up:
