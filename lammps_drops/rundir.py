@@ -145,24 +145,24 @@ def _versions() -> dict:
     return v
 
 
-def _git_commit() -> str | None:
+def _git(*args: str) -> str | None:
+    """stdout of a git command in the checkout lammps_drops runs from, or None (no git, not a checkout)."""
     import subprocess
 
     try:
-        r = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
+        r = subprocess.run(["git", *args], capture_output=True, text=True, timeout=5,
                            cwd=Path(__file__).resolve().parent)
-        return r.stdout.strip() or None
     except (OSError, subprocess.SubprocessError):
         return None
+    return r.stdout if r.returncode == 0 else None
+
+
+def _git_commit() -> str | None:
+    out = _git("rev-parse", "HEAD")
+    return out.strip() or None if out is not None else None
 
 
 def _git_dirty() -> bool | None:
-    """Whether the checkout lammps_drops runs from has uncommitted changes to tracked files."""
-    import subprocess
-
-    try:
-        r = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True,
-                           timeout=5, cwd=Path(__file__).resolve().parent)
-        return bool(r.stdout.strip()) if r.returncode == 0 else None
-    except (OSError, subprocess.SubprocessError):
-        return None
+    """Whether that checkout has uncommitted changes to tracked files."""
+    out = _git("status", "--porcelain", "--untracked-files=no")
+    return None if out is None else bool(out.strip())
