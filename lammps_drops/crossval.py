@@ -70,7 +70,7 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
     if opt.delta:
         words += ["delta", repr(opt.delta)]
     if opt.tension:
-        words += ["tension", repr(opt.tension)]
+        words += ["tension", repr(opt.tension), opt.tension_model]
     if opt.reinit_every:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
     if opt.xsph_eps:

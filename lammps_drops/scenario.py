@@ -37,6 +37,8 @@ KERNELS = ("cubic", "lucy", "wendland")
 #: "mls": the first-order moving-least-squares kernel of the paper's Eq. 6 (Shepard where its
 #: moment matrix is ill-conditioned)
 REINIT_MODES = ("shepard", "sum", "mls")
+#: the surface force models of pair sph/tabeos's ``tension`` (docs/equations.md, "Surface tension")
+TENSION_MODELS = ("layer", "reliable")
 #: the paper's whole scheme (Eqs. 6 and 7) as overrides of any scenario: XSPH with eps' = 0.5
 #: and MLS re-initialisation (``--scheme paper`` on the command line)
 PAPER_SCHEME = {"numerics.xsph_eps": 0.5, "numerics.reinit_mode": "mls"}
@@ -361,6 +363,10 @@ class Numerics:
     correction), only along the surface where the smallest eigenvalue of the kernel's moment matrix
     is below ``surface_threshold`` (1 inside the liquid, about 0.5 at a free surface);
     positions only, so mass and momentum are unchanged.
+    ``tension_model``: the surface force with surface tension (docs/equations.md): "layer"
+    (default: the curvature carried to every particle with a colour gradient, so the force fades
+    into the liquid; an oscillating drop loses energy) or "reliable" (the force on the particles
+    with a reliable normal only, as before 2026-12-15; an oscillating drop gains energy).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -386,6 +392,7 @@ class Numerics:
     xsph_eps: float = 0.0
     shifting: float = 0.0
     surface_threshold: float = 0.95
+    tension_model: str = "layer"
     astress_eps: float = 0.2
     astress_n: float = 4.0
     delta: float = 0.1
@@ -412,6 +419,7 @@ class Numerics:
         d["xsph_eps"] = _num(f"{path}.xsph_eps", self.xsph_eps, ge=0, le=2.0)
         d["shifting"] = _num(f"{path}.shifting", self.shifting, ge=0, le=20.0)
         d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
+        d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
         d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
@@ -905,6 +913,9 @@ class Scenario:
             d["numerics"].pop("surface_threshold", None)
         if not d["material"].get("surface_tension_npm"):
             d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
+            d["numerics"].pop("tension_model", None)
+        # with surface tension the model is always hashed: runs made before it existed used "reliable"
+        # and must not be taken for "layer" runs
         d.pop("description", None)
         return d
 

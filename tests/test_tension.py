@@ -25,7 +25,7 @@ def _at_rest(x, spacing_um=1.0):
                        mass_pg=spacing_um**3, rho=np.ones(n), e=np.zeros(n), spacing_um=spacing_um)
 
 
-def _by_hand(x, V, H, sigma):
+def _by_hand(x, V, H, sigma, model="layer"):
     """The equations of docs/equations.md ("Surface tension") with plain loops over all pairs."""
     k = make_kernel("cubic")
     n = len(x)
@@ -39,7 +39,8 @@ def _by_hand(x, V, H, sigma):
     mag = np.linalg.norm(cn, axis=1)
     reliable = mag * h > 0.1
     nh = np.where(reliable[:, None], cn / np.where(mag > 0, mag, 1)[:, None], 0.0)
-    force, energy = np.zeros((n, 3)), 0.0
+    kappa, has = np.zeros(n), np.zeros(n, dtype=bool)
+    energy = 0.0
     for i in range(n):
         energy += 2 * sigma * V[i] * mag[i]
         if not reliable[i]:
@@ -54,8 +55,16 @@ def _by_hand(x, V, H, sigma):
             G += V[j] * F * np.outer(d, nh[j] - nh[i])
         if abs(np.linalg.det(B)) <= 1e-3 * np.trace(B) ** 3:
             continue  # the neighbours do not span 3-D: no curvature
-        kappa = min(max(-np.trace(np.linalg.solve(B, G)), -2 / h), 2 / h)
-        force[i] = 2 * sigma * V[i] * kappa * cn[i]
+        kappa[i] = min(max(-np.trace(np.linalg.solve(B, G)), -2 / h), 2 / h)
+        has[i] = True
+    if model == "layer":  # the Shepard average of the curvatures there are, at every particle
+        kbar = np.zeros(n)
+        for i in range(n):
+            w = np.array([float(k.w(np.array([np.linalg.norm(x[i] - x[j])]), H)[0]) for j in range(n)])
+            num, den = np.sum((V * w * kappa)[has]), np.sum((V * w)[has])
+            kbar[i] = num / den if den > 0 else 0.0
+        kappa = kbar
+    force = 2 * sigma * (V * kappa)[:, None] * cn
     return force, energy
 
 
@@ -70,12 +79,16 @@ def cap():
     return x + rng.uniform(-0.1, 0.1, x.shape)
 
 
-def test_csf_force_by_hand_in_both_engines(tmp_path, cap):
+@pytest.mark.parametrize("model", ["layer", "reliable"])
+def test_csf_force_by_hand_in_both_engines(tmp_path, cap, model):
     H, sigma = 2.6, 72.0
     p = _at_rest(cap)
-    opt = PairOptions(support_um=H, kernel="cubic", tension=sigma, rho_min=0.5, rho_max=1.5)
-    force, energy = _by_hand(cap, np.ones(len(cap)), H, sigma)
+    opt = PairOptions(support_um=H, kernel="cubic", tension=sigma, tension_model=model, rho_min=0.5, rho_max=1.5)
+    force, energy = _by_hand(cap, np.ones(len(cap)), H, sigma, model)
     assert np.abs(force).max() > 10.0 and energy > 0  # a real force on a curved cap
+    if model == "layer":  # it acts on particles the reliable model leaves alone
+        reliable_force = _by_hand(cap, np.ones(len(cap)), H, sigma, "reliable")[0]
+        assert np.count_nonzero(np.linalg.norm(force, axis=1)) > np.count_nonzero(np.linalg.norm(reliable_force, axis=1))
     lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
     ref = cv.reference_evaluation(p, opt, make_eos("paper"))
     scale = np.abs(force).max()

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import ScenarioError
-from ..scenario import REINIT_MODES
+from ..scenario import REINIT_MODES, TENSION_MODELS
 from .kernels import KERNELS
 
 
@@ -20,6 +20,7 @@ class PairOptions:
     astress_eps, astress_n, astress_dp_um   artificial stress (``astress``)
     delta            delta-SPH coefficient (``delta``)
     tension          CSF surface tension (``tension``), pg/us^2 = mN/m
+    tension_model    its force model, layer | reliable (docs/equations.md)
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
@@ -37,6 +38,7 @@ class PairOptions:
     astress_dp_um: float = 0.0
     delta: float = 0.0
     tension: float = 0.0
+    tension_model: str = "layer"
     reinit_every: int = 0
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
@@ -65,6 +67,8 @@ class PairOptions:
         if self.shift_coeff < 0 or not (self.shift_uref_mps > 0 and 0 < self.shift_threshold <= 1 and self.shift_dp_um > 0):
             bad("shift", (self.shift_coeff, self.shift_uref_mps, self.shift_threshold, self.shift_dp_um),
                 "needs A >= 0, U > 0, 0 < THRESHOLD <= 1, DP > 0")
+        if self.tension_model not in TENSION_MODELS:
+            bad("tension_model", self.tension_model, f"allowed: {', '.join(TENSION_MODELS)}")
         if self.reinit_every < 0:
             bad("reinit_every", self.reinit_every, "must be >= 0 steps")
         if self.reinit_mode not in REINIT_MODES:
@@ -79,7 +83,8 @@ class PairOptions:
         if num.pair_style == "tabeos":
             return cls(support_um=num.support_um, kernel=num.kernel, alpha=num.alpha, beta=num.beta,
                        mu=mat.viscosity_mpas, astress_eps=num.astress_eps, astress_n=num.astress_n,
-                       astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension, reinit_every=num.reinit_every,
+                       astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension,
+                       tension_model=num.tension_model, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
                        shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,
                        shift_dp_um=num.spacing_um, **table)

@@ -186,7 +186,9 @@ class Rates:
         f = sums[:, :3]
         if opt.tension:
             # CSF acts on each particle, not on pairs: added after the pair sums, as in the plugin
-            fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension)
+            W = self.kernel.w(r, self.H) if opt.tension_model == "layer" else None
+            fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension, model=opt.tension_model,
+                                          W=W, w0=self.w0)
             f = f + fs
         return f, sums[:, 3], sums[:, 4], at
 

@@ -13,7 +13,15 @@ smoothing length:
                                                    the neighbours lie on one side (2/R on a sphere)
     f_i     = lambda sigma V_i kappa_i n_i         the force, lambda = 2 at a free surface
 
-(kappa_i = 0 where N_i = 0 or det B_i <= 1e-3 tr(B_i)^3, and |kappa_i| <= 2/h.)  lambda = 2: particles fill only the
+(kappa_i = 0 where N_i = 0 or det B_i <= 1e-3 tr(B_i)^3, and |kappa_i| <= 2/h.)  With ``layer`` (the
+model "layer", docs/equations.md), the curvature is carried to every particle as a Shepard average
+over the particles that have one, K_i = 1 where kappa_i was computed (j = i included):
+
+    kbar_i  = sum_j V_j W_ij K_j kappa_j / sum_j V_j W_ij K_j     (0 where no neighbour has one)
+    f_i     = lambda sigma V_i kbar_i n_i                          for every particle, N_i or not
+
+so that the force fades with |n_i| into the liquid instead of switching off at the threshold.
+lambda = 2: particles fill only the
 liquid side of the smoothed interface, on which the colour falls from 1 to 1/2, so |n|
 integrates across it to 1/2, not 1; with the symmetric SPH pressure gradient, which at a free
 surface gives 2 P n_i, a resting drop then balances where P = sigma kappa.  The surface energy
@@ -32,16 +40,20 @@ FREE_SURFACE_FACTOR = 2.0
 CURV_MIN_DET = 1e-3
 
 
-def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float) -> tuple[np.ndarray, float, dict]:
+
+
+def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer") -> tuple[np.ndarray, float, dict]:
     """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
     d = x[pairs.i] - x[pairs.j]
-    F = kernel.f(np.sqrt(np.einsum("ij,ij->i", d, d)), H)
-    return csf(pairs, d, F, mass / rho, kernel.smoothing_length(H), sigma)
+    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    return csf(pairs, d, kernel.f(r, H), mass / rho, kernel.smoothing_length(H), sigma, model=model,
+               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)))
 
 
-def csf(pairs, d, F, V, h: float, sigma: float) -> tuple[np.ndarray, float, dict]:
+def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0) -> tuple[np.ndarray, float, dict]:
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
-    geometry the rates already have: d = x_i - x_j and F_ij for each pair, V = m/rho (um^3), h (um)."""
+    geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
+    W(0) = w0 (um^-3), V = m/rho (um^3), h (um)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -78,6 +90,20 @@ def csf(pairs, d, F, V, h: float, sigma: float) -> tuple[np.ndarray, float, dict
     ok = flag & (np.abs(np.linalg.det(B)) > CURV_MIN_DET * trace**3)
     kmax = 2.0 / h  # no curvature sharper than a sphere of radius h
     kappa[ok] = np.clip(-np.einsum("kii->k", np.linalg.solve(B[ok], G[ok])), -kmax, kmax)
+    if model == "layer":
+        # Shepard average of the computed curvatures, carried to every particle
+        has = ok.astype(float)
+        buf, on_i, on_j = pairs.buffer(2)
+        np.multiply(V[j] * W * has[j], kappa[j], out=on_i[:, 0])
+        np.multiply(V[j] * W, has[j], out=on_i[:, 1])
+        np.multiply(V[i] * W * has[i], kappa[i], out=on_j[:, 0])
+        np.multiply(V[i] * W, has[i], out=on_j[:, 1])
+        sums = pairs.scatter(buf)
+        num = sums[:, 0] + V * w0 * has * kappa
+        den = sums[:, 1] + V * w0 * has
+        kappa = np.divide(num, den, out=np.zeros(n), where=den > 0.0)
+    elif model != "reliable":
+        raise ValueError(f"model = {model!r}: allowed: layer, reliable")
     force = (FREE_SURFACE_FACTOR * sigma * V * kappa)[:, None] * cn
     energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(V * mag))
     return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag}

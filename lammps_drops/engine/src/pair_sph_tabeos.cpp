@@ -46,6 +46,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   astress_dp = 0.0;
   delta_coeff = 0.0;
   tension_sigma = 0.0;
+  tension_layer = 1;
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
@@ -66,8 +67,8 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  pressure = rho_sum = vol_sum = curv = nullptr;
-  cgrad = nhat = bmat = gmat = xsph_dv = mls_sum = nullptr;
+  pressure = rho_sum = vol_sum = curv = curv_has = nullptr;
+  cgrad = nhat = bmat = gmat = kbar_sum = xsph_dv = mls_sum = nullptr;
   shift_sum = shift_normal = shift_dr = shift_inv_wdp = nullptr;
   surface_flag = shift_covered = nullptr;
   comm_mode = COMM_SETUP;
@@ -93,6 +94,8 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(bmat);
   memory->destroy(gmat);
   memory->destroy(curv);
+  memory->destroy(curv_has);
+  memory->destroy(kbar_sum);
   memory->destroy(xsph_dv);
   memory->destroy(mls_sum);
   memory->destroy(shift_sum);
@@ -151,11 +154,15 @@ void PairSPHTabEOS::grow_peratom()
     memory->destroy(bmat);
     memory->destroy(gmat);
     memory->destroy(curv);
+    memory->destroy(curv_has);
+    memory->destroy(kbar_sum);
     memory->create(cgrad, nmax, 3, "sph/tabeos:cgrad");
     memory->create(nhat, nmax, 3, "sph/tabeos:nhat");
     memory->create(bmat, nmax, 6, "sph/tabeos:bmat");
     memory->create(gmat, nmax, 9, "sph/tabeos:gmat");
     memory->create(curv, nmax, "sph/tabeos:curv");
+    memory->create(curv_has, nmax, "sph/tabeos:curv_has");
+    memory->create(kbar_sum, nmax, 2, "sph/tabeos:kbar_sum");
   }
   if (xsph_eps > 0.0) {
     memory->destroy(xsph_dv);
@@ -332,7 +339,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA]
+     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable]]
      [reinit N sum|shepard|mls] [xsph EPS]
      [shift A U THRESHOLD DP] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
@@ -395,6 +402,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       tension_sigma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (tension_sigma < 0.0) error->all(FLERR, "pair_style sph/tabeos: tension SIGMA must be >= 0 (pg/us^2 = mN/m)");
       iarg += 2;
+      // the surface force model (docs/equations.md): layer (the default) or reliable
+      if (iarg < narg && (strcmp(arg[iarg], "layer") == 0 || strcmp(arg[iarg], "reliable") == 0)) {
+        tension_layer = (strcmp(arg[iarg], "layer") == 0) ? 1 : 0;
+        iarg++;
+      }
     } else if (kw == "reinit") {
       need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -525,6 +537,11 @@ int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_f
   } else if (comm_mode == COMM_NHAT) {
     for (int ii = 0; ii < n; ii++)
       for (int k = 0; k < 3; k++) buf[m++] = nhat[list_[ii]][k];
+  } else if (comm_mode == COMM_CURV) {
+    for (int ii = 0; ii < n; ii++) {
+      buf[m++] = curv[list_[ii]];
+      buf[m++] = curv_has[list_[ii]];
+    }
   } else if (comm_mode == COMM_SHIFT) {
     for (int ii = 0; ii < n; ii++) {
       for (int k = 0; k < 3; k++) buf[m++] = shift_normal[list_[ii]][k];
@@ -555,6 +572,11 @@ void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
   } else if (comm_mode == COMM_NHAT) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 3; k++) nhat[i][k] = buf[m++];
+  } else if (comm_mode == COMM_CURV) {
+    for (int i = first; i < last; i++) {
+      curv[i] = buf[m++];
+      curv_has[i] = buf[m++];
+    }
   } else if (comm_mode == COMM_SHIFT) {
     for (int i = first; i < last; i++) {
       for (int k = 0; k < 3; k++) shift_normal[i][k] = buf[m++];
@@ -583,6 +605,9 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
       for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
+    } else if (comm_mode == REV_KBAR) {
+      buf[m++] = kbar_sum[i][0];
+      buf[m++] = kbar_sum[i][1];
     } else if (comm_mode == REV_MLS) {
       for (int k = 0; k < MLS_NSUM; k++) buf[m++] = mls_sum[i][k];
     } else if (comm_mode == REV_XSPH) {
@@ -609,6 +634,9 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
       for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
+    } else if (comm_mode == REV_KBAR) {
+      kbar_sum[j][0] += buf[m++];
+      kbar_sum[j][1] += buf[m++];
     } else if (comm_mode == REV_MLS) {
       for (int k = 0; k < MLS_NSUM; k++) mls_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_XSPH) {
@@ -650,9 +678,9 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
 double PairSPHTabEOS::memory_usage()
 {
   // pressure, rho_sum, vol_sum, the packed records and, with surface tension, the CSF arrays
-  // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1 per atom, as grow_peratom allocates them), the
+  // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1, curv_has 1, kbar_sum 2 per atom, as grow_peratom allocates them), the
   // XSPH correction (3) and the MLS sums (14) when those are on
-  const double csf = (tension_sigma > 0.0) ? 22.0 * nmax * sizeof(double) : 0.0;
+  const double csf = (tension_sigma > 0.0) ? 25.0 * nmax * sizeof(double) : 0.0;
   const double xsph = (xsph_eps > 0.0) ? 3.0 * nmax * sizeof(double) : 0.0;
   const double mls = (reinit_mode == REINIT_MLS) ? double(MLS_NSUM) * nmax * sizeof(double) : 0.0;
   const double shift = (shift_coeff > 0.0) ? double(SHIFT_NSUM + 8) * nmax * sizeof(double) : 0.0;

@@ -57,6 +57,7 @@ class PairSPHTabEOS : public Pair {
   double astress_dp;       // initial particle spacing (um) for W(dp)
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
   double tension_sigma;    // CSF surface tension (pg/us^2 = mN/m), 0 = off
+  int tension_layer;       // 1: curvature carried to every particle (model layer), 0: reliable normals only
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
   double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)
@@ -94,7 +95,9 @@ class PairSPHTabEOS : public Pair {
   double **nhat;          // unit normal n_i/|n_i| where reliable, else 0
   double **bmat;          // first-moment matrix B_i (6 components, symmetric)
   double **gmat;          // normal-difference tensor G_i (9 components)
-  double *curv;           // curvature kappa_i (1/um)
+  double *curv;           // curvature kappa_i (1/um); with the layer model, then its Shepard average
+  double *curv_has;       // 1 where kappa_i was computed (a reliable normal, neighbours spanning 3-D), else 0
+  double **kbar_sum;      // layer model: sum_j V_j W_ij K_j kappa_j and sum_j V_j W_ij K_j
   double **shift_sum;     // shifting gradient, colour gradient, B (SHIFT_NSUM per atom)
   double **shift_normal;  // outward unit normal of free-surface candidates, else 0
   double **shift_dr;      // the shift of the last evaluation (um)
@@ -128,6 +131,7 @@ class PairSPHTabEOS : public Pair {
   void surface_terms();    // normals (summed by the pair loop), curvature, force
   void surface_normals();
   template <int KERNEL> void surface_curvature();
+  template <int KERNEL> void surface_curvature_layer();
   void surface_force();
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();

@@ -20,9 +20,11 @@ namespace LAMMPS_NS {
 namespace TabEOS {
 // forward: SETUP (rho, esph, vest), RHO, NHAT (unit normals); reverse: DENSITY (the two
 // re-initialisation sums), NORMAL (colour gradient), CURV (B and G of the curvature)
-// REV_MLS (moment matrix and mass moments of the MLS re-initialisation), REV_XSPH (its correction)
+// REV_MLS (moment matrix and mass moments of the MLS re-initialisation), REV_XSPH (its correction),
+// COMM_CURV (curvature and its flag) and REV_KBAR (the sums of its Shepard average), surface model layer
 enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5,
-       REV_MLS = 6, REV_XSPH = 7, REV_SHIFT = 8, COMM_SHIFT = 9, REV_COVER = 10 };
+       REV_MLS = 6, REV_XSPH = 7, REV_SHIFT = 8, COMM_SHIFT = 9, REV_COVER = 10,
+       COMM_CURV = 11, REV_KBAR = 12 };
 constexpr int SHIFT_NSUM = 12;               // shifting gradient (3), colour gradient (3), B (6)
 constexpr double SHIFT_TENSILE_R = 0.2;      // 1 + R (W/W(dp))^4: the shift's tensile correction
 constexpr double SHIFT_MAX_FRACTION = 0.1;   // no particle moves more than this x dp in a step

@@ -13,13 +13,17 @@ using namespace LAMMPS_NS::TabEOS;
    surface tension: the continuum surface force (Brackbill et al. 1992; Morris 2000)
    at a free surface, docs/equations.md "Surface tension"; three steps:
    normals (colour gradient, summed in the pair loop; reverse comm; unit normals, forward comm), curvature
-   (first-order consistent divergence of the unit normals, reverse comm), force.
+   (first-order consistent divergence of the unit normals, reverse comm; with the layer model its
+   Shepard average over the particles that have one, forward and reverse comm), force.
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::surface_terms()
 {
   surface_normals();
-  with_kernel(kernel, [this](auto k) { this->surface_curvature<decltype(k)::value>(); });
+  with_kernel(kernel, [this](auto k) {
+    this->surface_curvature<decltype(k)::value>();
+    if (tension_layer) this->surface_curvature_layer<decltype(k)::value>();
+  });
   surface_force();
 }
 
@@ -80,6 +84,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   const int *type = atom->type;
   for (int i = 0; i < nlocal; i++) {
     curv[i] = 0.0;
+    curv_has[i] = 0.0;
     if (!reliable(i)) continue;
     const double *B = bmat[i];    // xx xy xz yy yz zz
     const double c00 = B[3] * B[5] - B[4] * B[4];
@@ -100,6 +105,42 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     // no curvature sharper than a sphere of radius h: what the kernel cannot resolve is noise
     const double kmax = 2.0 / hsmooth[type[i]][type[i]];
     curv[i] = std::max(-kmax, std::min(kmax, -div));
+    curv_has[i] = 1.0;
+  }
+}
+
+// the layer model: kbar_i = sum_j V_j W_ij K_j kappa_j / sum_j V_j W_ij K_j over j = i and its
+// neighbours, K_j = curv_has (0 where no neighbour has a curvature); then curv = kbar
+template <int KERNEL> void PairSPHTabEOS::surface_curvature_layer()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const PairEOS *pe = peos.data();
+  comm_mode = COMM_CURV;
+  comm->forward_comm(this, 2);
+  for (int i = 0; i < nall; i++) kbar_sum[i][0] = kbar_sum[i][1] = 0.0;
+  each_pair([&](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
+              const double iH = inv_cut[itype][jtype];
+              const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
+              const double wj = pe[j].vol * w * curv_has[j];
+              kbar_sum[i][0] += wj * curv[j];
+              kbar_sum[i][1] += wj;
+              if (to_j) {
+                const double wi = pe[i].vol * w * curv_has[i];
+                kbar_sum[j][0] += wi * curv[i];
+                kbar_sum[j][1] += wi;
+              }
+            });
+  comm_mode = REV_KBAR;
+  if (force->newton_pair) comm->reverse_comm(this, 2);
+  const int *type = atom->type;
+  for (int i = 0; i < nlocal; i++) {
+    const int t = type[i];
+    const double w0 = pe[i].vol * kernel_w_s<KERNEL>(0.0, inv_cut[t][t]) * curv_has[i];
+    const double num = kbar_sum[i][0] + w0 * curv[i];
+    const double den = kbar_sum[i][1] + w0;
+    curv[i] = (den > 0.0) ? num / den : 0.0;
   }
 }
 
