@@ -24,7 +24,7 @@ log = logging.getLogger(__name__)
 
 #: EOS of the single-evaluation matrix: the paper's, Tait, and shock Mie-Grueneisen (which uses e)
 EOS_CASES = {"paper": {}, "tait": {}, "shock-mg": {}}
-VISCOSITY_CASES = ("artificial", "morris")
+VISCOSITY_CASES = ("artificial", "morris", "newtonian")
 
 
 def rel_error(a, b) -> float:
@@ -64,6 +64,8 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["artificial", repr(opt.alpha), repr(opt.beta)]
     if opt.mu:
         words += ["morris", repr(opt.mu)]
+    if opt.mu_newton:
+        words += ["newtonian", repr(opt.mu_newton)]
     words += ["csound", "local" if opt.csound_mps is None else repr(opt.csound_mps)]
     if opt.astress_eps:
         words += ["astress", repr(opt.astress_eps), repr(opt.astress_n), repr(opt.astress_dp_um)]
@@ -180,14 +182,17 @@ class EvalCase:
 
     def options(self, spacing_um: float, support_spacings: float = 2.6) -> PairOptions:
         """Every option switched on that the case allows: astress, delta, XSPH (eps' 0.5) and particle
-        shifting (A 2, U 30 m/s) with both viscosities, beta with artificial viscosity; with Morris, physical water's viscosity
-        1 mPa s and surface tension 72 mN/m (the CSF surface force)."""
+        shifting (A 2, U 30 m/s) with every viscosity, beta with artificial viscosity; with Morris or the
+        Newtonian stress, physical water's viscosity 1 mPa s and surface tension 72 mN/m (the CSF surface
+        force, layer model with Morris, reliable with the Newtonian stress: both models are covered)."""
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
                            astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, shift_coeff=2.0, shift_uref_mps=30.0,
                            shift_threshold=0.95, shift_dp_um=spacing_um, rho_min=0.5, rho_max=1.5)
         if self.viscosity == "artificial":
             return replace(base, alpha=0.1, beta=0.2)
+        if self.viscosity == "newtonian":
+            return replace(base, mu_newton=1.0, tension=72.0, tension_model="reliable")
         return replace(base, mu=1.0, tension=72.0)
 
 

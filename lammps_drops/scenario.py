@@ -39,6 +39,8 @@ KERNELS = ("cubic", "lucy", "wendland")
 REINIT_MODES = ("shepard", "sum", "mls")
 #: the surface force models of pair sph/tabeos's ``tension`` (docs/equations.md, "Surface tension")
 TENSION_MODELS = ("layer", "reliable")
+#: the forms of the physical viscosity in pair sph/tabeos (docs/equations.md)
+VISCOSITY_FORMS = ("morris", "newtonian")
 #: the paper's whole scheme (Eqs. 6 and 7) as overrides of any scenario: XSPH with eps' = 0.5
 #: and MLS re-initialisation (``--scheme paper`` on the command line)
 PAPER_SCHEME = {"numerics.xsph_eps": 0.5, "numerics.reinit_mode": "mls"}
@@ -363,6 +365,11 @@ class Numerics:
     correction), only along the surface where the smallest eigenvalue of the kernel's moment matrix
     is below ``surface_threshold`` (1 inside the liquid, about 0.5 at a free surface);
     positions only, so mass and momentum are unchanged.
+    ``viscosity_form``: how sph/tabeos discretises the physical viscosity (docs/equations.md):
+    "morris" (default; Morris et al. 1997, mu times a Laplacian of v: at a free surface it heats an
+    irrotational flow at half the rate 2 mu e:e, so an oscillating drop decays at half Lamb's rate)
+    or "newtonian" (the stress tau = mu (grad v + grad v^T - 2/3 div v I) from a first-order
+    consistent velocity gradient; zero for a rigid rotation).
     ``tension_model``: the surface force with surface tension (docs/equations.md): "layer"
     (default: the curvature carried to every particle with a colour gradient, so the force fades
     into the liquid; an oscillating drop loses energy) or "reliable" (the force on the particles
@@ -393,6 +400,7 @@ class Numerics:
     shifting: float = 0.0
     surface_threshold: float = 0.95
     tension_model: str = "layer"
+    viscosity_form: str = "morris"
     astress_eps: float = 0.2
     astress_n: float = 4.0
     delta: float = 0.1
@@ -420,6 +428,7 @@ class Numerics:
         d["shifting"] = _num(f"{path}.shifting", self.shifting, ge=0, le=20.0)
         d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
         d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
+        d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
         d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
@@ -430,9 +439,10 @@ class Numerics:
         d["dt_us"] = None if self.dt_us is None else _num(f"{path}.dt_us", self.dt_us, gt=0, le=1e6)
         d["courant_limit"] = _num(f"{path}.courant_limit", self.courant_limit, gt=d["cfl"], le=4.0)
         d["mach_limit"] = _num(f"{path}.mach_limit", self.mach_limit, gt=0, le=1.0)
-        if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls" or d["shifting"]):
-            _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0, shifting > 0 or "
-                  "reinit_mode = 'mls' (only sph/tabeos and fix sph/drops have them)")
+        if d["pair_style"] in BUILTIN_STYLES and (d["xsph_eps"] or d["reinit_mode"] == "mls" or d["shifting"]
+                                                   or d["viscosity_form"] != "morris"):
+            _fail(f"{path}.pair_style", self.pair_style, "must be tabeos for xsph_eps > 0, shifting > 0, "
+                  "viscosity_form = 'newtonian' or reinit_mode = 'mls' (only sph/tabeos and fix sph/drops have them)")
         if d["pair_style"] in BUILTIN_STYLES and d["kernel"] != "lucy":
             _fail(f"{path}.kernel", self.kernel, f"must be lucy with pair_style {d['pair_style']} (its fixed kernel)")
         particles = None if self.particles is None else _num(f"{path}.particles", self.particles, ge=1, integer=True)
@@ -911,6 +921,8 @@ class Scenario:
         if not d["numerics"].get("shifting"):
             d["numerics"].pop("shifting", None)
             d["numerics"].pop("surface_threshold", None)
+        if d["numerics"].get("viscosity_form") == "morris":
+            d["numerics"].pop("viscosity_form", None)  # absent before it existed
         if not d["material"].get("surface_tension_npm"):
             d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
             d["numerics"].pop("tension_model", None)

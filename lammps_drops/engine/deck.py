@@ -66,6 +66,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "alpha": repr(num.alpha),
         "beta": repr(num.beta),
         "viscosity": repr(mat.viscosity_mpas) if mat.viscosity_mpas else 0,
+        "viscosity_form": num.viscosity_form,
         "astress_eps": repr(num.astress_eps) if num.astress_eps else 0,
         "astress_n": repr(num.astress_n),
         "delta": repr(num.delta) if num.delta else 0,

@@ -16,6 +16,7 @@ class PairOptions:
     kernel           cubic | lucy | wendland
     alpha, beta      Monaghan artificial viscosity (``artificial``)
     mu               Morris physical viscosity (``morris``), pg/(um us) = mPa s
+    mu_newton        the Newtonian viscous stress's viscosity (``newtonian``), pg/(um us) = mPa s
     csound_mps       None: local EOS sound speed; a number: that constant (m/s)
     astress_eps, astress_n, astress_dp_um   artificial stress (``astress``)
     delta            delta-SPH coefficient (``delta``)
@@ -32,6 +33,7 @@ class PairOptions:
     alpha: float = 0.0
     beta: float = 0.0
     mu: float = 0.0
+    mu_newton: float = 0.0
     csound_mps: float | None = None
     astress_eps: float = 0.0
     astress_n: float = 4.0
@@ -57,16 +59,19 @@ class PairOptions:
             bad("support_um", self.support_um, "must be > 0")
         if self.kernel not in KERNELS:
             bad("kernel", self.kernel, f"allowed: {', '.join(KERNELS)}")
-        for name in ("alpha", "beta", "mu", "astress_eps", "delta", "tension", "xsph_eps"):
+        for name in ("alpha", "beta", "mu", "mu_newton", "astress_eps", "delta", "tension", "xsph_eps"):
             if not getattr(self, name) >= 0:
                 bad(name, getattr(self, name), "must be >= 0")
         if self.csound_mps is not None and not self.csound_mps > 0:
             bad("csound_mps", self.csound_mps, "must be None (local) or > 0")
         if self.astress_eps > 0 and not (self.astress_n > 0 and 0 < self.astress_dp_um < self.support_um):
             bad("astress", (self.astress_n, self.astress_dp_um), "needs N > 0 and 0 < DP < support_um")
-        if self.shift_coeff < 0 or not (self.shift_uref_mps > 0 and 0 < self.shift_threshold <= 1 and self.shift_dp_um > 0):
+        if self.shift_coeff < 0 or (self.shift_coeff > 0 and not (self.shift_uref_mps > 0 and 0 < self.shift_threshold <= 1
+                                                                and self.shift_dp_um > 0)):
             bad("shift", (self.shift_coeff, self.shift_uref_mps, self.shift_threshold, self.shift_dp_um),
                 "needs A >= 0, U > 0, 0 < THRESHOLD <= 1, DP > 0")
+        if self.mu and self.mu_newton:
+            bad("mu_newton", self.mu_newton, "give mu (Morris) or mu_newton (Newtonian stress), not both")
         if self.tension_model not in TENSION_MODELS:
             bad("tension_model", self.tension_model, f"allowed: {', '.join(TENSION_MODELS)}")
         if self.reinit_every < 0:
@@ -82,7 +87,8 @@ class PairOptions:
         table = dict(rho_min=num.table_rho_min * eos.rho0, rho_max=num.table_rho_max * eos.rho0)
         if num.pair_style == "tabeos":
             return cls(support_um=num.support_um, kernel=num.kernel, alpha=num.alpha, beta=num.beta,
-                       mu=mat.viscosity_mpas, astress_eps=num.astress_eps, astress_n=num.astress_n,
+                       mu=mat.viscosity_mpas if num.viscosity_form == "morris" else 0.0,
+                       mu_newton=mat.viscosity_mpas if num.viscosity_form == "newtonian" else 0.0, astress_eps=num.astress_eps, astress_n=num.astress_n,
                        astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension,
                        tension_model=num.tension_model, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,

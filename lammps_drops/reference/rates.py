@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import ReferenceRunError
 from .tension import csf
+from .viscous import newtonian
 from .kernels import make_kernel
 from .neighbours import PairList
 from .options import PairOptions
@@ -184,13 +185,18 @@ class Rates:
 
         sums = pairs.scatter(buf)
         f = sums[:, :3]
+        desph = sums[:, 4]
+        if opt.mu_newton:
+            fn, en, _ = newtonian(pairs, d, F, vest, rho, mass, opt.mu_newton)
+            f = f + fn
+            desph = desph + en
         if opt.tension:
             # CSF acts on each particle, not on pairs: added after the pair sums, as in the plugin
             W = self.kernel.w(r, self.H) if opt.tension_model == "layer" else None
             fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension, model=opt.tension_model,
                                           W=W, w0=self.w0)
             f = f + fs
-        return f, sums[:, 3], sums[:, 4], at
+        return f, sums[:, 3], desph, at
 
 
 def mls_density(x, rho, mass, pairs: PairList, kernel, H: float, h: float) -> tuple[np.ndarray, int]:

@@ -184,8 +184,9 @@ def report(res: dict, out: Path) -> str:
           "lattice drops, jitter 0.1 spacing, random velocities 5 m/s per component, densities 1 +- 0.005 rho0 "
           f"({100 * a[0]['tension_fraction']:.0f} % in tension), specific energies 0..50 um^2/us^2)", "",
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
-          "(alpha 0.1, beta 0.2) or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF; its "
-          "surface energy sigma A is the pe column, relative difference), and the paper's XSPH velocity "
+          "(alpha 0.1, beta 0.2), or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF, layer model), "
+          "or the Newtonian viscous stress (1 mPa s) with the CSF's reliable model (the surface energy "
+          "sigma A is the pe column, relative difference), and the paper's XSPH velocity "
           "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair), and "
           "particle shifting (A = 2, U = 30 m/s, dt = 1e-4 us; the shift column, and the free-surface flags: "
           "how many particles the engines flag differently, of how many at the surface). Tolerance 1e-9.", "",
@@ -194,7 +195,7 @@ def report(res: dict, out: Path) -> str:
           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in a:
         worst = max(r["f"], r["drho"], r["desph"], r["xsph"], r["shift"], r.get("pe", 0.0))
-        L.append(f"| {r['kernel']} | {r['viscosity']}{' + tension' if r['viscosity'] == 'morris' else ''} | {r['eos']} | "
+        L.append(f"| {r['kernel']} | {r['viscosity']}{' + tension' if r['viscosity'] != 'artificial' else ''} | {r['eos']} | "
                  f"{r['f']:.1e} | {r['drho']:.1e} | {r['desph']:.1e} | {r['xsph']:.1e} | {r['shift']:.1e} | "
                  f"{r['surface_mismatch']} ({r['surface_count']}) | {r.get('pe', 0.0):.1e} | "
                  f"{r['rms_f']:.3g} | {_ok(worst, TOL_EVAL) if r['surface_mismatch'] == 0 else '**NO**'} |")

@@ -33,12 +33,13 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
 
   restartinfo = 0;    // the deck re-issues pair_style and pair_coeff after read_restart
   single_enable = 0;
-  comm_forward = 5;
+  comm_forward = 6;    // the most: tau/rho^2 of the newtonian stress
   comm_reverse = 15;
 
   kernel = KERNEL_CUBIC;
   alpha = beta = 0.0;
   mu_visc = 0.0;
+  mu_newton = 0.0;
   csound_local = 1;
   csound_const = 0.0;
   astress_eps = 0.0;
@@ -68,7 +69,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
 
   nmax = 0;
   pressure = rho_sum = vol_sum = curv = curv_has = nullptr;
-  cgrad = nhat = bmat = gmat = kbar_sum = xsph_dv = mls_sum = nullptr;
+  cgrad = nhat = bmat = gmat = kbar_sum = visc_sum = visc_tau = xsph_dv = mls_sum = nullptr;
   shift_sum = shift_normal = shift_dr = shift_inv_wdp = nullptr;
   surface_flag = shift_covered = nullptr;
   comm_mode = COMM_SETUP;
@@ -96,6 +97,8 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(curv);
   memory->destroy(curv_has);
   memory->destroy(kbar_sum);
+  memory->destroy(visc_sum);
+  memory->destroy(visc_tau);
   memory->destroy(xsph_dv);
   memory->destroy(mls_sum);
   memory->destroy(shift_sum);
@@ -164,6 +167,12 @@ void PairSPHTabEOS::grow_peratom()
     memory->create(curv_has, nmax, "sph/tabeos:curv_has");
     memory->create(kbar_sum, nmax, 2, "sph/tabeos:kbar_sum");
   }
+  if (mu_newton > 0.0) {
+    memory->destroy(visc_sum);
+    memory->destroy(visc_tau);
+    memory->create(visc_sum, nmax, VISC_NSUM, "sph/tabeos:visc_sum");
+    memory->create(visc_tau, nmax, 6, "sph/tabeos:visc_tau");
+  }
   if (xsph_eps > 0.0) {
     memory->destroy(xsph_dv);
     memory->create(xsph_dv, nmax, 3, "sph/tabeos:xsph_dv");
@@ -218,6 +227,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   // tests each term's switch at run time
   const int feat = one_type ? features() : FEAT_RUNTIME;
   run_pair_loop(feat);    // with surface tension it also sums the colour gradient
+  if (mu_newton > 0.0) viscous_stress();
   if (tension_sigma > 0.0) surface_terms();
   if (xsph_eps > 0.0) xsph_velocity();
   if (shift_coeff > 0.0) shift_positions();
@@ -339,7 +349,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable]]
+     [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable]]
      [reinit N sum|shepard|mls] [xsph EPS]
      [shift A U THRESHOLD DP] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
@@ -373,6 +383,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       need(1, "morris");
       mu_visc = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (mu_visc < 0.0) error->all(FLERR, "pair_style sph/tabeos: morris viscosity must be >= 0");
+      iarg += 2;
+    } else if (kw == "newtonian") {
+      need(1, "newtonian");
+      mu_newton = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (mu_newton < 0.0) error->all(FLERR, "pair_style sph/tabeos: newtonian viscosity must be >= 0 (pg/(um us) = mPa s)");
       iarg += 2;
     } else if (kw == "csound") {
       need(1, "csound");
@@ -452,11 +467,13 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       iarg += 1;
     } else {
       error->all(FLERR,
-                 "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, "
+                 "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, newtonian, "
                  "csound, astress, delta, tension, reinit, xsph, shift, courant, mach, store, resume",
                  kw);
     }
   }
+  if (mu_visc > 0.0 && mu_newton > 0.0)
+    error->all(FLERR, "pair_style sph/tabeos: morris and newtonian are two forms of one viscosity; give one");
   read_table(table_file);
 }
 
@@ -537,6 +554,9 @@ int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_f
   } else if (comm_mode == COMM_NHAT) {
     for (int ii = 0; ii < n; ii++)
       for (int k = 0; k < 3; k++) buf[m++] = nhat[list_[ii]][k];
+  } else if (comm_mode == COMM_VISC) {
+    for (int ii = 0; ii < n; ii++)
+      for (int k = 0; k < 6; k++) buf[m++] = visc_tau[list_[ii]][k];
   } else if (comm_mode == COMM_CURV) {
     for (int ii = 0; ii < n; ii++) {
       buf[m++] = curv[list_[ii]];
@@ -572,6 +592,9 @@ void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
   } else if (comm_mode == COMM_NHAT) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 3; k++) nhat[i][k] = buf[m++];
+  } else if (comm_mode == COMM_VISC) {
+    for (int i = first; i < last; i++)
+      for (int k = 0; k < 6; k++) visc_tau[i][k] = buf[m++];
   } else if (comm_mode == COMM_CURV) {
     for (int i = first; i < last; i++) {
       curv[i] = buf[m++];
@@ -605,6 +628,8 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
       for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
+    } else if (comm_mode == REV_VISC) {
+      for (int k = 0; k < VISC_NSUM; k++) buf[m++] = visc_sum[i][k];
     } else if (comm_mode == REV_KBAR) {
       buf[m++] = kbar_sum[i][0];
       buf[m++] = kbar_sum[i][1];
@@ -634,6 +659,8 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
       for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
+    } else if (comm_mode == REV_VISC) {
+      for (int k = 0; k < VISC_NSUM; k++) visc_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_KBAR) {
       kbar_sum[j][0] += buf[m++];
       kbar_sum[j][1] += buf[m++];
@@ -681,9 +708,10 @@ double PairSPHTabEOS::memory_usage()
   // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1, curv_has 1, kbar_sum 2 per atom, as grow_peratom allocates them), the
   // XSPH correction (3) and the MLS sums (14) when those are on
   const double csf = (tension_sigma > 0.0) ? 25.0 * nmax * sizeof(double) : 0.0;
+  const double newton = (mu_newton > 0.0) ? double(VISC_NSUM + 6) * nmax * sizeof(double) : 0.0;
   const double xsph = (xsph_eps > 0.0) ? 3.0 * nmax * sizeof(double) : 0.0;
   const double mls = (reinit_mode == REINIT_MLS) ? double(MLS_NSUM) * nmax * sizeof(double) : 0.0;
   const double shift = (shift_coeff > 0.0) ? double(SHIFT_NSUM + 8) * nmax * sizeof(double) : 0.0;
-  return 3.0 * nmax * sizeof(double) + csf + xsph + mls + shift + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
+  return 3.0 * nmax * sizeof(double) + csf + newton + xsph + mls + shift + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
          peos.capacity() * sizeof(PairEOS) + pacc.capacity() * sizeof(PairAcc);
 }

@@ -57,6 +57,7 @@ class PairSPHTabEOS : public Pair {
   double astress_dp;       // initial particle spacing (um) for W(dp)
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
   double tension_sigma;    // CSF surface tension (pg/us^2 = mN/m), 0 = off
+  double mu_newton;        // newtonian viscous stress: dynamic viscosity (pg/(um us) = mPa s), 0 = off
   int tension_layer;       // 1: curvature carried to every particle (model layer), 0: reliable normals only
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
@@ -97,6 +98,8 @@ class PairSPHTabEOS : public Pair {
   double **gmat;          // normal-difference tensor G_i (9 components)
   double *curv;           // curvature kappa_i (1/um); with the layer model, then its Shepard average
   double *curv_has;       // 1 where kappa_i was computed (a reliable normal, neighbours spanning 3-D), else 0
+  double **visc_sum;      // newtonian: B (6) and D (9) of the velocity gradient
+  double **visc_tau;      // newtonian: tau_i / rho_i^2 (6: xx xy xz yy yz zz)
   double **kbar_sum;      // layer model: sum_j V_j W_ij K_j kappa_j and sum_j V_j W_ij K_j
   double **shift_sum;     // shifting gradient, colour gradient, B (SHIFT_NSUM per atom)
   double **shift_normal;  // outward unit normal of free-surface candidates, else 0
@@ -128,6 +131,8 @@ class PairSPHTabEOS : public Pair {
   template <int KERNEL> void shift_positions_k();
   template <int KERNEL> void xsph_velocity_k();
   template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
+  void viscous_stress();    // the newtonian viscous stress: gradient, stress, force
+  template <int KERNEL> void viscous_stress_k();
   void surface_terms();    // normals (summed by the pair loop), curvature, force
   void surface_normals();
   template <int KERNEL> void surface_curvature();

@@ -1,0 +1,119 @@
+/* lammps-drops: pair style sph/tabeos, the Newtonian viscous stress (see pair_sph_tabeos.h, docs/equations.md)
+ *
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include "pair_sph_tabeos_impl.h"
+
+#include "comm.h"
+
+using namespace LAMMPS_NS;
+using namespace LAMMPS_NS::TabEOS;
+
+/* ----------------------------------------------------------------------
+   newtonian MU: tau_i = mu (L_i + L_i^T - 2/3 tr(L_i) I) from the first-order consistent
+   velocity gradient L_i = D_i B_i^-1, D_i = sum_j V_j F_ij (v_j - v_i) r_ij^T,
+   B_i = -sum_j V_j F_ij r_ij r_ij^T (exact for a linear velocity field, at a free surface too);
+   the force and heating in the symmetric pair form of the pressure term,
+   f_i += sum_j m_i m_j (tau_i/rho_i^2 + tau_j/rho_j^2) r_ij F_ij, and
+   desph_i += -1/2 sum_j m_i m_j (v_i - v_j) . (tau_i/rho_i^2 + tau_j/rho_j^2) r_ij F_ij,
+   so that KE + IE is conserved pair by pair.  Two passes: the gradient sums (reverse comm),
+   tau/rho^2 (forward comm), the force.  Velocities are the evaluation's (vest).
+------------------------------------------------------------------------- */
+
+void PairSPHTabEOS::viscous_stress()
+{
+  with_kernel(kernel, [this](auto k) { this->viscous_stress_k<decltype(k)::value>(); });
+}
+
+template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const PairAtom *pa = patom.data();
+  const PairEOS *pe = peos.data();
+
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < VISC_NSUM; k++) visc_sum[i][k] = 0.0;
+  each_pair([&](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              const double iH = inv_cut[itype][jtype];
+              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+              const double d[3] = {dx, dy, dz};
+              const double dv[3] = {pa[j].vx - pa[i].vx, pa[j].vy - pa[i].vy, pa[j].vz - pa[i].vz};
+              // the same for both ends: -F r r^T and F (v_j - v_i) r_ij^T (r_ji and v_i - v_j both flip)
+              double s[VISC_NSUM] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
+                                     -F * d[1] * d[1], -F * d[1] * d[2], -F * d[2] * d[2]};
+              for (int a = 0; a < 3; a++)
+                for (int c = 0; c < 3; c++) s[6 + 3 * a + c] = F * dv[a] * d[c];
+              const double vj = pe[j].vol;
+              for (int k = 0; k < VISC_NSUM; k++) visc_sum[i][k] += vj * s[k];
+              if (to_j) {
+                const double vi = pe[i].vol;
+                for (int k = 0; k < VISC_NSUM; k++) visc_sum[j][k] += vi * s[k];
+              }
+            });
+  comm_mode = REV_VISC;
+  if (newton_pair) comm->reverse_comm(this, VISC_NSUM);
+
+  for (int i = 0; i < nlocal; i++) {
+    const double *B = visc_sum[i];    // xx xy xz yy yz zz
+    const double *D = visc_sum[i] + 6;
+    const double c00 = B[3] * B[5] - B[4] * B[4];
+    const double c01 = B[2] * B[4] - B[1] * B[5];
+    const double c02 = B[1] * B[4] - B[2] * B[3];
+    const double c11 = B[0] * B[5] - B[2] * B[2];
+    const double c12 = B[1] * B[2] - B[0] * B[4];
+    const double c22 = B[0] * B[3] - B[1] * B[1];
+    const double det = B[0] * c00 + B[1] * c01 + B[2] * c02;
+    const double tr = B[0] + B[3] + B[5];
+    double Binv[9];
+    if (std::fabs(det) > VISC_MIN_DET * tr * tr * tr) {
+      const double id = 1.0 / det;
+      const double adj[9] = {c00, c01, c02, c01, c11, c12, c02, c12, c22};
+      for (int k = 0; k < 9; k++) Binv[k] = adj[k] * id;
+    } else {
+      // neighbours that do not span 3-D (a sheet, a filament): the uncorrected gradient, 3/tr(B) I
+      const double s = (tr > 0.0) ? 3.0 / tr : 0.0;
+      for (int k = 0; k < 9; k++) Binv[k] = (k % 4 == 0) ? s : 0.0;
+    }
+    double L[9];
+    for (int a = 0; a < 3; a++)
+      for (int c = 0; c < 3; c++) L[3 * a + c] = D[3 * a] * Binv[c] + D[3 * a + 1] * Binv[3 + c] + D[3 * a + 2] * Binv[6 + c];
+    const double div = L[0] + L[4] + L[8];
+    const double k = mu_newton / (pa[i].rho * pa[i].rho);
+    visc_tau[i][0] = k * (2.0 * L[0] - 2.0 / 3.0 * div);
+    visc_tau[i][1] = k * (L[1] + L[3]);
+    visc_tau[i][2] = k * (L[2] + L[6]);
+    visc_tau[i][3] = k * (2.0 * L[4] - 2.0 / 3.0 * div);
+    visc_tau[i][4] = k * (L[5] + L[7]);
+    visc_tau[i][5] = k * (2.0 * L[8] - 2.0 / 3.0 * div);
+  }
+  comm_mode = COMM_VISC;
+  comm->forward_comm(this, 6);
+
+  double **f = atom->f;
+  double *desph = atom->desph;
+  each_pair([&](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              const double iH = inv_cut[itype][jtype];
+              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+              const double *ti = visc_tau[i], *tj = visc_tau[j];
+              const double S[6] = {ti[0] + tj[0], ti[1] + tj[1], ti[2] + tj[2], ti[3] + tj[3], ti[4] + tj[4], ti[5] + tj[5]};
+              const double mm = pe[i].m * pe[j].m * F;
+              const double fx = mm * (S[0] * dx + S[1] * dy + S[2] * dz);
+              const double fy = mm * (S[1] * dx + S[3] * dy + S[4] * dz);
+              const double fz = mm * (S[2] * dx + S[4] * dy + S[5] * dz);
+              const double dE = -0.5 * ((pa[i].vx - pa[j].vx) * fx + (pa[i].vy - pa[j].vy) * fy + (pa[i].vz - pa[j].vz) * fz);
+              f[i][0] += fx;
+              f[i][1] += fy;
+              f[i][2] += fz;
+              desph[i] += dE;
+              if (to_j) {
+                f[j][0] -= fx;
+                f[j][1] -= fy;
+                f[j][2] -= fz;
+                desph[j] += dE;
+              }
+            });
+}
