@@ -39,9 +39,16 @@ WATER_VISCOSITY_MPAS = 1.0
 WATER_SURFACE_TENSION_NPM = 0.072
 #: the water family runs this long (us): capillary times of these drops are 1-7 us
 WATER_END_TIME_US = 4.0
-#: CSF curvature needs the wider support (capillary study: the curvature's scatter on a lattice
-#: sphere is 0.3-0.4 of 2/R at 3.0 spacings, 0.5-0.7 at 2.6)
-WATER_SUPPORT_SPACINGS = 3.0
+#: the water scheme's numerics (validation/capillary/REPORT.md): the Wendland C2 kernel (the cubic
+#: spline pairs particles up at the 113 neighbours of a 3-spacing support: nearest neighbours down to
+#: 0.005 spacing in an oscillating drop; Wendland kernels are free of that instability, Dehnen & Aly
+#: 2012), its support 3.5 spacings (the CSF curvature needs a wide support: at 3.0 the l = 2 frequency
+#: was 6.6 % above Rayleigh's, at 3.5 3.1 %, 16 per diameter), and the Newtonian viscous stress
+#: (Morris's form damps an oscillating drop at half Lamb's rate)
+WATER_KERNEL = "wendland"
+WATER_SUPPORT_SPACINGS = 3.5
+WATER_VISCOSITY_FORM = "newtonian"
+WATER_NUMERICS = {"kernel": WATER_KERNEL, "support_spacings": WATER_SUPPORT_SPACINGS, "viscosity_form": WATER_VISCOSITY_FORM}
 
 
 def paper_case(name: str, speed_mps: float, end_time_us: float, description: str = "",
@@ -54,7 +61,7 @@ def paper_case(name: str, speed_mps: float, end_time_us: float, description: str
                   for c, d in zip(centres, DIAMETERS_UM))
     if water:
         return Scenario(name=name, description=description, drops=drops, material=water_material(drops),
-                        numerics=Numerics(particles=particles, support_spacings=WATER_SUPPORT_SPACINGS),
+                        numerics=Numerics(particles=particles, **WATER_NUMERICS),
                         run=RunControl(end_time_us=end_time_us))
     return Scenario(name=name, description=description, drops=drops, material=Material(eos="paper"),
                     numerics=Numerics(particles=particles), run=RunControl(end_time_us=end_time_us))
@@ -85,7 +92,7 @@ BINARY_SHIFTING = 2.0
 def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_um: float = BINARY_DIAMETER_UM,
            particles_across: float = BINARY_PARTICLES_ACROSS, name: str = "binary") -> Scenario:
     """Two water drops colliding (``collision``: We, B, ratio; centre of mass at rest), the reduced
-    sound speed 'auto' (follows We), support 3 spacings, artificial viscosity 0.02 and particle
+    sound speed 'auto' (follows We), the water numerics (WATER_NUMERICS), artificial viscosity 0.02 and particle
     shifting 2 (see BINARY_ALPHA); the spacing is d_s / ``particles_across``,
     fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it."""
     ds = ratio * diameter_large_um
@@ -99,8 +106,8 @@ def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_
                           sound_speed_mps="auto"),
         # at 300 um Monaghan's viscosity at alpha 0.1 would be 5.6 mPa s (32 across), 5.6 x water's: alpha 0.02
         # (1.1 mPa s) with particle shifting against the tearing (validation/capillary, issue 17)
-        numerics=Numerics(spacing_um=ds / particles_across, support_spacings=WATER_SUPPORT_SPACINGS,
-                          alpha=BINARY_ALPHA, shifting=BINARY_SHIFTING),
+        numerics=Numerics(spacing_um=ds / particles_across, alpha=BINARY_ALPHA, shifting=BINARY_SHIFTING,
+                          **WATER_NUMERICS),
         run=RunControl(end_time_us=BINARY_CAPILLARY_TIMES * t_cap))
 
 

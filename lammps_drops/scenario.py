@@ -708,7 +708,7 @@ class Scenario:
         return best, why
 
     def viscosities_mpas(self) -> dict:
-        """Dynamic viscosities (mPa s): ``physical`` (material.viscosity_mpas, Morris's term),
+        """Dynamic viscosities (mPa s): ``physical`` (material.viscosity_mpas, Morris's term or the Newtonian stress),
         ``artificial`` (Monaghan's term acts as a kinematic viscosity of about alpha h c0 / 10 in 3-D,
         h the smoothing length, c0 the EOS's sound speed at rho0; times rho0) and ``effective``, their
         sum.  Delta-SPH diffuses density, not momentum, and is not counted; neither is the
