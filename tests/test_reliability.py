@@ -46,6 +46,11 @@ def test_a_blow_up_stops_with_atom_time_and_advice(tmp_path, caplog):
 
     fr = list(frames(out))  # what was written before the stop stays readable
     assert fr[0].step == 0 and len(fr[0].x) == m["particles"]
+    from lammps_drops.io import read_thermo_csv
+
+    rows = read_thermo_csv(out / "thermo.csv")  # and so are the thermo rows it printed
+    stopped_at = int(m["reason"].split("at step ")[1].split()[0].rstrip(":,"))
+    assert rows[0]["Step"] == 0 and 0 < rows[-1]["Step"] <= stopped_at
 
 
 def test_courant_check_names_the_atom(tmp_path, lmp):

@@ -124,7 +124,7 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
 
     With ``resume``, continue an interrupted run from its last readable restart file
     (:mod:`lammps_drops.engine.resume`)."""
-    from .resume import prepare_resume, thermo_of_segments
+    from .resume import prepare_resume
 
     run_dir = Path(run_dir).resolve()
     if not (run_dir / "in.lammps").is_file():
@@ -150,6 +150,10 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
         bar.close()
         _log_lammps_warnings(run_dir)
         reason = str(exc) or type(exc).__name__
+        try:  # what the run printed before it stopped is kept (the analysis and the studies read it)
+            _write_thermo(run_dir, manifest, resume, first)
+        except Exception as parse_exc:  # never hide the run's own failure behind this one
+            log.warning("%s: no thermo.csv from the failed run's log: %s", run_dir, parse_exc)
         update_manifest(run_dir, status="failed", reason=reason, lammps_wall_s=round(time.perf_counter() - t0, 3))
         if isinstance(exc, LammpsRunError):
             raise
@@ -159,7 +163,18 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
     bar.close()
     wall = time.perf_counter() - t0
     _log_lammps_warnings(run_dir)
-    rows = parse_thermo((run_dir / "log.lammps").read_text())
+    rows = _write_thermo(run_dir, manifest, resume, first)
+    update_manifest(run_dir, status="finished", lammps_wall_s=round(wall, 3), reason=None,
+                    finished=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
+    log.info("%s: %d steps on %d rank(s) in %.1f s", run_dir, steps - first, ranks, wall)
+    return RunRecord(run_dir, steps, wall, ranks, rows)
+
+
+def _write_thermo(run_dir: Path, manifest: dict, resume: bool, first: int) -> list[dict]:
+    """thermo.csv from log.lammps (and, resumed, the earlier segments' logs); returns the rows."""
+    from .resume import thermo_of_segments
+
+    rows = parse_thermo((run_dir / "log.lammps").read_text(errors="replace"))
     if resume:
         # LAMMPS prints thermo at the first step of every run; an uninterrupted run has no row
         # there unless it falls on the thermo interval
@@ -167,10 +182,7 @@ def run_folder(run_dir: str | Path, ranks: int | None = None, progress: bool = T
         rows = thermo_of_segments(run_dir, parse_thermo) + [
             r for r in rows if r["Step"] != first or first % every == 0]
     write_thermo_csv(run_dir / "thermo.csv", rows)
-    update_manifest(run_dir, status="finished", lammps_wall_s=round(wall, 3), reason=None,
-                    finished=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
-    log.info("%s: %d steps on %d rank(s) in %.1f s", run_dir, steps - first, ranks, wall)
-    return RunRecord(run_dir, steps, wall, ranks, rows)
+    return rows
 
 
 def _log_lammps_warnings(run_dir: Path) -> None:
