@@ -38,6 +38,14 @@ def _by_hand(x, V, H, sigma, model="layer"):
                 cn[i] += V[j] * d * float(k.f(np.array([np.linalg.norm(d)]), H)[0])
     mag = np.linalg.norm(cn, axis=1)
     reliable = mag * h > 0.1
+    if model == "layer":  # and at a free surface: lambda_min of the full moment matrix below 0.75
+        for i in range(n):
+            B = np.zeros((3, 3))
+            for j in range(n):
+                if j != i:
+                    d = x[i] - x[j]
+                    B -= V[j] * float(k.f(np.array([np.linalg.norm(d)]), H)[0]) * np.outer(d, d)
+            reliable[i] &= np.linalg.eigvalsh(B)[0] < 0.75
     nh = np.where(reliable[:, None], cn / np.where(mag > 0, mag, 1)[:, None], 0.0)
     kappa, has = np.zeros(n), np.zeros(n, dtype=bool)
     energy = 0.0

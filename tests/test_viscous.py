@@ -42,18 +42,18 @@ def _reference(x, v, rho, kernel="cubic"):
 
 
 @pytest.mark.parametrize("kernel", ["cubic", "wendland", "lucy"])
-def test_linear_velocity_gives_its_exact_stress_at_every_particle(ball, kernel):
-    """The first-order consistent gradient: tau = mu (L + L^T - 2/3 tr L I) to round-off, the outer
-    shell included (an uncorrected gradient there is off by tens of per cent)."""
+def test_linear_velocity_gives_its_exact_gradient_at_every_particle(ball, kernel):
+    """The first-order consistent gradient L = D B^-1 to round-off, the outer shell included (an
+    uncorrected gradient there is off by tens of per cent); 1e-9: B^-1 amplifies round-off."""
     L = np.array([[0.3, -0.2, 0.1], [0.5, -0.1, 0.0], [0.2, 0.4, 0.25]])
-    _, _, tau = _reference(ball, ball @ L.T, np.ones(len(ball)), kernel)
-    exact = L + L.T - 2.0 / 3.0 * np.trace(L) * np.eye(3)
-    assert np.abs(tau - exact).max() < 1e-12 * np.abs(exact).max() * 1e3  # B^-1 amplifies round-off ~1e3
+    _, _, got = _reference(ball, ball @ L.T, np.ones(len(ball)), kernel)
+    assert np.abs(got - L).max() < 1e-9 * np.abs(L).max()
 
 
 def test_rigid_rotation_feels_no_viscous_force(ball, tmp_path):
-    """Rotation has no strain: zero force and heating in both engines (Morris's form brakes it at
-    the surface: the rigidly spinning drop of docs/equations.md lost 7.6 % of L_z in 0.5 us)."""
+    """Rotation has no strain: zero force and heating in both engines, Morris's part and the T part
+    cancelling pair by pair at uniform density (Morris's form alone brakes it at the surface: a
+    rigidly spinning 10 um drop lost 7.6 % of L_z in 0.5 us)."""
     omega = np.array([0.0, 0.0, 2.0])
     v = np.cross(omega, ball)
     p = _state(ball, v)
@@ -67,23 +67,30 @@ def test_rigid_rotation_feels_no_viscous_force(ball, tmp_path):
     assert np.abs(morris["f"]).max() > 1e-3  # the contrast that motivates the stress form
 
 
-def test_momentum_and_energy_are_conserved_pair_by_pair(ball):
+def test_momentum_and_energy_are_conserved_pair_by_pair(ball, tmp_path):
+    """The T term alone and the whole Newtonian viscosity (both engines): sum f = 0 and
+    sum v.f + sum de = 0 to round-off; the whole heats a random flow."""
     rng = np.random.default_rng(11)
     v = rng.normal(0.0, 1.0, ball.shape)
     rho = 1.0 + rng.uniform(-0.01, 0.01, len(ball))
     f, heat, _ = _reference(ball, v, rho)
-    scale = np.abs(f).sum()
-    assert np.abs(f.sum(axis=0)).max() < 1e-13 * scale
-    # d(KE)/dt + d(IE)/dt = sum v.f + sum de = 0 to round-off; and heating is positive overall
+    assert np.abs(f.sum(axis=0)).max() < 1e-13 * np.abs(f).sum()
     assert abs(np.einsum("ij,ij->", v, f) + heat.sum()) < 1e-12 * np.abs(heat).sum()
-    assert heat.sum() > 0
+    p = _state(ball, v)
+    opt = PairOptions(support_um=H, kernel="wendland", mu_newton=1.0, csound_mps=30.0, rho_min=0.5, rho_max=1.5)
+    for got in (cv.lammps_state(p, opt, make_eos("paper"), tmp_path), cv.reference_evaluation(p, opt, make_eos("paper"))):
+        assert np.abs(got["f"].sum(axis=0)).max() < 1e-12 * np.abs(got["f"]).sum()
+        power = np.einsum("ij,ij->", v, got["f"]) + got["desph"].sum()
+        assert abs(power) < 1e-11 * np.abs(got["desph"]).sum()
+        assert got["desph"].sum() > 0
 
 
 def test_straining_flow_heats_at_twice_morris():
     """v = A (-x/2, -y/2, z) in a ball of radius R spacings: 2 mu e:e V = 3 mu A^2 V exactly.  For a
-    linear strain the pair sums make the Newtonian heating exactly twice Morris's (mu |grad v|^2 =
-    mu e:e for this flow), and its deficit is the outer shell's one-sided sums, 1.29 spacings / R at
-    a support of 3 spacings (measured 0.326, 0.215, 0.162 at R = 4, 6, 8): first order in 1/R."""
+    linear strain the T term heats exactly as much as Morris's (mu |grad v|^2 = mu e:e for this
+    flow), so the Newtonian total is twice Morris's, and its deficit is the outer shell's one-sided
+    sums, 1.29 spacings / R at a support of 3 spacings (measured 0.326, 0.215, 0.162 at R = 4, 6, 8):
+    first order in 1/R."""
     A = 0.1
     for R in (4.0, 8.0):
         rng = np.random.default_rng(5)
@@ -92,11 +99,11 @@ def test_straining_flow_heats_at_twice_morris():
         x += rng.uniform(-0.15, 0.15, x.shape)
         v = A * x * np.array([-0.5, -0.5, 1.0])
         n = len(x)
-        _, heat, _ = _reference(x, v, np.ones(n))
+        _, t_heat, _ = _reference(x, v, np.ones(n))
         morris = cv.reference_evaluation(_state(x, v), PairOptions(support_um=H, kernel="cubic", mu=1.0, csound_mps=30.0,
                                                                    rho_min=0.5, rho_max=1.5), make_eos("paper"))["desph"].sum()
-        assert heat.sum() == pytest.approx(2.0 * morris, rel=1e-12)
-        deficit = 1.0 - heat.sum() / (3.0 * A * A * n)  # V = 1 um^3 per particle
+        assert t_heat.sum() == pytest.approx(morris, rel=1e-12)
+        deficit = 1.0 - (t_heat.sum() + morris) / (3.0 * A * A * n)  # V = 1 um^3 per particle
         assert 1.2 < deficit * R < 1.4
 
 

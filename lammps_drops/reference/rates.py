@@ -167,8 +167,9 @@ class Rates:
         fpair = -mi * mj * pterm * F
         np.multiply(d, fpair[:, None], out=fvec)
         np.multiply(fpair, dvdr, out=dE)
-        if opt.mu:
-            fvisc = 2.0 * opt.mu * mi * mj * F / (rhoi * rhoj)
+        if opt.mu or opt.mu_newton:
+            # Newtonian: Morris's term is its mu grad v part (the rest below)
+            fvisc = 2.0 * (opt.mu + opt.mu_newton) * mi * mj * F / (rhoi * rhoj)
             fvec += dv * fvisc[:, None]
             dE += fvisc * np.einsum("ij,ij->i", dv, dv)
         dE *= -0.5

@@ -14,8 +14,10 @@ smoothing length:
     f_i     = lambda sigma V_i kappa_i n_i         the force, lambda = 2 at a free surface
 
 (kappa_i = 0 where N_i = 0 or det B_i <= 1e-3 tr(B_i)^3, and |kappa_i| <= 2/h.)  With ``layer`` (the
-model "layer", docs/equations.md), the curvature is carried to every particle as a Shepard average
-over the particles that have one, K_i = 1 where kappa_i was computed (j = i included):
+model "layer", docs/equations.md), a normal is reliable only at a free surface as well,
+lambda_min(-sum_j V_j F_ij r_ij r_ij^T) < 0.75 over all neighbours (a disordered interior has
+colour gradients too, but no free surface), and the curvature is carried to every particle as a
+Shepard average over the particles that have one, K_i = 1 where kappa_i was computed (j = i included):
 
     kbar_i  = sum_j V_j W_ij K_j kappa_j / sum_j V_j W_ij K_j     (0 where no neighbour has one)
     f_i     = lambda sigma V_i kbar_i n_i                          for every particle, N_i or not
@@ -38,6 +40,8 @@ NORMAL_EPS = 0.1
 FREE_SURFACE_FACTOR = 2.0
 #: det(B)/tr(B)^3 below this (1/27 for an isotropic neighbourhood, ~1e-2 at a flat surface): no curvature
 CURV_MIN_DET = 1e-3
+#: layer model: a reliable normal also needs lambda_min of the full moment matrix below this
+LAYER_SURFACE_LAMBDA = 0.75
 
 
 
@@ -63,6 +67,18 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     cn = pairs.scatter(buf).copy()
     mag = np.sqrt(np.einsum("ij,ij->i", cn, cn))
     flag = mag > NORMAL_EPS / h
+    upper = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+    if model == "layer":  # at a free surface only: the smallest eigenvalue of the full moment matrix
+        buf, on_i, on_j = pairs.buffer(6)
+        for k, (a, c) in enumerate(upper):
+            on_i[:, k] = -F * d[:, a] * d[:, c]
+        on_j[:] = on_i * V[i][:, None]
+        on_i *= V[j][:, None]
+        sums = pairs.scatter(buf)
+        Bf = np.empty((n, 3, 3))
+        for k, (a, c) in enumerate(upper):
+            Bf[:, a, c] = Bf[:, c, a] = sums[:, k]
+        flag &= np.linalg.eigvalsh(Bf)[:, 0] < LAYER_SURFACE_LAMBDA
     nh = np.zeros_like(cn)
     nh[flag] = cn[flag] / mag[flag, None]
     # divergence of the unit normal, first-order consistent over the reliable neighbours:
@@ -72,7 +88,6 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     Fb = F * both
     dn = nh[j] - nh[i]
     buf, on_i, on_j = pairs.buffer(15)
-    upper = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
     for k, (a, c) in enumerate(upper):
         on_i[:, k] = -Fb * d[:, a] * d[:, c]
     for a in range(3):

@@ -1,18 +1,20 @@
 """The Newtonian viscous stress (``newtonian MU``; docs/equations.md, "Newtonian viscous stress").
 
-With V_j = m_j/rho_j, r_ij = x_i - x_j, F_ij the kernel gradient factor and v the evaluation's
+The stress mu (grad v + grad v^T - 2/3 div v I) is Morris's pair term (the mu grad v part, in
+:mod:`.rates` with mu_newton added to mu) plus the rest, T = mu (L^T - 2/3 tr L I), here.  With
+V_j = m_j/rho_j, r_ij = x_i - x_j, F_ij the kernel gradient factor and v the evaluation's
 velocities (vest):
 
     B_i   = -sum_j V_j F_ij r_ij r_ij^T              first moment of the neighbours
     D_i   =  sum_j V_j F_ij (v_j - v_i) r_ij^T
     L_i   =  D_i B_i^-1                              velocity gradient, exact for a linear field
                                                      (D_i 3/tr(B_i) where det B_i <= 1e-3 tr(B_i)^3)
-    tau_i =  mu (L_i + L_i^T - 2/3 tr(L_i) I)
-    f_i  +=  sum_j m_i m_j (tau_i/rho_i^2 + tau_j/rho_j^2) r_ij F_ij
-    de_i +=  -1/2 sum_j m_i m_j (v_i - v_j) . (tau_i/rho_i^2 + tau_j/rho_j^2) r_ij F_ij
+    T_i   =  mu (L_i^T - 2/3 tr(L_i) I)
+    f_i  +=  sum_j m_i m_j (T_i/rho_i^2 + T_j/rho_j^2) r_ij F_ij
+    de_i +=  -1/2 sum_j m_i m_j (v_i - v_j) . (T_i/rho_i^2 + T_j/rho_j^2) r_ij F_ij
 
-KE + IE is conserved pair by pair; the heating is 2 mu e:e V per particle in the continuum, twice
-what Morris's form gives for an irrotational flow.
+KE + IE is conserved pair by pair; with Morris's term the heating is 2 mu e:e V per particle in
+the continuum, twice what Morris's term alone gives for an irrotational flow.
 """
 from __future__ import annotations
 
@@ -23,8 +25,8 @@ VISC_MIN_DET = 1e-3
 
 
 def newtonian(pairs, d, F, vest, rho, mass, mu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(force (n,3) pg um/us^2, heating (n,) pg um^2/us^3, tau (n,3,3) kPa) of viscosity ``mu``
-    (pg/(um us) = mPa s) from the pair geometry: d = x_i - x_j and F_ij per pair."""
+    """(force (n,3) pg um/us^2, heating (n,) pg um^2/us^3, L (n,3,3) 1/us) of the T term of
+    viscosity ``mu`` (pg/(um us) = mPa s) from the pair geometry: d = x_i - x_j and F_ij per pair."""
     i, j = pairs.i, pairs.j
     n = len(rho)
     V = mass / rho
@@ -50,8 +52,8 @@ def newtonian(pairs, d, F, vest, rho, mass, mu: float) -> tuple[np.ndarray, np.n
     scale = np.divide(3.0, tr, out=np.zeros(n), where=tr > 0)
     L[~ok] = D[~ok] * scale[~ok, None, None]
     div = np.einsum("kii->k", L)
-    tau = mu * (L + np.transpose(L, (0, 2, 1)) - (2.0 / 3.0) * div[:, None, None] * np.eye(3))
-    t = tau / (rho * rho)[:, None, None]
+    T = mu * (np.transpose(L, (0, 2, 1)) - (2.0 / 3.0) * div[:, None, None] * np.eye(3))
+    t = T / (rho * rho)[:, None, None]
     S = t[i] + t[j]
     fp = (mass[i] * mass[j] * F)[:, None] * np.einsum("kab,kb->ka", S, d)
     dE = -0.5 * np.einsum("ka,ka->k", vest[i] - vest[j], fp)
@@ -61,4 +63,4 @@ def newtonian(pairs, d, F, vest, rho, mass, mu: float) -> tuple[np.ndarray, np.n
     on_i[:, 3] = dE
     on_j[:, 3] = dE
     out = pairs.scatter(buf)
-    return out[:, :3], out[:, 3], tau
+    return out[:, :3], out[:, 3], L

@@ -33,7 +33,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
 
   restartinfo = 0;    // the deck re-issues pair_style and pair_coeff after read_restart
   single_enable = 0;
-  comm_forward = 6;    // the most: tau/rho^2 of the newtonian stress
+  comm_forward = 9;    // the most: T/rho^2 of the newtonian stress
   comm_reverse = 15;
 
   kernel = KERNEL_CUBIC;
@@ -171,7 +171,7 @@ void PairSPHTabEOS::grow_peratom()
     memory->destroy(visc_sum);
     memory->destroy(visc_tau);
     memory->create(visc_sum, nmax, VISC_NSUM, "sph/tabeos:visc_sum");
-    memory->create(visc_tau, nmax, 6, "sph/tabeos:visc_tau");
+    memory->create(visc_tau, nmax, 9, "sph/tabeos:visc_tau");
   }
   if (xsph_eps > 0.0) {
     memory->destroy(xsph_dv);
@@ -556,7 +556,7 @@ int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_f
       for (int k = 0; k < 3; k++) buf[m++] = nhat[list_[ii]][k];
   } else if (comm_mode == COMM_VISC) {
     for (int ii = 0; ii < n; ii++)
-      for (int k = 0; k < 6; k++) buf[m++] = visc_tau[list_[ii]][k];
+      for (int k = 0; k < 9; k++) buf[m++] = visc_tau[list_[ii]][k];
   } else if (comm_mode == COMM_CURV) {
     for (int ii = 0; ii < n; ii++) {
       buf[m++] = curv[list_[ii]];
@@ -594,7 +594,7 @@ void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
       for (int k = 0; k < 3; k++) nhat[i][k] = buf[m++];
   } else if (comm_mode == COMM_VISC) {
     for (int i = first; i < last; i++)
-      for (int k = 0; k < 6; k++) visc_tau[i][k] = buf[m++];
+      for (int k = 0; k < 9; k++) visc_tau[i][k] = buf[m++];
   } else if (comm_mode == COMM_CURV) {
     for (int i = first; i < last; i++) {
       curv[i] = buf[m++];
@@ -628,6 +628,8 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
       for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
+    } else if (comm_mode == REV_BFULL) {
+      for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
     } else if (comm_mode == REV_VISC) {
       for (int k = 0; k < VISC_NSUM; k++) buf[m++] = visc_sum[i][k];
     } else if (comm_mode == REV_KBAR) {
@@ -659,6 +661,8 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
       for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
+    } else if (comm_mode == REV_BFULL) {
+      for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
     } else if (comm_mode == REV_VISC) {
       for (int k = 0; k < VISC_NSUM; k++) visc_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_KBAR) {
@@ -708,7 +712,7 @@ double PairSPHTabEOS::memory_usage()
   // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1, curv_has 1, kbar_sum 2 per atom, as grow_peratom allocates them), the
   // XSPH correction (3) and the MLS sums (14) when those are on
   const double csf = (tension_sigma > 0.0) ? 25.0 * nmax * sizeof(double) : 0.0;
-  const double newton = (mu_newton > 0.0) ? double(VISC_NSUM + 6) * nmax * sizeof(double) : 0.0;
+  const double newton = (mu_newton > 0.0) ? double(VISC_NSUM + 9) * nmax * sizeof(double) : 0.0;
   const double xsph = (xsph_eps > 0.0) ? 3.0 * nmax * sizeof(double) : 0.0;
   const double mls = (reinit_mode == REINIT_MLS) ? double(MLS_NSUM) * nmax * sizeof(double) : 0.0;
   const double shift = (shift_coeff > 0.0) ? double(SHIFT_NSUM + 8) * nmax * sizeof(double) : 0.0;

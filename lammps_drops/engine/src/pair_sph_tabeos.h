@@ -99,7 +99,7 @@ class PairSPHTabEOS : public Pair {
   double *curv;           // curvature kappa_i (1/um); with the layer model, then its Shepard average
   double *curv_has;       // 1 where kappa_i was computed (a reliable normal, neighbours spanning 3-D), else 0
   double **visc_sum;      // newtonian: B (6) and D (9) of the velocity gradient
-  double **visc_tau;      // newtonian: tau_i / rho_i^2 (6: xx xy xz yy yz zz)
+  double **visc_tau;      // newtonian: T_i / rho_i^2, T = mu (L^T - 2/3 tr L I) (9, row-major)
   double **kbar_sum;      // layer model: sum_j V_j W_ij K_j kappa_j and sum_j V_j W_ij K_j
   double **shift_sum;     // shifting gradient, colour gradient, B (SHIFT_NSUM per atom)
   double **shift_normal;  // outward unit normal of free-surface candidates, else 0
@@ -137,6 +137,7 @@ class PairSPHTabEOS : public Pair {
   void surface_normals();
   template <int KERNEL> void surface_curvature();
   template <int KERNEL> void surface_curvature_layer();
+  template <int KERNEL> void surface_moments();
   void surface_force();
   int state_index[5];      // atom->dvector indices of d_tabeos_{vx,vy,vz,rho,esph}
   void find_state();

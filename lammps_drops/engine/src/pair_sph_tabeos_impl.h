@@ -22,10 +22,10 @@ namespace TabEOS {
 // re-initialisation sums), NORMAL (colour gradient), CURV (B and G of the curvature)
 // REV_MLS (moment matrix and mass moments of the MLS re-initialisation), REV_XSPH (its correction),
 // COMM_CURV (curvature and its flag) and REV_KBAR (the sums of its Shepard average), surface model layer,
-// REV_VISC (the velocity-gradient sums) and COMM_VISC (tau/rho^2) of the newtonian viscous stress
+// REV_VISC (the velocity-gradient sums) and COMM_VISC (T/rho^2) of the newtonian viscous stress
 enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5,
        REV_MLS = 6, REV_XSPH = 7, REV_SHIFT = 8, COMM_SHIFT = 9, REV_COVER = 10,
-       COMM_CURV = 11, REV_KBAR = 12, REV_VISC = 13, COMM_VISC = 14 };
+       COMM_CURV = 11, REV_KBAR = 12, REV_VISC = 13, COMM_VISC = 14, REV_BFULL = 15 };
 constexpr int VISC_NSUM = 15;               // newtonian: B (6) and the velocity-difference moment D (9)
 constexpr double VISC_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: the uncorrected gradient
 constexpr int SHIFT_NSUM = 12;               // shifting gradient (3), colour gradient (3), B (6)
@@ -36,10 +36,27 @@ constexpr double SCAN_COS = 0.64278760968653925;    // cos(50 deg): the free-sur
 constexpr int MLS_NSUM = 14;                 // 10 moment-matrix components + 4 mass moments
 constexpr double MLS_MIN_PIVOT = 1e-3;       // an LDL^T pivot below this x its diagonal: Shepard instead
 constexpr double NORMAL_EPS = 0.1;           // normals with |n| h below this are not used
+constexpr double LAYER_SURFACE_LAMBDA = 0.75; // layer model: a curvature only where lambda_min(B) is below this (a free surface)
 constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
 constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature
 constexpr double PI = 3.14159265358979323846;
 constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
+// the smallest eigenvalue of a symmetric 3x3 matrix (packed xx xy xz yy yz zz), closed form
+inline double smallest_eigenvalue(const double *B)
+{
+  const double p1 = B[1] * B[1] + B[2] * B[2] + B[4] * B[4];
+  const double q = (B[0] + B[3] + B[5]) / 3.0;
+  if (p1 == 0.0) return std::min(B[0], std::min(B[3], B[5]));
+  const double a = B[0] - q, d = B[3] - q, f = B[5] - q;
+  const double p = std::sqrt((a * a + d * d + f * f + 2.0 * p1) / 6.0);
+  if (!(p > 0.0)) return q;
+  // r = det((B - q I) / p) / 2, in [-1, 1] up to round-off
+  const double det = a * (d * f - B[4] * B[4]) - B[1] * (B[1] * f - B[4] * B[2]) + B[2] * (B[1] * B[4] - d * B[2]);
+  const double r = std::max(-1.0, std::min(1.0, det / (2.0 * p * p * p)));
+  const double phi = std::acos(r) / 3.0;
+  return q + 2.0 * p * std::cos(phi + 2.0 * PI / 3.0);
+}
+
 /* ----------------------------------------------------------------------
    kernel W and F = (1/r) dW/dr together, for a kernel known at compile time;
    iH = 1/H, s = r/H < 1 (the caller checked r < H)

@@ -19,7 +19,7 @@ int PairSPHTabEOS::features() const
 {
   if (astress_eps != 0.0 && astress_n != 4.0) return FEAT_RUNTIME;
   return ((alpha != 0.0 || beta != 0.0) ? FEAT_AV : 0) | ((astress_eps != 0.0) ? FEAT_ASTRESS4 : 0) |
-         ((delta_coeff != 0.0) ? FEAT_DELTA : 0) | ((mu_visc != 0.0) ? FEAT_MORRIS : 0) |
+         ((delta_coeff != 0.0) ? FEAT_DELTA : 0) | ((mu_visc + mu_newton != 0.0) ? FEAT_MORRIS : 0) |
          ((tension_sigma > 0.0) ? FEAT_COLOUR : 0);
 }
 
@@ -64,11 +64,11 @@ template <int KERNEL, bool ONETYPE, int FEAT> void PairSPHTabEOS::pair_loop()
 
   constexpr bool RT = (FEAT == FEAT_RUNTIME);
   const bool do_av = RT ? (alpha != 0.0 || beta != 0.0) : (FEAT & FEAT_AV) != 0;
-  const bool do_morris = RT ? (mu_visc != 0.0) : (FEAT & FEAT_MORRIS) != 0;
+  const bool do_morris = RT ? (mu_visc + mu_newton != 0.0) : (FEAT & FEAT_MORRIS) != 0;
   const bool do_astress = RT ? (astress_eps != 0.0) : (FEAT & FEAT_ASTRESS4) != 0;
   const bool do_delta = RT ? (delta_coeff != 0.0) : (FEAT & FEAT_DELTA) != 0;
   const bool do_colour = RT ? (tension_sigma > 0.0) : (FEAT & FEAT_COLOUR) != 0;    // CSF colour gradient
-  const double two_mu = 2.0 * mu_visc;
+  const double two_mu = 2.0 * (mu_visc + mu_newton);    // newtonian: Morris's term is its grad v part
   const bool astress_n4 = RT ? (astress_n == 4.0) : true;
   // with one type the type-pair constants are loop constants (loaded once, not per pair)
   const double inv_wdp1 = inv_wdp[1][1];

@@ -11,23 +11,6 @@
 using namespace LAMMPS_NS;
 using namespace LAMMPS_NS::TabEOS;
 
-namespace {
-// the smallest eigenvalue of a symmetric 3x3 matrix (packed xx xy xz yy yz zz), closed form
-double smallest_eigenvalue(const double *B)
-{
-  const double p1 = B[1] * B[1] + B[2] * B[2] + B[4] * B[4];
-  const double q = (B[0] + B[3] + B[5]) / 3.0;
-  if (p1 == 0.0) return std::min(B[0], std::min(B[3], B[5]));
-  const double a = B[0] - q, d = B[3] - q, f = B[5] - q;
-  const double p = std::sqrt((a * a + d * d + f * f + 2.0 * p1) / 6.0);
-  if (!(p > 0.0)) return q;
-  // r = det((B - q I) / p) / 2, in [-1, 1] up to round-off
-  const double det = a * (d * f - B[4] * B[4]) - B[1] * (B[1] * f - B[4] * B[2]) + B[2] * (B[1] * B[4] - d * B[2]);
-  const double r = std::max(-1.0, std::min(1.0, det / (2.0 * p * p * p)));
-  const double phi = std::acos(r) / 3.0;
-  return q + 2.0 * p * std::cos(phi + 2.0 * PI / 3.0);
-}
-}    // namespace
 
 void PairSPHTabEOS::shift_positions()
 {

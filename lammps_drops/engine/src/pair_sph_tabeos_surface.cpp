@@ -19,16 +19,43 @@ using namespace LAMMPS_NS::TabEOS;
 
 void PairSPHTabEOS::surface_terms()
 {
-  surface_normals();
   with_kernel(kernel, [this](auto k) {
+    if (tension_layer) this->surface_moments<decltype(k)::value>();
+    this->surface_normals();
     this->surface_curvature<decltype(k)::value>();
     if (tension_layer) this->surface_curvature_layer<decltype(k)::value>();
   });
   surface_force();
 }
 
+// the layer model's free-surface test: B_i = -sum_j V_j F_ij r_ij r_ij^T over all neighbours (into
+// bmat, which the curvature then reuses), lambda_min(B_i) about 1 inside, about 0.5 at a free surface
+template <int KERNEL> void PairSPHTabEOS::surface_moments()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  const PairEOS *pe = peos.data();
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
+  each_pair([](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+              const double iH = inv_cut[itype][jtype];
+              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+              const double b[6] = {-F * dx * dx, -F * dx * dy, -F * dx * dz, -F * dy * dy, -F * dy * dz, -F * dz * dz};
+              const double vj = pe[j].vol;
+              for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
+              if (to_j) {
+                const double vi = pe[i].vol;
+                for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
+              }
+            });
+  comm_mode = REV_BFULL;
+  if (force->newton_pair) comm->reverse_comm(this, 6);
+}
+
 // the colour gradient n_i = sum_j V_j r_ij F_ij was summed by the pair loop (into cgrad,
-// ghosts' shares included): gather it to the owners, unit normals where reliable, to the ghosts
+// ghosts' shares included): gather it to the owners, unit normals where reliable (|n| h > 0.1;
+// with the layer model also lambda_min(B_i) < LAYER_SURFACE_LAMBDA: at a free surface, not
+// in a disordered interior, whose colour gradient is noise), to the ghosts
 void PairSPHTabEOS::surface_normals()
 {
   const int *type = atom->type;
@@ -38,7 +65,8 @@ void PairSPHTabEOS::surface_normals()
   for (int i = 0; i < nlocal; i++) {
     const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     const double h = hsmooth[type[i]][type[i]];
-    const double inv = (mag * h > NORMAL_EPS) ? 1.0 / mag : 0.0;
+    const bool surface = !tension_layer || smallest_eigenvalue(bmat[i]) < LAYER_SURFACE_LAMBDA;
+    const double inv = (mag * h > NORMAL_EPS && surface) ? 1.0 / mag : 0.0;
     for (int k = 0; k < 3; k++) nhat[i][k] = cgrad[i][k] * inv;
   }
   comm_mode = COMM_NHAT;
@@ -151,11 +179,12 @@ void PairSPHTabEOS::surface_force()
   const double k = FREE_SURFACE_FACTOR * tension_sigma;
   double energy = 0.0;
   for (int i = 0; i < nlocal; i++) {
+    const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     const double a = k * peos[i].vol * curv[i];
     f[i][0] += a * cgrad[i][0];
     f[i][1] += a * cgrad[i][1];
     f[i][2] += a * cgrad[i][2];
-    const double e = k * peos[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    const double e = k * peos[i].vol * mag;
     energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
     if (eflag_atom) eatom[i] += e;
   }

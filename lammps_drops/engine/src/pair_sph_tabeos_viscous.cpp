@@ -10,14 +10,16 @@ using namespace LAMMPS_NS;
 using namespace LAMMPS_NS::TabEOS;
 
 /* ----------------------------------------------------------------------
-   newtonian MU: tau_i = mu (L_i + L_i^T - 2/3 tr(L_i) I) from the first-order consistent
-   velocity gradient L_i = D_i B_i^-1, D_i = sum_j V_j F_ij (v_j - v_i) r_ij^T,
-   B_i = -sum_j V_j F_ij r_ij r_ij^T (exact for a linear velocity field, at a free surface too);
-   the force and heating in the symmetric pair form of the pressure term,
-   f_i += sum_j m_i m_j (tau_i/rho_i^2 + tau_j/rho_j^2) r_ij F_ij, and
-   desph_i += -1/2 sum_j m_i m_j (v_i - v_j) . (tau_i/rho_i^2 + tau_j/rho_j^2) r_ij F_ij,
+   newtonian MU: the stress mu (L + L^T - 2/3 tr(L) I) as Morris's pair term (the pair loop, for
+   the mu grad v part: pairwise, it damps every relative motion) plus the rest,
+   T_i = mu (L_i^T - 2/3 tr(L_i) I), from the first-order consistent velocity gradient
+   L_i = D_i B_i^-1, D_i = sum_j V_j F_ij (v_j - v_i) r_ij^T, B_i = -sum_j V_j F_ij r_ij r_ij^T
+   (exact for a linear velocity field, at a free surface too); T's force and heating in the
+   symmetric pair form of the pressure term,
+   f_i += sum_j m_i m_j (T_i/rho_i^2 + T_j/rho_j^2) r_ij F_ij, and
+   desph_i += -1/2 sum_j m_i m_j (v_i - v_j) . (T_i/rho_i^2 + T_j/rho_j^2) r_ij F_ij,
    so that KE + IE is conserved pair by pair.  Two passes: the gradient sums (reverse comm),
-   tau/rho^2 (forward comm), the force.  Velocities are the evaluation's (vest).
+   T/rho^2 (forward comm, 9 components: T is not symmetric), the force.  Velocities are vest.
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::viscous_stress()
@@ -82,15 +84,11 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
       for (int c = 0; c < 3; c++) L[3 * a + c] = D[3 * a] * Binv[c] + D[3 * a + 1] * Binv[3 + c] + D[3 * a + 2] * Binv[6 + c];
     const double div = L[0] + L[4] + L[8];
     const double k = mu_newton / (pa[i].rho * pa[i].rho);
-    visc_tau[i][0] = k * (2.0 * L[0] - 2.0 / 3.0 * div);
-    visc_tau[i][1] = k * (L[1] + L[3]);
-    visc_tau[i][2] = k * (L[2] + L[6]);
-    visc_tau[i][3] = k * (2.0 * L[4] - 2.0 / 3.0 * div);
-    visc_tau[i][4] = k * (L[5] + L[7]);
-    visc_tau[i][5] = k * (2.0 * L[8] - 2.0 / 3.0 * div);
+    for (int a = 0; a < 3; a++)
+      for (int c = 0; c < 3; c++) visc_tau[i][3 * a + c] = k * (L[3 * c + a] - ((a == c) ? 2.0 / 3.0 * div : 0.0));
   }
   comm_mode = COMM_VISC;
-  comm->forward_comm(this, 6);
+  comm->forward_comm(this, 9);
 
   double **f = atom->f;
   double *desph = atom->desph;
@@ -99,11 +97,12 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
               const double iH = inv_cut[itype][jtype];
               const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
               const double *ti = visc_tau[i], *tj = visc_tau[j];
-              const double S[6] = {ti[0] + tj[0], ti[1] + tj[1], ti[2] + tj[2], ti[3] + tj[3], ti[4] + tj[4], ti[5] + tj[5]};
+              double S[9];
+              for (int k = 0; k < 9; k++) S[k] = ti[k] + tj[k];
               const double mm = pe[i].m * pe[j].m * F;
               const double fx = mm * (S[0] * dx + S[1] * dy + S[2] * dz);
-              const double fy = mm * (S[1] * dx + S[3] * dy + S[4] * dz);
-              const double fz = mm * (S[2] * dx + S[4] * dy + S[5] * dz);
+              const double fy = mm * (S[3] * dx + S[4] * dy + S[5] * dz);
+              const double fz = mm * (S[6] * dx + S[7] * dy + S[8] * dz);
               const double dE = -0.5 * ((pa[i].vx - pa[j].vx) * fx + (pa[i].vy - pa[j].vy) * fy + (pa[i].vz - pa[j].vz) * fz);
               f[i][0] += fx;
               f[i][1] += fy;
