@@ -259,3 +259,27 @@ def test_effective_viscosity_and_ohnesorge_count_the_artificial_viscosity():
     assert oh["physical"] == pytest.approx(1.0 / (1.0 * 72.0 * 10.0) ** 0.5, rel=1e-12)  # 0.0373
     assert oh["effective"] == pytest.approx(1.45 / (720.0) ** 0.5, rel=1e-12)
     assert Scenario(name="p", drops=sc.drops, numerics=sc.numerics, run=sc.run).ohnesorge() is None  # no sigma
+
+
+@pytest.mark.parametrize("kernel,support", [("wendland", 3.5), ("cubic", 3.0)])
+def test_layer_model_takes_curvature_from_the_free_surface_only(kernel, support):
+    """A lattice ball of radius 7 spacings jittered by up to 0.3 spacing: the disorder gives deep
+    particles colour gradients above the threshold (the reliable model marks 174-217 particles more
+    than 2.5 spacings deep, measured), the free-surface test of the layer model none deeper than
+    2 spacings; the outer shell has normals in both."""
+    from lammps_drops.geometry.lattice import lattice_points
+
+    rng = np.random.default_rng(4)
+    R = 7.0
+    x = lattice_points("sc", 1.0, R + 1.0)
+    x = x[np.linalg.norm(x, axis=1) <= R]
+    x = x + rng.uniform(-0.3, 0.3, x.shape)
+    r = np.linalg.norm(x, axis=1)
+    pairs = PairList(support, 0.0)
+    pairs.build(x)
+    flags = {m: tension.csf_at(x, np.ones(len(x)), np.ones(len(x)), pairs, make_kernel(kernel), support, 1.0, model=m)[2]["reliable"]
+             for m in ("reliable", "layer")}
+    assert np.count_nonzero(flags["reliable"] & (r < R - 2.5)) > 100
+    assert not np.any(flags["layer"] & (r < R - 2.0))
+    for m in flags:
+        assert np.all(flags[m][r > R - 0.8])
