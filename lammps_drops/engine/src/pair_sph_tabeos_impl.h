@@ -41,6 +41,25 @@ constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half th
 constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature
 constexpr double PI = 3.14159265358979323846;
 constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
+// the adjugate (cofactors c_ab), determinant and trace of a symmetric 3x3 matrix (packed xx xy xz yy yz zz):
+// B^-1 = adj(B) / det where det is not small against tr^3
+struct SymAdjugate {
+  double c00, c01, c02, c11, c12, c22, det, tr;
+};
+inline SymAdjugate sym_adjugate(const double *B)
+{
+  SymAdjugate a;
+  a.c00 = B[3] * B[5] - B[4] * B[4];
+  a.c01 = B[2] * B[4] - B[1] * B[5];
+  a.c02 = B[1] * B[4] - B[2] * B[3];
+  a.c11 = B[0] * B[5] - B[2] * B[2];
+  a.c12 = B[1] * B[2] - B[0] * B[4];
+  a.c22 = B[0] * B[3] - B[1] * B[1];
+  a.det = B[0] * a.c00 + B[1] * a.c01 + B[2] * a.c02;
+  a.tr = B[0] + B[3] + B[5];
+  return a;
+}
+
 // the smallest eigenvalue of a symmetric 3x3 matrix (packed xx xy xz yy yz zz), closed form
 inline double smallest_eigenvalue(const double *B)
 {

@@ -114,15 +114,9 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     curv[i] = 0.0;
     curv_has[i] = 0.0;
     if (!reliable(i)) continue;
-    const double *B = bmat[i];    // xx xy xz yy yz zz
-    const double c00 = B[3] * B[5] - B[4] * B[4];
-    const double c01 = B[2] * B[4] - B[1] * B[5];
-    const double c02 = B[1] * B[4] - B[2] * B[3];
-    const double c11 = B[0] * B[5] - B[2] * B[2];
-    const double c12 = B[1] * B[2] - B[0] * B[4];
-    const double c22 = B[0] * B[3] - B[1] * B[1];
-    const double det = B[0] * c00 + B[1] * c01 + B[2] * c02;
-    const double tr = B[0] + B[3] + B[5];
+    const SymAdjugate a = sym_adjugate(bmat[i]);    // B: xx xy xz yy yz zz
+    const double c00 = a.c00, c01 = a.c01, c02 = a.c02, c11 = a.c11, c12 = a.c12, c22 = a.c22;
+    const double det = a.det, tr = a.tr;
     // neighbours that do not span 3-D well (a sheet, a filament, a lone particle) give no
     // curvature: det/tr^3 is 1/27 for an isotropic neighbourhood, about 1e-2 at a flat surface
     if (!(std::fabs(det) > CURV_MIN_DET * tr * tr * tr)) continue;

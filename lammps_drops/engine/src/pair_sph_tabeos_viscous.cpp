@@ -61,18 +61,12 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
   for (int i = 0; i < nlocal; i++) {
     const double *B = visc_sum[i];    // xx xy xz yy yz zz
     const double *D = visc_sum[i] + 6;
-    const double c00 = B[3] * B[5] - B[4] * B[4];
-    const double c01 = B[2] * B[4] - B[1] * B[5];
-    const double c02 = B[1] * B[4] - B[2] * B[3];
-    const double c11 = B[0] * B[5] - B[2] * B[2];
-    const double c12 = B[1] * B[2] - B[0] * B[4];
-    const double c22 = B[0] * B[3] - B[1] * B[1];
-    const double det = B[0] * c00 + B[1] * c01 + B[2] * c02;
-    const double tr = B[0] + B[3] + B[5];
+    const SymAdjugate a = sym_adjugate(B);
+    const double tr = a.tr;
     double Binv[9];
-    if (std::fabs(det) > VISC_MIN_DET * tr * tr * tr) {
-      const double id = 1.0 / det;
-      const double adj[9] = {c00, c01, c02, c01, c11, c12, c02, c12, c22};
+    if (std::fabs(a.det) > VISC_MIN_DET * tr * tr * tr) {
+      const double id = 1.0 / a.det;
+      const double adj[9] = {a.c00, a.c01, a.c02, a.c01, a.c11, a.c12, a.c02, a.c12, a.c22};
       for (int k = 0; k < 9; k++) Binv[k] = adj[k] * id;
     } else {
       // neighbours that do not span 3-D (a sheet, a filament): the uncorrected gradient, 3/tr(B) I
