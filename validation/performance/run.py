@@ -3,6 +3,7 @@
 
     python validation/performance/run.py           # the full benchmark, about 7 minutes on 2 cores
     python validation/performance/run.py --quick   # a one-minute version (the slow test runs it)
+    python validation/performance/run.py --water-terms   # only the water scheme's terms (merged into results.json)
 
 Regenerates REPORT.md, results.json and scaling.png beside this file (or in --out).  Every
 comparison is measured in one process, alternating the contenders, several repeats; the
@@ -171,6 +172,44 @@ def bench_styles(work: Path, n: int, cutoffs, repeats: int, steps: int) -> list[
                          "last_ratio_to_builtin": last["sph/taitwater"] / last[s]})
             log.info("%s H=%.1f sp: %.2f ms/step (first %d steps %.2f, last %.2f)", s, k, 1e3 * med,
                      min(SEGMENT_STEPS, steps), first[s], last[s])
+    return rows
+
+
+#: the water scheme's terms, one at a time on top of the one before (docs/equations.md)
+WATER_VARIANTS = (
+    ("Tait, cubic 3 spacings, artificial 0.02, Morris 1 mPa s, delta, astress, reinit", "cubic", 3.0, "morris 1.0", ""),
+    ("+ surface tension, reliable model", "cubic", 3.0, "morris 1.0", "tension 72.0 reliable"),
+    ("+ layer model instead", "cubic", 3.0, "morris 1.0", "tension 72.0 layer"),
+    ("+ Newtonian viscosity instead of Morris", "cubic", 3.0, "newtonian 1.0", "tension 72.0 layer"),
+    ("+ Wendland C2 at 3.5 spacings (the water numerics)", "wendland", 3.5, "newtonian 1.0", "tension 72.0 layer"),
+    ("+ particle shifting A = 2", "wendland", 3.5, "newtonian 1.0", "tension 72.0 layer shift 2.0 10.0 0.95 {dx}"),
+)
+
+
+def bench_water_terms(work: Path, n: int, repeats: int, steps: int) -> list[dict]:
+    """ms/step of a head-on water collision (two 20 um drops at 10 m/s, c0 100 m/s) with the water
+    scheme's terms switched on one at a time, alternating the variants; same particles throughout."""
+    sc, ps = two_drop_particles(n)
+    data = work / f"water-{n}.data"
+    write_data_file(data, ps, margin_um=8 * ps.spacing_um)
+    write_table(make_eos("tait", c0_ref=100.0), work / "water.table", TableGrid.around(1.0))
+    dx = ps.spacing_um
+    dt = 0.25 * dx / 110.0
+    lines = []
+    for _, kern, k, visc, extra in WATER_VARIANTS:
+        lines.append(f"pair_style sph/tabeos {work}/water.table kernel {kern} artificial 0.02 0 {visc} csound local "
+                     f"astress 0.2 4 {dx!r} delta 0.1 reinit 30 shepard {extra.format(dx=repr(dx))}\n"
+                     f"pair_coeff 1 1 {k * dx!r}\n")
+    times = [[] for _ in WATER_VARIANTS]
+    for _ in range(repeats):
+        for v, text in enumerate(lines):
+            times[v].append(time_steps(data, text, steps, dt, 0.3 * dx)["step_s"])
+    rows = []
+    for (label, kern, k, _, _), t in zip(WATER_VARIANTS, times):
+        med = statistics.median(t)
+        rows.append({"variant": label, "kernel": kern, "support_spacings": k, "neighbours": neighbour_count(ps, k * dx),
+                     "particles": len(ps), "step_ms": 1e3 * med, "min_ms": 1e3 * min(t), "max_ms": 1e3 * max(t)})
+        log.info("%s: %.2f ms/step", label, 1e3 * med)
     return rows
 
 
@@ -537,6 +576,21 @@ def report(res: dict) -> str:
         L.append(f"| {e['ranks']} | {e['particles']} | {e['steps']} | {e['total_s']:.1f} | {e['generate_s']:.1f} "
                  f"| {e['lammps_s']:.1f} | {e['analysis_s']:.1f} |")
     L.append("")
+    wt = res.get("water_terms")
+    if wt:
+        rows = wt["rows"]
+        base = rows[0]["step_ms"]
+        L += ["## The water scheme's terms", "",
+              f"Measured at commit `{wt['commit']}` on {wt['date']} (`--water-terms`): two 20 um water drops head-on, "
+              f"{rows[0]['particles']} particles, Tait with c0 = 100 m/s, {wt['steps']} steps after a 10-step warm-up, "
+              f"median of {wt['repeats']} alternating repeats, one rank; each row adds one term to the row above "
+              "(docs/equations.md).", "",
+              "| variant | neighbours | ms/step (spread) | x the first row | x the row above |", "|---|---|---|---|---|"]
+        for k, r in enumerate(rows):
+            above = rows[k - 1]["step_ms"] if k else r["step_ms"]
+            L.append(f"| {r['variant']} | {r['neighbours']:.0f} | {r['step_ms']:.1f} ({r['min_ms']:.1f}-{r['max_ms']:.1f}) | "
+                     f"{r['step_ms'] / base:.2f} | {r['step_ms'] / above:.2f} |")
+        L += [""]
     L += ["## Targets (issue 9) against what was reached", ""] + res["targets"] + [""]
     return "\n".join(L)
 
@@ -574,7 +628,23 @@ def main(argv=None) -> int:
     p.add_argument("--quick", action="store_true", help="small sizes and few steps")
     p.add_argument("--out", type=Path, default=HERE)
     p.add_argument("--from-json", type=Path, help="re-render REPORT.md and the figure from a results.json")
+    p.add_argument("--water-terms", action="store_true",
+                   help="measure only the water scheme's terms and merge them into --out's results.json")
     args = p.parse_args(argv)
+    if args.water_terms:
+        logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+        old = args.out / "results.json"
+        res = json.loads(old.read_text())
+        t0 = time.perf_counter()
+        with tempfile.TemporaryDirectory() as tmp:
+            n, repeats, steps = (3000, 1, 20) if args.quick else (8000, 3, 100)
+            res["water_terms"] = {"rows": bench_water_terms(Path(tmp), n, repeats, steps), "commit": _commit(),
+                                  "date": time.strftime("%Y-%m-%d"), "steps": steps, "repeats": repeats,
+                                  "wall_s": time.perf_counter() - t0}
+        res["targets"] = targets(res)
+        atomic_write_text(args.out / "REPORT.md", report(res))
+        atomic_write_text(old, json.dumps(res, indent=1) + "\n")
+        return 0
     if args.from_json:
         res = json.loads(args.from_json.read_text())
         res["targets"] = targets(res)
