@@ -629,6 +629,9 @@ def report(res: dict, made: set) -> str:
             if k in made:
                 L += ["", f"![{k}](figures/{k}-snapshots.png)"]
         L += [""]
+    if res.get("omitted"):
+        L += [f"Not in this report: {', '.join(res['omitted'])} (not rerun with the scheme above; the last results, "
+              "with the scheme before it, are in this file's git history).", ""]
     L += res.get("notes", [])
     return "\n".join(L) + "\n"
 
@@ -647,6 +650,8 @@ def main(argv=None) -> int:
     p.add_argument("--ranks", type=int, default=2, help="MPI ranks of the paper-resolution runs")
     p.add_argument("--reuse-only", action="store_true", help="assemble the report from finished runs only")
     p.add_argument("--unequal", action="store_true", help="also the 10/16 um pair (d ratio 0.625) in the Weber sweep")
+    p.add_argument("--omit", default="", help="comma-separated parts to drop from the report and results.json "
+                   "(their last results came from an older scheme and were not rerun)")
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
     parts = [x.strip() for x in args.parts.split(",") if x.strip()]
@@ -699,6 +704,12 @@ def main(argv=None) -> int:
     old = args.out / "results.json"
     if old.is_file() and not args.tiny:
         res = {**json.loads(old.read_text()), **res}
+    omitted = [x.strip() for x in args.omit.split(",") if x.strip()]
+    if set(omitted) - set(PARTS):
+        p.error(f"--omit: unknown {', '.join(sorted(set(omitted) - set(PARTS)))}; allowed: {', '.join(PARTS)}")
+    for part in omitted:
+        res.pop(part, None)
+    res["omitted"] = sorted(set(omitted) | (set(res.get("omitted", [])) - set(parts)))
     made = figures(res, args.out / "figures")
     res["notes"] = notes(res)
     atomic_write_text(args.out / "results.json", json.dumps(res, indent=1, default=float) + "\n")
