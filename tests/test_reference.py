@@ -70,7 +70,7 @@ def test_one_evaluation_matches_lammps(tmp_path, drops_state, case):
     for key in ("f", "drho", "desph"):
         assert err[key] < 1e-9, (key, err)
     # the surface energy sigma A: a sum over particles of |n_i|, so round-off only
-    assert err["pe"] < 1e-11 if case.viscosity == "morris" else err["pe"] == 0.0, err
+    assert err["pe"] < 1e-11 if case.viscosity != "artificial" else err["pe"] == 0.0, err
     assert err["rms_f"] > 0 and 0.2 < err["tension_fraction"] < 0.8  # forces are not zero; both branches
 
 

@@ -14,10 +14,11 @@ smoothing length:
     f_i     = lambda sigma V_i kappa_i n_i         the force, lambda = 2 at a free surface
 
 (kappa_i = 0 where N_i = 0 or det B_i <= 1e-3 tr(B_i)^3, and |kappa_i| <= 2/h.)  With ``layer`` (the
-model "layer", docs/equations.md), a normal is reliable only at a free surface as well,
-lambda_min(-sum_j V_j F_ij r_ij r_ij^T) < 0.75 over all neighbours (a disordered interior has
-colour gradients too, but no free surface), and the curvature is carried to every particle as a
-Shepard average over the particles that have one, K_i = 1 where kappa_i was computed (j = i included):
+model "layer", docs/equations.md), the curvature is carried to every particle as a Shepard average
+over the particles that have one, each weighted by how much it is at a free surface:
+K_i = S((0.75 - lambda_min_i) / 0.1) where kappa_i was computed, else 0, S the smoothstep on [0, 1]
+and lambda_min_i that of the full moment matrix -sum_j V_j F_ij r_ij r_ij^T (about 1 in the liquid,
+0.5 at a free surface; a disordered interior has colour gradients too, but no free surface):
 
     kbar_i  = sum_j V_j W_ij K_j kappa_j / sum_j V_j W_ij K_j     (0 where no neighbour has one)
     f_i     = lambda sigma V_i kbar_i n_i                          for every particle, N_i or not
@@ -40,8 +41,10 @@ NORMAL_EPS = 0.1
 FREE_SURFACE_FACTOR = 2.0
 #: det(B)/tr(B)^3 below this (1/27 for an isotropic neighbourhood, ~1e-2 at a flat surface): no curvature
 CURV_MIN_DET = 1e-3
-#: layer model: a reliable normal also needs lambda_min of the full moment matrix below this
-LAYER_SURFACE_LAMBDA = 0.75
+#: layer model: curvature sources have weight 1 where lambda_min of the full moment matrix is at
+#: most this, 0 from this + LAYER_SURFACE_RAMP up, a smoothstep between
+LAYER_SURFACE_LAMBDA = 0.65
+LAYER_SURFACE_RAMP = 0.1
 
 
 
@@ -78,7 +81,8 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
         Bf = np.empty((n, 3, 3))
         for k, (a, c) in enumerate(upper):
             Bf[:, a, c] = Bf[:, c, a] = sums[:, k]
-        flag &= np.linalg.eigvalsh(Bf)[:, 0] < LAYER_SURFACE_LAMBDA
+        t = np.clip((LAYER_SURFACE_LAMBDA + LAYER_SURFACE_RAMP - np.linalg.eigvalsh(Bf)[:, 0]) / LAYER_SURFACE_RAMP, 0.0, 1.0)
+        source = t * t * (3.0 - 2.0 * t)
     nh = np.zeros_like(cn)
     nh[flag] = cn[flag] / mag[flag, None]
     # divergence of the unit normal, first-order consistent over the reliable neighbours:
@@ -107,7 +111,7 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     kappa[ok] = np.clip(-np.einsum("kii->k", np.linalg.solve(B[ok], G[ok])), -kmax, kmax)
     if model == "layer":
         # Shepard average of the computed curvatures, carried to every particle
-        has = ok.astype(float)
+        has = ok * source
         buf, on_i, on_j = pairs.buffer(2)
         np.multiply(V[j] * W * has[j], kappa[j], out=on_i[:, 0])
         np.multiply(V[j] * W, has[j], out=on_i[:, 1])
@@ -121,4 +125,5 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
         raise ValueError(f"model = {model!r}: allowed: layer, reliable")
     force = (FREE_SURFACE_FACTOR * sigma * V * kappa)[:, None] * cn
     energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(V * mag))
-    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag}
+    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag,
+                           "source": source if model == "layer" else ok.astype(float)}

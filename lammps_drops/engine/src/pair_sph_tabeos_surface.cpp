@@ -53,9 +53,10 @@ template <int KERNEL> void PairSPHTabEOS::surface_moments()
 }
 
 // the colour gradient n_i = sum_j V_j r_ij F_ij was summed by the pair loop (into cgrad,
-// ghosts' shares included): gather it to the owners, unit normals where reliable (|n| h > 0.1;
-// with the layer model also lambda_min(B_i) < LAYER_SURFACE_LAMBDA: at a free surface, not
-// in a disordered interior, whose colour gradient is noise), to the ghosts
+// ghosts' shares included): gather it to the owners, unit normals where reliable (|n| h > 0.1),
+// to the ghosts; with the layer model, each atom's weight as a curvature source (into curv_has):
+// 1 where lambda_min(B_i) <= LAYER_SURFACE_LAMBDA (a free surface), 0 from LAYER_SURFACE_LAMBDA +
+// LAYER_SURFACE_RAMP up (a disordered interior, whose colour gradient is noise)
 void PairSPHTabEOS::surface_normals()
 {
   const int *type = atom->type;
@@ -65,9 +66,14 @@ void PairSPHTabEOS::surface_normals()
   for (int i = 0; i < nlocal; i++) {
     const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     const double h = hsmooth[type[i]][type[i]];
-    const bool surface = !tension_layer || smallest_eigenvalue(bmat[i]) < LAYER_SURFACE_LAMBDA;
-    const double inv = (mag * h > NORMAL_EPS && surface) ? 1.0 / mag : 0.0;
+    const double inv = (mag * h > NORMAL_EPS) ? 1.0 / mag : 0.0;
     for (int k = 0; k < 3; k++) nhat[i][k] = cgrad[i][k] * inv;
+    if (tension_layer) {
+      // the weight of i as a curvature source: 1 at a free surface, 0 inside, continuous between
+      const double t = std::max(0.0, std::min(1.0, (LAYER_SURFACE_LAMBDA + LAYER_SURFACE_RAMP - smallest_eigenvalue(bmat[i])) /
+                                                        LAYER_SURFACE_RAMP));
+      curv_has[i] = t * t * (3.0 - 2.0 * t);
+    }
   }
   comm_mode = COMM_NHAT;
   comm->forward_comm(this, 3);
@@ -112,6 +118,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   const int *type = atom->type;
   for (int i = 0; i < nlocal; i++) {
     curv[i] = 0.0;
+    const double source = tension_layer ? curv_has[i] : 1.0;    // the free-surface weight (surface_normals)
     curv_has[i] = 0.0;
     if (!reliable(i)) continue;
     const SymAdjugate a = sym_adjugate(bmat[i]);    // B: xx xy xz yy yz zz
@@ -127,12 +134,13 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     // no curvature sharper than a sphere of radius h: what the kernel cannot resolve is noise
     const double kmax = 2.0 / hsmooth[type[i]][type[i]];
     curv[i] = std::max(-kmax, std::min(kmax, -div));
-    curv_has[i] = 1.0;
+    curv_has[i] = source;
   }
 }
 
 // the layer model: kbar_i = sum_j V_j W_ij K_j kappa_j / sum_j V_j W_ij K_j over j = i and its
-// neighbours, K_j = curv_has (0 where no neighbour has a curvature); then curv = kbar
+// neighbours, K_j = curv_has (the free-surface weight where kappa_j was computed, else 0; kbar_i = 0
+// where all are 0); then curv = kbar
 template <int KERNEL> void PairSPHTabEOS::surface_curvature_layer()
 {
   const int nlocal = atom->nlocal;
