@@ -9,8 +9,8 @@ Regenerates RESULTS.md, results.json and the PNG figures beside this file (or in
   (b) a 500-step head-on two-drop collision: positions within 1e-7 spacing, densities 1e-8 relative
   (c) the coalescence preset at about 4,000 particles (its 10 um drop needs 100) over the paper's 0.27 us: histories within 1 %
   (d) (b) with LAMMPS on 2 MPI ranks
-  (e) (b) as physical water: the water presets' numerics (Wendland 3.5, Newtonian 1 mPa s, CSF layer
-      model 0.072 N/m), Tait c0 = 300 m/s, particle shifting A = 2
+  (e) (b) as physical water: Tait c0 = 300 m/s, Morris 1 mPa s, CSF layer model 0.072 N/m, cubic at
+      3 spacings, particle shifting A = 2 (the Newtonian stress is in (a))
   (f) one step that re-initialises the density (sum, Shepard, first-order MLS), every kernel: <= 1e-9
   (g) (b) with the paper's whole scheme (XSPH eps' = 0.5, MLS re-initialisation), on 1 and 2 ranks
   and the reference solver's speed beside LAMMPS's on the same machine and run.
@@ -31,7 +31,7 @@ from pathlib import Path
 from lammps_drops import crossval as cv
 from lammps_drops.analysis.figures import save_png
 from lammps_drops.io import atomic_write_text
-from lammps_drops.presets import WATER_NUMERICS, preset
+from lammps_drops.presets import preset
 
 log = logging.getLogger("cross_validation")
 HERE = Path(__file__).resolve().parent
@@ -80,7 +80,10 @@ def part_b(work: Path, n: int, steps: int, ranks: int, water: bool = False, pape
         from lammps_drops.scenario import Material
 
         material = Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=300.0)
-    numerics = {**WATER_NUMERICS, "shifting": 2.0} if water else {}
+    # not the water presets' numerics (Wendland 3.5, Newtonian): with them this contact amplifies a
+    # 1e-13 um perturbation of the reference alone to 1.7e-3 spacings by step 400 (measured), so no
+    # two engines can agree to 1e-7 there; cubic 3 with Morris's term keeps the flow regular
+    numerics = {"support_spacings": 3.0, "shifting": 2.0} if water else {}
     if paper_scheme:
         numerics.update(xsph_eps=0.5, reinit_mode="mls")
     sc = cv.head_on_scenario(n, steps=steps, dump_every=max(1, steps // 10), material=material, **numerics)
@@ -219,9 +222,11 @@ def report(res: dict, out: Path) -> str:
     for key, title in (("b", "(b) Head-on two-drop collision, LAMMPS on 1 rank"),
                        ("d", "(d) The same collision, LAMMPS on 2 MPI ranks"),
                        ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, layer model; "
-                             "1 mPa s as the Newtonian stress; Tait with c0 = 300 m/s: 10 x the drops' closing speed; "
-                             "Wendland C2 at 3.5 spacings, the water presets' numerics; particle shifting "
-                             "A = 2 with free-surface detection), LAMMPS on 1 rank"),
+                             "Morris 1 mPa s; Tait with c0 = 300 m/s: 10 x the drops' closing speed; cubic kernel at 3 "
+                             "spacings; particle shifting A = 2 with free-surface detection), LAMMPS on 1 rank.  Not the "
+                             "water presets' numerics (Wendland 3.5, Newtonian): with them this contact amplifies a "
+                             "1e-13 um perturbation of the reference alone to 1.7e-3 spacings by step 400, and the "
+                             "engines differ by 2e-5, inside that envelope"),
                        ("g1", "(g) The same collision with the paper's whole scheme (XSPH eps' = 0.5, MLS "
                               "re-initialisation every 30 steps), LAMMPS on 1 rank"),
                        ("g2", "(g) The paper's whole scheme, LAMMPS on 2 MPI ranks")):
