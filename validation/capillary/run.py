@@ -453,6 +453,16 @@ def _shown(rows: list[dict]) -> set:
 
 # ----------------------------------------------------------------------------- report
 
+def _stop_kinds(rows: list[dict]) -> str:
+    """How the failed runs stopped, counted: 'Mach limit' / 'density out of the EOS table' / other."""
+    kinds = {}
+    for r in rows:
+        why = r.get("failed") or ""
+        k = "at the Mach limit" if "Mach number" in why else ("with a density out of the EOS table" if "EOS table" in why else "otherwise")
+        kinds[k] = kinds.get(k, 0) + 1
+    return ", ".join(f"{n} {k}" for k, n in kinds.items())
+
+
 def _signed(v) -> str:
     return "-" if v is None else f"{v:+.2f}"
 
@@ -761,8 +771,7 @@ def notes(res: dict) -> list[str]:
     if wb:
         stopped = ", ".join("We = {:g}".format(r["we"]) for r in bad)
         L.append(f"- Weber sweep: {len(wb) - len(bad)} of {len(wb)} collisions ran to the end"
-                 + (f"; {stopped} stopped when a density left the EOS table "
-                    "(the snapshots show the merged drop tearing along lattice planes, a tensile instability)"
+                 + (f"; {stopped} stopped ({_stop_kinds(bad)}: the table gives each run's atom, time and value)"
                     if bad else "") + ".")
     pp = res.get("paper", [])
     if pp:
