@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .moments import first_moment, pack_outer, unpack_symmetric
+
 #: normals with |n| h below this are not used (Morris 2000 used 0.01; 0.1 keeps the noisy
 #: normals of interior particles out of the curvature)
 NORMAL_EPS = 0.1
@@ -70,17 +72,8 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     cn = pairs.scatter(buf).copy()
     mag = np.sqrt(np.einsum("ij,ij->i", cn, cn))
     flag = mag > NORMAL_EPS / h
-    upper = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
     if model == "layer":  # at a free surface only: the smallest eigenvalue of the full moment matrix
-        buf, on_i, on_j = pairs.buffer(6)
-        for k, (a, c) in enumerate(upper):
-            on_i[:, k] = -F * d[:, a] * d[:, c]
-        on_j[:] = on_i * V[i][:, None]
-        on_i *= V[j][:, None]
-        sums = pairs.scatter(buf)
-        Bf = np.empty((n, 3, 3))
-        for k, (a, c) in enumerate(upper):
-            Bf[:, a, c] = Bf[:, c, a] = sums[:, k]
+        Bf = first_moment(pairs, d, F, V)
         t = np.clip((LAYER_SURFACE_LAMBDA + LAYER_SURFACE_RAMP - np.linalg.eigvalsh(Bf)[:, 0]) / LAYER_SURFACE_RAMP, 0.0, 1.0)
         source = t * t * (3.0 - 2.0 * t)
     nh = np.zeros_like(cn)
@@ -92,17 +85,14 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     Fb = F * both
     dn = nh[j] - nh[i]
     buf, on_i, on_j = pairs.buffer(15)
-    for k, (a, c) in enumerate(upper):
-        on_i[:, k] = -Fb * d[:, a] * d[:, c]
+    pack_outer(on_i, Fb, d)
     for a in range(3):
         for c in range(3):
             on_i[:, 6 + 3 * a + c] = Fb * d[:, a] * dn[:, c]
     on_j[:] = on_i * V[i][:, None]
     on_i *= V[j][:, None]
     sums = pairs.scatter(buf)
-    B = np.empty((n, 3, 3))
-    for k, (a, c) in enumerate(upper):
-        B[:, a, c] = B[:, c, a] = sums[:, k]
+    B = unpack_symmetric(sums[:, :6])
     G = sums[:, 6:].reshape(n, 3, 3)
     kappa = np.zeros(n)
     trace = np.einsum("kii->k", B)

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .moments import pack_outer, unpack_symmetric
+
 #: det(B)/tr(B)^3 below this (1/27 for an isotropic neighbourhood): the uncorrected gradient
 VISC_MIN_DET = 1e-3
 
@@ -32,18 +34,14 @@ def newtonian(pairs, d, F, vest, rho, mass, mu: float) -> tuple[np.ndarray, np.n
     V = mass / rho
     dv = vest[j] - vest[i]
     buf, on_i, on_j = pairs.buffer(15)
-    upper = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
-    for k, (a, c) in enumerate(upper):
-        on_i[:, k] = -F * d[:, a] * d[:, c]
+    pack_outer(on_i, F, d)
     for a in range(3):
         for c in range(3):
             on_i[:, 6 + 3 * a + c] = F * dv[:, a] * d[:, c]
     on_j[:] = on_i * V[i][:, None]  # the other end sees the same r r^T and (v_j - v_i) r_ij^T
     on_i *= V[j][:, None]
     sums = pairs.scatter(buf)
-    B = np.empty((n, 3, 3))
-    for k, (a, c) in enumerate(upper):
-        B[:, a, c] = B[:, c, a] = sums[:, k]
+    B = unpack_symmetric(sums[:, :6])
     D = sums[:, 6:].reshape(n, 3, 3)
     tr = np.einsum("kii->k", B)
     ok = np.abs(np.linalg.det(B)) > VISC_MIN_DET * tr**3
