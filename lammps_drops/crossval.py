@@ -72,7 +72,7 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
     if opt.delta:
         words += ["delta", repr(opt.delta)]
     if opt.tension:
-        words += ["tension", repr(opt.tension), opt.tension_model]
+        words += ["tension", repr(opt.tension), opt.tension_model] + (["conserve"] if opt.tension_conserve else [])
     if opt.reinit_every:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
     if opt.xsph_eps:

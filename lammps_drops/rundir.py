@@ -31,7 +31,7 @@ def make_particles(scenario: Scenario) -> ParticleSet:
     num = scenario.numerics
     drops = [(d.centre_um, d.diameter_um) for d in scenario.drops]
     return build_particles(drops, num.lattice, num.spacing_um, scenario.eos().rho0,
-                           [d.velocities for d in scenario.drops])
+                           [d.velocities for d in scenario.drops], packing=num.packing)
 
 
 def read_manifest(run_dir: str | Path) -> dict:

@@ -28,7 +28,7 @@ from .errors import EOSError, ScenarioError
 from .eos import EOS_NAMES, make_eos
 from .eos.models import EOS
 from .eos.table import TableGrid, check_stable
-from .geometry import LATTICES, spacing_for_count
+from .geometry import LATTICES, PACKINGS, spacing_for_count
 from .units import convert
 
 KERNELS = ("cubic", "lucy", "wendland")
@@ -39,6 +39,7 @@ KERNELS = ("cubic", "lucy", "wendland")
 REINIT_MODES = ("shepard", "sum", "mls")
 #: the surface force models of pair sph/tabeos's ``tension`` (docs/equations.md, "Surface tension")
 TENSION_MODELS = ("layer", "reliable")
+TENSION_NET_FORCES = ("remove", "keep")
 #: the forms of the physical viscosity in pair sph/tabeos (docs/equations.md)
 VISCOSITY_FORMS = ("morris", "newtonian")
 #: the paper's whole scheme (Eqs. 6 and 7) as overrides of any scenario: XSPH with eps' = 0.5
@@ -351,6 +352,10 @@ class Numerics:
 
     ``spacing_um`` (particle spacing, cube root of the volume per particle) or
     ``particles`` (a target total count; the spacing is solved for it).
+    ``lattice``: sc, fcc or hcp, from which each drop is carved; ``packing``: "lattice" (default:
+    the particles on it) or "relaxed" (the same particles jittered and relaxed as soft spheres in
+    the ball of the drop's volume, geometry/packing.py: no lattice planes to tear along, no rows
+    meeting nose to nose in a head-on collision; mass and volume N m / rho0 unchanged).
     ``support_spacings``: the kernel support radius H (= the LAMMPS cutoff) in
     spacings.  ``cfl``: the acoustic time step factor, dt = cfl * spacing / (c_max + v_max).
     ``alpha``, ``beta``: Monaghan artificial viscosity.  ``reinit_every``: density
@@ -374,6 +379,10 @@ class Numerics:
     (default: the curvature carried to every particle with a colour gradient, so the force fades
     into the liquid; an oscillating drop loses energy) or "reliable" (the force on the particles
     with a reliable normal only, as before 2026-12-15; an oscillating drop gains energy).
+    ``tension_net_force``: "remove" (default) takes the CSF's net force (sum_i V_i kappa_i n_i is
+    zero only where the curvature is uniform) off again, each particle in proportion to its share
+    V_i |n_i| of the surface, so that momentum is conserved; "keep" leaves it (as before
+    2026-12-15: a deforming drop off a mirror-symmetric lattice then drifts).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -387,6 +396,7 @@ class Numerics:
     """
 
     lattice: str = "sc"
+    packing: str = "lattice"
     spacing_um: float | None = None
     particles: int | None = None
     kernel: str = "cubic"
@@ -400,6 +410,7 @@ class Numerics:
     shifting: float = 0.0
     surface_threshold: float = 0.95
     tension_model: str = "layer"
+    tension_net_force: str = "remove"
     viscosity_form: str = "morris"
     astress_eps: float = 0.2
     astress_n: float = 4.0
@@ -416,6 +427,7 @@ class Numerics:
     def _validate(self, path: str, diameters) -> "Numerics":
         d = {}
         d["lattice"] = _choice(f"{path}.lattice", self.lattice, LATTICES)
+        d["packing"] = _choice(f"{path}.packing", self.packing, PACKINGS)
         d["kernel"] = _choice(f"{path}.kernel", self.kernel, KERNELS)
         d["pair_style"] = _choice(f"{path}.pair_style", self.pair_style, PAIR_STYLES)
         d["support_spacings"] = _num(f"{path}.support_spacings", self.support_spacings, gt=1.0, le=6.0)
@@ -428,6 +440,7 @@ class Numerics:
         d["shifting"] = _num(f"{path}.shifting", self.shifting, ge=0, le=20.0)
         d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
         d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
+        d["tension_net_force"] = _choice(f"{path}.tension_net_force", self.tension_net_force, TENSION_NET_FORCES)
         d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
@@ -916,6 +929,8 @@ class Scenario:
         for drop in d.get("drops", []):
             if not drop.get("extension_rate_per_us"):
                 drop.pop("extension_rate_per_us", None)  # absent before it existed
+        if d["numerics"].get("packing") == "lattice":
+            d["numerics"].pop("packing", None)  # absent before it existed
         if not d["numerics"].get("xsph_eps"):
             d["numerics"].pop("xsph_eps", None)  # absent before it existed
         if not d["numerics"].get("shifting"):
@@ -926,6 +941,9 @@ class Scenario:
         if not d["material"].get("surface_tension_npm"):
             d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
             d["numerics"].pop("tension_model", None)
+            d["numerics"].pop("tension_net_force", None)
+        if d["numerics"].get("tension_net_force") == "keep":
+            d["numerics"].pop("tension_net_force", None)  # absent before it existed: the runs made then kept it
         # with surface tension the model is always hashed: runs made before it existed used "reliable"
         # and must not be taken for "layer" runs
         d.pop("description", None)

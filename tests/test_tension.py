@@ -25,7 +25,7 @@ def _at_rest(x, spacing_um=1.0):
                        mass_pg=spacing_um**3, rho=np.ones(n), e=np.zeros(n), spacing_um=spacing_um)
 
 
-def _by_hand(x, V, H, sigma, model="layer"):
+def _by_hand(x, V, H, sigma, model="layer", conserve=False):
     """The equations of docs/equations.md ("Surface tension") with plain loops over all pairs."""
     k = make_kernel("cubic")
     n = len(x)
@@ -75,6 +75,9 @@ def _by_hand(x, V, H, sigma, model="layer"):
             kbar[i] = num / den if den > 0 else 0.0
         kappa = kbar
     force = 2 * sigma * (V * kappa)[:, None] * cn
+    if conserve:  # the net force off again, in proportion to each particle's V |n|
+        share = V * mag
+        force = force - np.outer(share, force.sum(axis=0)) / share.sum()
     return force, energy
 
 
@@ -89,13 +92,19 @@ def cap():
     return x + rng.uniform(-0.1, 0.1, x.shape)
 
 
-@pytest.mark.parametrize("model", ["layer", "reliable"])
-def test_csf_force_by_hand_in_both_engines(tmp_path, cap, model):
+@pytest.mark.parametrize("model,conserve", [("layer", False), ("reliable", False), ("layer", True), ("reliable", True)])
+def test_csf_force_by_hand_in_both_engines(tmp_path, cap, model, conserve):
     H, sigma = 2.6, 72.0
     p = _at_rest(cap)
-    opt = PairOptions(support_um=H, kernel="cubic", tension=sigma, tension_model=model, rho_min=0.5, rho_max=1.5)
-    force, energy = _by_hand(cap, np.ones(len(cap)), H, sigma, model)
+    opt = PairOptions(support_um=H, kernel="cubic", tension=sigma, tension_model=model, tension_conserve=conserve,
+                      rho_min=0.5, rho_max=1.5)
+    force, energy = _by_hand(cap, np.ones(len(cap)), H, sigma, model, conserve)
     assert np.abs(force).max() > 10.0 and energy > 0  # a real force on a curved cap
+    net = np.linalg.norm(force.sum(axis=0)) / np.abs(force).sum()
+    if conserve:
+        assert net < 1e-14  # round-off of the sums
+    else:  # the plain CSF does not conserve momentum on a cap: its curvature is not uniform
+        assert net > 1e-2
     if model == "layer":  # it acts on particles the reliable model leaves alone
         reliable_force = _by_hand(cap, np.ones(len(cap)), H, sigma, "reliable")[0]
         assert np.count_nonzero(np.linalg.norm(force, axis=1)) > np.count_nonzero(np.linalg.norm(reliable_force, axis=1))
@@ -107,6 +116,8 @@ def test_csf_force_by_hand_in_both_engines(tmp_path, cap, model):
         assert np.abs(got["f"] - force).max() < 1e-12 * scale
         assert got["pe"] == pytest.approx(energy, rel=1e-12)
         assert np.all(got["desph"] == 0.0) and np.all(got["drho"] == 0.0)  # at rest
+        if conserve:
+            assert np.linalg.norm(got["f"].sum(axis=0)) < 1e-12 * np.abs(force).sum()
 
 
 def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():

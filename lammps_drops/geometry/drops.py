@@ -13,6 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .lattice import lattice_points
+from .packing import relax_ball
+
+#: how a drop's particles are placed: on its lattice, or relaxed from it (packing.relax_ball)
+PACKINGS = ("lattice", "relaxed")
 
 
 @dataclass(frozen=True)
@@ -125,12 +129,19 @@ def three_drop_layout(diameters_um, gap_um: float):
     return np.column_stack([cc, np.zeros(3)])
 
 
-def build_particles(drops, lattice: str, spacing_um: float, rho0: float, velocities) -> ParticleSet:
+def build_particles(drops, lattice: str, spacing_um: float, rho0: float, velocities,
+                    packing: str = "lattice") -> ParticleSet:
     """Particles of all drops; ``drops`` yields (centre_um, diameter_um), ``velocities`` is a
-    list with one callable per drop mapping positions (n,3) to velocities (n,3) in m/s."""
+    list with one callable per drop mapping positions (n,3) to velocities (n,3) in m/s.
+    ``packing`` "relaxed": each drop's lattice particles relaxed in its ball (packing.relax_ball,
+    seeded by the drop's index, so that two equal drops are not mirror images of each other)."""
+    if packing not in PACKINGS:
+        raise ValueError(f"packing = {packing!r}; allowed: {', '.join(PACKINGS)}")
     xs, vs, ids = [], [], []
     for k, ((centre, diameter), vel) in enumerate(zip(drops, velocities)):
         x = carve_drop(lattice, spacing_um, centre, diameter)
+        if packing == "relaxed":
+            x = relax_ball(x, centre, spacing_um, seed=k)
         xs.append(x)
         vs.append(np.asarray(vel(x), dtype=float).reshape(len(x), 3))
         ids.append(np.full(len(x), k, dtype=np.int64))

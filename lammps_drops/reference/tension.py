@@ -29,6 +29,12 @@ liquid side of the smoothed interface, on which the colour falls from 1 to 1/2, 
 integrates across it to 1/2, not 1; with the symmetric SPH pressure gradient, which at a free
 surface gives 2 P n_i, a resting drop then balances where P = sigma kappa.  The surface energy
 sigma A, the area A = lambda sum_i V_i |n_i|, is reported as the pair energy (LAMMPS's pe).
+
+The force is a body force, not a sum of pair forces: sum_i V_i n_i = 0 exactly, but sum_i V_i
+kappa_i n_i only where kappa is uniform (a sphere).  With ``conserve`` (numerics.tension_net_force
+"remove") the net force F = sum_i f_i is taken off again, f_i -= V_i |n_i| F / sum_k V_k |n_k|,
+so that momentum is conserved to round-off; the net force of each of several separate bodies is
+not (only their sum).
 """
 from __future__ import annotations
 
@@ -51,18 +57,21 @@ LAYER_SURFACE_RAMP = 0.1
 
 
 
-def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer") -> tuple[np.ndarray, float, dict]:
+def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer",
+           conserve: bool = False) -> tuple[np.ndarray, float, dict]:
     """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
     d = x[pairs.i] - x[pairs.j]
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
     return csf(pairs, d, kernel.f(r, H), mass / rho, kernel.smoothing_length(H), sigma, model=model,
-               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)))
+               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve)
 
 
-def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0) -> tuple[np.ndarray, float, dict]:
+def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0,
+        conserve: bool = False) -> tuple[np.ndarray, float, dict]:
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
     geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
-    W(0) = w0 (um^-3), V = m/rho (um^3), h (um)."""
+    W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve``: the net force is taken off again,
+    from each particle in proportion to V_i |n_i| (diagnostics "net": the force removed)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -114,6 +123,12 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     elif model != "reliable":
         raise ValueError(f"model = {model!r}: allowed: layer, reliable")
     force = (FREE_SURFACE_FACTOR * sigma * V * kappa)[:, None] * cn
-    energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(V * mag))
-    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag,
+    share = V * mag
+    net = force.sum(axis=0)
+    if conserve and share.sum() > 0.0:
+        # sum_i V_i kappa_i n_i vanishes only for a uniform kappa (sum_i V_i n_i = 0 exactly):
+        # what is left is a force on the whole liquid that no pair balances
+        force -= share[:, None] * (net / share.sum())
+    energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(share))
+    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag, "net": net if conserve else np.zeros(3),
                            "source": source if model == "layer" else ok.astype(float)}

@@ -48,6 +48,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   delta_coeff = 0.0;
   tension_sigma = 0.0;
   tension_layer = 1;
+  tension_conserve = 0;
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
@@ -349,7 +350,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable]]
+     [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable] [conserve]]
      [reinit N sum|shepard|mls] [xsph EPS]
      [shift A U THRESHOLD DP] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
@@ -420,6 +421,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       // the surface force model (docs/equations.md): layer (the default) or reliable
       if (iarg < narg && (strcmp(arg[iarg], "layer") == 0 || strcmp(arg[iarg], "reliable") == 0)) {
         tension_layer = (strcmp(arg[iarg], "layer") == 0) ? 1 : 0;
+        iarg++;
+      }
+      // conserve: the net surface force is taken off again (surface_force)
+      if (iarg < narg && strcmp(arg[iarg], "conserve") == 0) {
+        tension_conserve = 1;
         iarg++;
       }
     } else if (kw == "reinit") {

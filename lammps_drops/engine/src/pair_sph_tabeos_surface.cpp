@@ -174,19 +174,37 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature_layer()
   }
 }
 
+// the force lambda sigma V_i kappa_i n_i; with tension_conserve its sum over all atoms (not zero:
+// sum_i V_i kappa_i n_i vanishes only where kappa is uniform) is taken off again, from each atom in
+// proportion to its share V_i |n_i| of the surface, so that the total momentum is conserved
 void PairSPHTabEOS::surface_force()
 {
   double **f = atom->f;
   const int nlocal = atom->nlocal;
   const double k = FREE_SURFACE_FACTOR * tension_sigma;
+  double net[4] = {0.0, 0.0, 0.0, 0.0};    // sum of the forces, sum of V |n|
+  if (tension_conserve) {
+    double local[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < nlocal; i++) {
+      const double a = k * peos[i].vol * curv[i];
+      for (int c = 0; c < 3; c++) local[c] += a * cgrad[i][c];
+      local[3] += peos[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+    }
+    MPI_Allreduce(local, net, 4, MPI_DOUBLE, MPI_SUM, world);
+    if (net[3] > 0.0)
+      for (int c = 0; c < 3; c++) net[c] /= net[3];
+    else
+      net[0] = net[1] = net[2] = 0.0;
+  }
   double energy = 0.0;
   for (int i = 0; i < nlocal; i++) {
     const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     const double a = k * peos[i].vol * curv[i];
-    f[i][0] += a * cgrad[i][0];
-    f[i][1] += a * cgrad[i][1];
-    f[i][2] += a * cgrad[i][2];
-    const double e = k * peos[i].vol * mag;
+    const double share = peos[i].vol * mag;
+    f[i][0] += a * cgrad[i][0] - share * net[0];
+    f[i][1] += a * cgrad[i][1] - share * net[1];
+    f[i][2] += a * cgrad[i][2] - share * net[2];
+    const double e = k * share;
     energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
     if (eflag_atom) eatom[i] += e;
   }
