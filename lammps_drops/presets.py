@@ -44,11 +44,19 @@ WATER_END_TIME_US = 4.0
 #: 0.005 spacing in an oscillating drop; Wendland kernels are free of that instability, Dehnen & Aly
 #: 2012), its support 3.5 spacings (the CSF curvature needs a wide support: at 3.0 the l = 2 frequency
 #: was 6.6 % above Rayleigh's, at 3.5 3.1 %, 16 per diameter), and the Newtonian viscous stress
-#: (Morris's form damps an oscillating drop at half Lamb's rate)
+#: (Morris's form damps an oscillating drop at half Lamb's rate); particle shifting A = 2 (without
+#: it, continuity-density SPH pairs particles up at an impact whatever the other terms: head on at
+#: We 40, 16 per diameter, 255 of 4218 particles had a neighbour within 0.3 spacings 0.9 us after
+#: contact, with or without surface tension, delta-SPH, artificial stress or re-initialisation;
+#: none with shifting) and relaxed drop packings (no lattice rows meeting nose to nose on the
+#: axis of a head-on collision, no lattice planes to tear along)
 WATER_KERNEL = "wendland"
 WATER_SUPPORT_SPACINGS = 3.5
 WATER_VISCOSITY_FORM = "newtonian"
-WATER_NUMERICS = {"kernel": WATER_KERNEL, "support_spacings": WATER_SUPPORT_SPACINGS, "viscosity_form": WATER_VISCOSITY_FORM}
+WATER_SHIFTING = 2.0
+WATER_PACKING = "relaxed"
+WATER_NUMERICS = {"kernel": WATER_KERNEL, "support_spacings": WATER_SUPPORT_SPACINGS, "viscosity_form": WATER_VISCOSITY_FORM,
+                  "shifting": WATER_SHIFTING, "packing": WATER_PACKING}
 
 
 def paper_case(name: str, speed_mps: float, end_time_us: float, description: str = "",
@@ -86,14 +94,13 @@ BINARY_DIAMETER_UM = 300.0
 BINARY_PARTICLES_ACROSS = 32
 BINARY_CAPILLARY_TIMES = 3.0
 BINARY_ALPHA = 0.02
-BINARY_SHIFTING = 2.0
 
 
 def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_um: float = BINARY_DIAMETER_UM,
            particles_across: float = BINARY_PARTICLES_ACROSS, name: str = "binary") -> Scenario:
     """Two water drops colliding (``collision``: We, B, ratio; centre of mass at rest), the reduced
-    sound speed 'auto' (follows We), the water numerics (WATER_NUMERICS), artificial viscosity 0.02 and particle
-    shifting 2 (see BINARY_ALPHA); the spacing is d_s / ``particles_across``,
+    sound speed 'auto' (follows We), the water numerics (WATER_NUMERICS: particle shifting 2 and relaxed
+    packings among them), artificial viscosity 0.02 (see BINARY_ALPHA); the spacing is d_s / ``particles_across``,
     fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it."""
     ds = ratio * diameter_large_um
     t_cap = capillary_time_us(WATER_SURFACE_TENSION_NPM, make_eos("tait").rho0, ds)
@@ -106,8 +113,7 @@ def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_
                           sound_speed_mps="auto"),
         # at 300 um Monaghan's viscosity at alpha 0.1 would be 5.6 mPa s (32 across), 5.6 x water's: alpha 0.02
         # (1.1 mPa s) with particle shifting against the tearing (validation/capillary, issue 17)
-        numerics=Numerics(spacing_um=ds / particles_across, alpha=BINARY_ALPHA, shifting=BINARY_SHIFTING,
-                          **WATER_NUMERICS),
+        numerics=Numerics(spacing_um=ds / particles_across, alpha=BINARY_ALPHA, **WATER_NUMERICS),
         run=RunControl(end_time_us=BINARY_CAPILLARY_TIMES * t_cap))
 
 

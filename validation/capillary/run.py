@@ -10,8 +10,9 @@ Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).
 --work (default runs/capillary-study, not in git); a finished or failed run of the same scenario
 is reused, so an interrupted study continues where it stopped.  Water: Tait EOS with a reduced
 sound speed (material.sound_speed_mps), 1 mPa s, 0.072 N/m, the CSF surface force
-(docs/equations.md, layer model), the Newtonian viscous stress, the Wendland C2 kernel with support
-3.5 spacings (lammps_drops.presets.WATER_NUMERICS).
+(docs/equations.md, layer model, its net force removed), the Newtonian viscous stress, the Wendland
+C2 kernel with support 3.5 spacings, particle shifting 2, relaxed drop packings
+(lammps_drops.presets.WATER_NUMERICS).
 """
 from __future__ import annotations
 
@@ -48,7 +49,8 @@ MU_WATER = 1.0                            # mPa s = pg/(um us); nu = 1 um^2/us
 #: targets of the issue
 LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
 ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation threshold, equal drops (1990)
-NECK_PREFACTOR = (1.0, 1.6)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
+NECK_PREFACTOR = (1.0, 1.6)
+WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 
 
 def water(sound_mps: float, mu: float = MU_WATER) -> Material:
@@ -508,9 +510,12 @@ def report(res: dict, made: set) -> str:
          "viscosity 1 mPa s as the Newtonian viscous stress (docs/equations.md; Morris's form, used here before "
          "2026-12-15, damps an irrotational flow at half the rate), surface tension 0.072 N/m by the continuum "
          "surface force with a first-order consistent curvature carried to every particle with a colour gradient "
-         "(the layer model, docs/equations.md \"Surface tension\"), the Wendland C2 kernel with support 3.5 "
+         "(the layer model, docs/equations.md \"Surface tension\"; its net force, which a non-uniform curvature "
+         "leaves, taken off again so that momentum is conserved), the Wendland C2 kernel with support 3.5 "
          "spacings (the cubic spline's pairing instability showed at the 3-spacing support used before), "
-         "simple cubic lattice drops.", ""]
+         "particle shifting A = 2 (without it particles pair up at an impact), drops in a relaxed packing "
+         "(the lattice drop's particles relaxed as soft spheres in its ball: head-on simple cubic drops meet "
+         "row on row along the axis and shoot a jet out along it).", ""]
     # 1
     lap = res.get("laplace", [])
     if lap:
@@ -660,6 +665,8 @@ def main(argv=None) -> int:
     p.add_argument("--ranks", type=int, default=2, help="MPI ranks of the paper-resolution runs")
     p.add_argument("--reuse-only", action="store_true", help="assemble the report from finished runs only")
     p.add_argument("--unequal", action="store_true", help="also the 10/16 um pair (d ratio 0.625) in the Weber sweep")
+    p.add_argument("--weber-ppd", type=int, default=24, help="particles per diameter of the Weber sweep (the issue's "
+                   "target is 32: about an hour a run on this machine)")
     p.add_argument("--omit", default="", help="comma-separated parts to drop from the report and results.json "
                    "(their last results came from an older scheme and were not rerun)")
     args = p.parse_args(argv)
@@ -700,7 +707,7 @@ def main(argv=None) -> int:
         if args.tiny:
             grid = [(1.0, we, 8) for we in (10, 60)]
         else:
-            grid = [(1.0, we, 20) for we in (5, 10, 15, 20, 30, 45, 60)]
+            grid = [(1.0, we, args.weber_ppd) for we in WEBER_SWEEP]
             if args.unequal:
                 grid += [(0.625, we, 16) for we in (10, 20, 30, 45)]
         res["weber"] = [r for r in (guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1,
