@@ -184,7 +184,8 @@ class EvalCase:
         """Every option switched on that the case allows: astress, delta, XSPH (eps' 0.5) and particle
         shifting (A 2, U 30 m/s) with every viscosity, beta with artificial viscosity; with Morris or the
         Newtonian stress, physical water's viscosity 1 mPa s and surface tension 72 mN/m (the CSF surface
-        force, layer model with Morris, reliable with the Newtonian stress: both models are covered)."""
+        force, layer model with Morris, reliable with the Newtonian stress: both models are covered, and
+        with the Newtonian stress its net force removed, numerics.tension_net_force "remove")."""
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
                            astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, shift_coeff=2.0, shift_uref_mps=30.0,
@@ -192,7 +193,7 @@ class EvalCase:
         if self.viscosity == "artificial":
             return replace(base, alpha=0.1, beta=0.2)
         if self.viscosity == "newtonian":
-            return replace(base, mu_newton=1.0, tension=72.0, tension_model="reliable")
+            return replace(base, mu_newton=1.0, tension=72.0, tension_model="reliable", tension_conserve=True)
         return replace(base, mu=1.0, tension=72.0)
 
 

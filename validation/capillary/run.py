@@ -465,6 +465,13 @@ def _stop_kinds(rows: list[dict]) -> str:
     return ", ".join(f"{n} {k}" for k, n in kinds.items())
 
 
+def _damping_oh(r: dict) -> str:
+    """Oh = nu sqrt(rho / (sigma d)) of nu = R^2 / (5 tau) (Lamb's rate inverted), beside water's."""
+    R = 0.5 * OSC_DIAMETER_UM
+    scale = math.sqrt(RHO0 / (SIGMA * OSC_DIAMETER_UM))  # Oh per unit nu (um^2/us)
+    return f"{r['damping_per_us'] * R * R / 5 * scale:.3f} ({MU_WATER / RHO0 * scale:.3f})"
+
+
 def _signed(v) -> str:
     return "-" if v is None else f"{v:+.2f}"
 
@@ -548,18 +555,22 @@ def report(res: dict, made: set) -> str:
               f"beside Lamb's 5 nu/R^2.  Targets: {100 * OMEGA_TOL:g} % and {100 * DAMPING_TOL:g} %.", "",
               "The energy columns: the total KE + IE + sigma A (thermo etot, sigma A the surface energy "
               "estimate lambda sigma sum V |n|) over the first period and over the rest of the run, in units of the "
-              "mode's initial kinetic energy KE_0; physically both are negative (the viscosity's dissipation).", "",
+              "mode's initial kinetic energy KE_0; physically both are negative (the viscosity's dissipation).  "
+              "Oh from the damping: the Ohnesorge number of the viscosity nu = R^2 / (5 tau) that would damp the mode "
+              "at the measured rate, beside water's (the whole scheme's net dissipation, numerical included, "
+              "less any energy the surface force feeds in).", "",
               "| particles per diameter | particles | omega_0 (rad/us) | Rayleigh | error | 1/tau (1/us) | Lamb | error | "
-              "dE first period / KE_0 | dE after / KE_0 | wall |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "Oh from the damping (water) | dE first period / KE_0 | dE after / KE_0 | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in osc:
             if "omega_0_rad_per_us" not in r:
-                L.append(f"| {r['ppd']:g} | - | failed: {r.get('failed')} | | | | | | | | |")
+                L.append(f"| {r['ppd']:g} | - | failed: {r.get('failed')} | | | | | | | | | |")
                 continue
             en = r.get("energy") or {}
             L.append(f"| {r['ppd']:g} | {r['particles']} | {r['omega_0_rad_per_us']:.4f} | {r['omega_rayleigh_rad_per_us']:.4f} | "
                      f"{_pct(r['omega_rel_error'])} | {r['damping_per_us']:.4f} +- {r['damping_sd_per_us']:.4f} | "
-                     f"{r['damping_lamb_per_us']:.4f} | {_pct(r['damping_rel_error'])} | {_signed(en.get('first_period_over_ke0'))} | "
+                     f"{r['damping_lamb_per_us']:.4f} | {_pct(r['damping_rel_error'])} | {_damping_oh(r)} | "
+                     f"{_signed(en.get('first_period_over_ke0'))} | "
                      f"{_signed(en.get('after_over_ke0'))} | {_wall_f(r)} |")
         if "oscillation" in made:
             L += ["", "![oscillation](figures/oscillation.png)"]
@@ -667,6 +678,8 @@ def main(argv=None) -> int:
     p.add_argument("--unequal", action="store_true", help="also the 10/16 um pair (d ratio 0.625) in the Weber sweep")
     p.add_argument("--weber-ppd", type=int, default=24, help="particles per diameter of the Weber sweep (the issue's "
                    "target is 32: about an hour a run on this machine)")
+    p.add_argument("--weber-we", default=",".join(f"{w:g}" for w in WEBER_SWEEP),
+                   help="comma-separated Weber numbers of the sweep (to share it between processes)")
     p.add_argument("--omit", default="", help="comma-separated parts to drop from the report and results.json "
                    "(their last results came from an older scheme and were not rerun)")
     args = p.parse_args(argv)
@@ -707,7 +720,7 @@ def main(argv=None) -> int:
         if args.tiny:
             grid = [(1.0, we, 8) for we in (10, 60)]
         else:
-            grid = [(1.0, we, args.weber_ppd) for we in WEBER_SWEEP]
+            grid = [(1.0, float(we), args.weber_ppd) for we in args.weber_we.split(",") if we.strip()]
             if args.unequal:
                 grid += [(0.625, we, 16) for we in (10, 20, 30, 45)]
         res["weber"] = [r for r in (guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1,
@@ -800,6 +813,26 @@ def notes(res: dict) -> list[str]:
           "viscosity heats the straining flow of section 2 at 0.42 of 2 mu e:e V (16 per diameter), the Newtonian "
           "stress at 0.84: the damping deficit of the earlier rows (0.09/us at 16 and 24 per diameter) is the "
           "viscosity operator's, not the surface force's.", "",
+          "Later on 2026-12-15, head on at 16 per diameter (the runs of section 4 had no particle shifting and "
+          "simple cubic drops then): without shifting the particles paired up at the impact, whatever else was "
+          "switched off (at We 40, 0.9 us after contact, 255 of 4218 particles had a neighbour within 0.3 spacings, "
+          "253-293 with surface tension, delta-SPH, artificial stress or re-initialisation off one at a time; with "
+          "shifting A = 2 none, nearest neighbours at least 0.52 spacings in the frames checked, every 1.5 us to the end); a cluster of 30 paired "
+          "particles then oscillated with growing amplitude until it passed Mach 0.3.  Simple cubic drops meet row "
+          "on row along the axis (a jet ran out along it at We 20 and 20 per diameter); hcp drops, which lack a "
+          "mirror plane, showed that the CSF's net force is not zero (4 % of sum |f_y| 0.9 us after contact at "
+          "We 20; the merged drop reached 2 m/s sideways): hence relaxed packings and the net-force removal.", "",
+          "The Laplace excess, taken apart on static 10 um drops (reference solver, Wendland 3.5): the inward "
+          "surface force per area of a relaxed drop is 1.138, 1.127, 1.134 x 2 sigma/R_V at 16, 24, 32 per "
+          "diameter (R_V from the volume).  Of it: the curvature sources sit 0.7 spacings inside R_V (their "
+          "level sets are smaller spheres: +4 to +9 %); the first-order consistent divergence is biased on the "
+          "one-sided stencil even for the exact radial normal field (kappa r/2 = 1.08 and 1.04 at 16 and 32 per "
+          "diameter: first order in H/R); and the computed normals (2.6-3.8 degrees off radial) add 3-8 % more, "
+          "most where the surface is rough, since the free-surface weight favours the most exposed particles, "
+          "which sit on bumps.  A surface-position correction kappa/(1 + kappa delta/2), delta = (C - 1/2)/|n| "
+          "from the Shepard colour C, took the sources' mean from 1.17-1.23 to 1.07-1.12 x 2/R_V; a quadratic "
+          "least-squares fit of the normals (gradient and Hessian, 9 unknowns) centred the mean (0.96 x 2/r at "
+          "the particles) but with a particle-to-particle spread of 16-32 %.  Neither is in the scheme yet.", "",
           "Before commit 474b52e:", "",
           "- A pairwise cohesion force (Tartakovsky & Panchenko 2016 style: repulsive below 5/8 of the support, "
           "attractive above, shaped so that its bulk virial vanishes in the continuum), coefficient from the "

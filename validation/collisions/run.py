@@ -9,7 +9,8 @@ For each size ratio Delta = d_s/d_l the study brackets the Weber number We = rho
 at which a head-on collision of two water drops stops coalescing and separates, by bisection
 (geometric, in We) from a bracket around Ashgriz & Poo's (1990) criterion, and sets the bracket
 beside that criterion.  The drops are the `binary` preset's: 300 um (the experiments' sizes),
-water's viscosity and surface tension, artificial viscosity 0.02, particle shifting; every
+water's viscosity and surface tension, artificial viscosity 0.02, particle shifting and relaxed
+packings (presets.WATER_NUMERICS); every
 run's effective Ohnesorge number (the artificial viscosity included) is in the tables, beside
 water's.  The outcome of a run is issue 18's rule (lammps_drops.analysis.regime.classify_binary)
 at its end, three capillary times sqrt(rho d_s^3 / sigma) after the start.
@@ -176,8 +177,8 @@ def report(res: dict) -> str:
          + ", ".join(f"`{c}`" for c in sorted({r['commit'] for t in res['thresholds'] for r in t['runs'] if r['commit']}))
          + " (finished runs are reused).", "",
          "Head-on collisions (B = 0) of two water drops, the larger 300 um across: Tait water with a reduced sound "
-         "speed (10 x the relative speed, `auto`), 1 mPa s, 0.072 N/m (CSF), artificial viscosity 0.02, particle "
-         "shifting A = 2 (the `binary` preset).  Outcome at the end of each run, three capillary times "
+         "speed (10 x the relative speed, `auto`), 1 mPa s, 0.072 N/m (CSF, its net force removed), artificial "
+         "viscosity 0.02, particle shifting A = 2, relaxed drop packings (the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
          "sqrt(rho d_s^3 / sigma) after the start, by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation (reflexive: the smaller drop's main drop still "
          "on the side it came from).  Oh = mu / sqrt(rho sigma d_s): water's, and the run's effective one with "
@@ -214,6 +215,7 @@ def main(argv=None) -> int:
     p.add_argument("--ppd", type=float, nargs="+", default=[16.0], help="particles across the smaller drop")
     p.add_argument("--steps", type=int, default=3, help="bisection steps after the first bracket")
     p.add_argument("--ranks", type=int, default=2)
+    p.add_argument("--ratios", type=float, nargs="+", default=list(RATIOS), help="size ratios d_s/d_l (default 1 0.5)")
     p.add_argument("--tiny", action="store_true", help="Delta 1 only, 8 across, half a capillary time, no bisection step")
     p.add_argument("--reuse-only", action="store_true", help="run nothing; report the finished runs")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-study")
@@ -222,7 +224,7 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     logging.getLogger("MDAnalysis").setLevel(logging.ERROR)
     t0 = time.perf_counter()
-    ppds, steps, end, ratios = ([8.0], 0, 0.5, (1.0,)) if args.tiny else (args.ppd, args.steps, None, RATIOS)
+    ppds, steps, end, ratios = ([8.0], 0, 0.5, (1.0,)) if args.tiny else (args.ppd, args.steps, None, tuple(args.ratios))
     res = {"args": " ".join(argv if argv is not None else sys.argv[1:]), "date": time.strftime("%Y-%m-%d"),
            "commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                                     cwd=HERE).stdout.strip(), "ppds": ppds, "thresholds": []}

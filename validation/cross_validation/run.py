@@ -189,7 +189,7 @@ def report(res: dict, out: Path) -> str:
           f"({100 * a[0]['tension_fraction']:.0f} % in tension), specific energies 0..50 um^2/us^2)", "",
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
           "(alpha 0.1, beta 0.2), or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF, layer model), "
-          "or the Newtonian viscous stress (1 mPa s) with the CSF's reliable model (the surface energy "
+          "or the Newtonian viscous stress (1 mPa s) with the CSF's reliable model, its net force removed (the surface energy "
           "sigma A is the pe column, relative difference), and the paper's XSPH velocity "
           "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair), and "
           "particle shifting (A = 2, U = 30 m/s, dt = 1e-4 us; the shift column, and the free-surface flags: "
@@ -221,7 +221,7 @@ def report(res: dict, out: Path) -> str:
     L.append("")
     for key, title in (("b", "(b) Head-on two-drop collision, LAMMPS on 1 rank"),
                        ("d", "(d) The same collision, LAMMPS on 2 MPI ranks"),
-                       ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, layer model; "
+                       ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, layer model, its net force removed; "
                              "Morris 1 mPa s; Tait with c0 = 300 m/s: 10 x the drops' closing speed; cubic kernel at 3 "
                              "spacings; particle shifting A = 2 with free-surface detection), LAMMPS on 1 rank.  Not the "
                              "water presets' numerics (Wendland 3.5, Newtonian): with them this contact amplifies a "
