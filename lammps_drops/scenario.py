@@ -39,7 +39,7 @@ KERNELS = ("cubic", "lucy", "wendland")
 REINIT_MODES = ("shepard", "sum", "mls")
 #: the surface force models of pair sph/tabeos's ``tension`` (docs/equations.md, "Surface tension")
 TENSION_MODELS = ("layer", "reliable")
-TENSION_NET_FORCES = ("remove", "keep")
+TENSION_NET_FORCES = ("remove", "remove_torque", "keep")
 #: the forms of the physical viscosity in pair sph/tabeos (docs/equations.md)
 VISCOSITY_FORMS = ("morris", "newtonian")
 #: the paper's whole scheme (Eqs. 6 and 7) as overrides of any scenario: XSPH with eps' = 0.5
@@ -381,8 +381,10 @@ class Numerics:
     with a reliable normal only, as before 2026-12-15; an oscillating drop gains energy).
     ``tension_net_force``: "remove" (default) takes the CSF's net force (sum_i V_i kappa_i n_i is
     zero only where the curvature is uniform) off again, each particle in proportion to its share
-    V_i |n_i| of the surface, so that momentum is conserved; "keep" leaves it (as before
-    2026-12-15: a deforming drop off a mirror-symmetric lattice then drifts).
+    V_i |n_i| of the surface, so that momentum is conserved; "remove_torque" also takes off its
+    net torque (as a rigid rotation field on the same shares), so that angular momentum is
+    conserved too (measured: the CSF's torque spun a head-on collision's merged drop); "keep"
+    leaves both (as before 2026-12-15: a deforming drop off a mirror-symmetric lattice drifts).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without

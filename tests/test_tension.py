@@ -78,6 +78,15 @@ def _by_hand(x, V, H, sigma, model="layer", conserve=False):
     if conserve:  # the net force off again, in proportion to each particle's V |n|
         share = V * mag
         force = force - np.outer(share, force.sum(axis=0)) / share.sum()
+    if conserve == 2:  # and the torque about the share-weighted centroid, as a rigid rotation field
+        c = sum(share[i] * x[i] for i in range(n)) / share.sum()
+        T, I = np.zeros(3), np.zeros((3, 3))
+        for i in range(n):
+            r = x[i] - c
+            T += np.cross(r, force[i])
+            I += share[i] * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+        w = np.linalg.solve(I, T)
+        force = np.array([force[i] - share[i] * np.cross(w, x[i] - c) for i in range(n)])
     return force, energy
 
 
@@ -92,7 +101,7 @@ def cap():
     return x + rng.uniform(-0.1, 0.1, x.shape)
 
 
-@pytest.mark.parametrize("model,conserve", [("layer", False), ("reliable", False), ("layer", True), ("reliable", True)])
+@pytest.mark.parametrize("model,conserve", [("layer", 0), ("reliable", 0), ("layer", 1), ("reliable", 1), ("layer", 2)])
 def test_csf_force_by_hand_in_both_engines(tmp_path, cap, model, conserve):
     H, sigma = 2.6, 72.0
     p = _at_rest(cap)
@@ -118,6 +127,12 @@ def test_csf_force_by_hand_in_both_engines(tmp_path, cap, model, conserve):
         assert np.all(got["desph"] == 0.0) and np.all(got["drho"] == 0.0)  # at rest
         if conserve:
             assert np.linalg.norm(got["f"].sum(axis=0)) < 1e-12 * np.abs(force).sum()
+        torque = np.linalg.norm(np.cross(cap, got["f"]).sum(axis=0))
+        arm = np.abs(cap).max() * np.abs(force).sum()
+        if conserve == 2:  # round-off of the sums (arm: the largest torque the forces could have)
+            assert torque < 1e-12 * arm
+        elif not conserve:  # the plain CSF has a torque on a jittered cap
+            assert torque > 1e-4 * arm
 
 
 def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():

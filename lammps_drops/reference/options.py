@@ -22,7 +22,8 @@ class PairOptions:
     delta            delta-SPH coefficient (``delta``)
     tension          CSF surface tension (``tension``), pg/us^2 = mN/m
     tension_model    its force model, layer | reliable (docs/equations.md)
-    tension_conserve the net surface force taken off again (``conserve``)
+    tension_conserve 0: plain CSF, 1: its net force taken off again (``conserve``), 2: and its net
+                     torque (``conserve_torque``)
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
@@ -42,7 +43,7 @@ class PairOptions:
     delta: float = 0.0
     tension: float = 0.0
     tension_model: str = "layer"
-    tension_conserve: bool = False
+    tension_conserve: int = 0
     reinit_every: int = 0
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
@@ -92,7 +93,7 @@ class PairOptions:
                        mu=mat.viscosity_mpas if num.viscosity_form == "morris" else 0.0,
                        mu_newton=mat.viscosity_mpas if num.viscosity_form == "newtonian" else 0.0, astress_eps=num.astress_eps, astress_n=num.astress_n,
                        astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension,
-                       tension_model=num.tension_model, tension_conserve=num.tension_net_force == "remove",
+                       tension_model=num.tension_model, tension_conserve={"remove": 1, "remove_torque": 2}.get(num.tension_net_force, 0),
                        reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
                        shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,

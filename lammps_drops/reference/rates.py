@@ -195,7 +195,7 @@ class Rates:
             # CSF acts on each particle, not on pairs: added after the pair sums, as in the plugin
             W = self.kernel.w(r, self.H) if opt.tension_model == "layer" else None
             fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension, model=opt.tension_model,
-                                          W=W, w0=self.w0, conserve=opt.tension_conserve)
+                                          W=W, w0=self.w0, conserve=opt.tension_conserve, x=x)
             f = f + fs
         return f, sums[:, 3], desph, at
 

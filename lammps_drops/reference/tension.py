@@ -58,20 +58,21 @@ LAYER_SURFACE_RAMP = 0.1
 
 
 def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer",
-           conserve: bool = False) -> tuple[np.ndarray, float, dict]:
+           conserve: int = 0) -> tuple[np.ndarray, float, dict]:
     """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
     d = x[pairs.i] - x[pairs.j]
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
     return csf(pairs, d, kernel.f(r, H), mass / rho, kernel.smoothing_length(H), sigma, model=model,
-               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve)
+               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve, x=x)
 
 
 def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0,
-        conserve: bool = False) -> tuple[np.ndarray, float, dict]:
+        conserve: int = 0, x=None) -> tuple[np.ndarray, float, dict]:
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
     geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
-    W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve``: the net force is taken off again,
-    from each particle in proportion to V_i |n_i| (diagnostics "net": the force removed)."""
+    W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve`` 1: the net force is taken off again,
+    from each particle in proportion to V_i |n_i| (diagnostics "net": the force removed); 2: also
+    the net torque, which needs the positions ``x`` (um)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -128,7 +129,17 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     if conserve and share.sum() > 0.0:
         # sum_i V_i kappa_i n_i vanishes only for a uniform kappa (sum_i V_i n_i = 0 exactly):
         # what is left is a force on the whole liquid that no pair balances
-        force -= share[:, None] * (net / share.sum())
+        W_ = share.sum()
+        force -= share[:, None] * (net / W_)
+        if conserve == 2:
+            # the torque about the share-weighted centroid c, off again as s_i w x (x_i - c), I w = T
+            c = share @ x / W_
+            r = x - c
+            T = np.cross(r, force).sum(axis=0)
+            I = np.einsum("i,ij,ik->jk", share, r, r)
+            I = np.trace(I) * np.eye(3) - I
+            omega = np.linalg.solve(I, T) if abs(np.linalg.det(I)) > 1e-12 * np.trace(I) ** 3 else np.zeros(3)
+            force -= share[:, None] * np.cross(omega, r)
     energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(share))
     return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag, "net": net if conserve else np.zeros(3),
                            "source": source if model == "layer" else ok.astype(float)}

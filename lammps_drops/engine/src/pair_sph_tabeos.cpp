@@ -350,7 +350,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
 
 /* ----------------------------------------------------------------------
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
-     [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable] [conserve]]
+     [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable] [conserve|conserve_torque]]
      [reinit N sum|shepard|mls] [xsph EPS]
      [shift A U THRESHOLD DP] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
@@ -423,9 +423,9 @@ void PairSPHTabEOS::settings(int narg, char **arg)
         tension_layer = (strcmp(arg[iarg], "layer") == 0) ? 1 : 0;
         iarg++;
       }
-      // conserve: the net surface force is taken off again (surface_force)
-      if (iarg < narg && strcmp(arg[iarg], "conserve") == 0) {
-        tension_conserve = 1;
+      // conserve: the net surface force is taken off again; conserve_torque: also its net torque (surface_force)
+      if (iarg < narg && (strcmp(arg[iarg], "conserve") == 0 || strcmp(arg[iarg], "conserve_torque") == 0)) {
+        tension_conserve = (strcmp(arg[iarg], "conserve") == 0) ? 1 : 2;
         iarg++;
       }
     } else if (kw == "reinit") {

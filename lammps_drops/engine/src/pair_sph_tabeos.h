@@ -58,7 +58,7 @@ class PairSPHTabEOS : public Pair {
   double delta_coeff;      // delta-SPH (Molteni & Colagrossi 2009) coefficient
   double tension_sigma;    // CSF surface tension (pg/us^2 = mN/m), 0 = off
   double mu_newton;        // newtonian viscous stress: dynamic viscosity (pg/(um us) = mPa s), 0 = off
-  int tension_conserve;    // 1: the net surface force is removed (momentum conserved), 0: plain CSF
+  int tension_conserve;    // 0: plain CSF; 1: its net force removed (momentum conserved); 2: also its net torque
   int tension_layer;       // 1: curvature carried to every particle (model layer), 0: reliable normals only
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)

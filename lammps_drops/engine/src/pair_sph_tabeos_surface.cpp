@@ -174,36 +174,73 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature_layer()
   }
 }
 
-// the force lambda sigma V_i kappa_i n_i; with tension_conserve its sum over all atoms (not zero:
-// sum_i V_i kappa_i n_i vanishes only where kappa is uniform) is taken off again, from each atom in
-// proportion to its share V_i |n_i| of the surface, so that the total momentum is conserved
+// the force lambda sigma V_i kappa_i n_i.  Its sum over all atoms is not zero (sum_i V_i kappa_i n_i
+// vanishes only where kappa is uniform), nor its torque: with tension_conserve >= 1 the net force F
+// is taken off again, from each atom in proportion to its share s_i = V_i |n_i| of the surface; with
+// tension_conserve = 2 also the net torque T about the share-weighted centroid c, as the rigid
+// rotation field s_i w x (x_i - c) with I w = T, I = sum_i s_i (|x_i - c|^2 1 - (x_i - c)(x_i - c)^T);
+// the total momentum (and angular momentum) is then conserved to round-off
 void PairSPHTabEOS::surface_force()
 {
   double **f = atom->f;
+  double **x = atom->x;
   const int nlocal = atom->nlocal;
   const double k = FREE_SURFACE_FACTOR * tension_sigma;
-  double net[4] = {0.0, 0.0, 0.0, 0.0};    // sum of the forces, sum of V |n|
+  double net[3] = {0.0, 0.0, 0.0}, omega[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
   if (tension_conserve) {
-    double local[4] = {0.0, 0.0, 0.0, 0.0};
+    // sums: F (3), W = sum s (1), sum s x (3), sum x cross f (3), sum s |x|^2 (1), sum s x x^T (6: xx xy xz yy yz zz)
+    double local[17] = {0.0}, all[17];
     for (int i = 0; i < nlocal; i++) {
       const double a = k * peos[i].vol * curv[i];
-      for (int c = 0; c < 3; c++) local[c] += a * cgrad[i][c];
-      local[3] += peos[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+      const double fs[3] = {a * cgrad[i][0], a * cgrad[i][1], a * cgrad[i][2]};
+      const double s = peos[i].vol * std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
+      const double *xi = x[i];
+      for (int d = 0; d < 3; d++) local[d] += fs[d];
+      local[3] += s;
+      for (int d = 0; d < 3; d++) local[4 + d] += s * xi[d];
+      local[7] += xi[1] * fs[2] - xi[2] * fs[1];
+      local[8] += xi[2] * fs[0] - xi[0] * fs[2];
+      local[9] += xi[0] * fs[1] - xi[1] * fs[0];
+      local[10] += s * (xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+      local[11] += s * xi[0] * xi[0];
+      local[12] += s * xi[0] * xi[1];
+      local[13] += s * xi[0] * xi[2];
+      local[14] += s * xi[1] * xi[1];
+      local[15] += s * xi[1] * xi[2];
+      local[16] += s * xi[2] * xi[2];
     }
-    MPI_Allreduce(local, net, 4, MPI_DOUBLE, MPI_SUM, world);
-    if (net[3] > 0.0)
-      for (int c = 0; c < 3; c++) net[c] /= net[3];
-    else
-      net[0] = net[1] = net[2] = 0.0;
+    MPI_Allreduce(local, all, 17, MPI_DOUBLE, MPI_SUM, world);
+    const double W = all[3];
+    if (W > 0.0) {
+      for (int d = 0; d < 3; d++) {
+        net[d] = all[d] / W;
+        c[d] = all[4 + d] / W;
+      }
+      if (tension_conserve == 2) {
+        // torque about c of the forces less their mean share (which has none about c)
+        const double T[3] = {all[7] - (c[1] * all[2] - c[2] * all[1]), all[8] - (c[2] * all[0] - c[0] * all[2]),
+                             all[9] - (c[0] * all[1] - c[1] * all[0])};
+        const double q = all[10] - W * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        // I = q 1 - (sum s x x^T - W c c^T), packed xx xy xz yy yz zz
+        const double I[6] = {q - (all[11] - W * c[0] * c[0]), -(all[12] - W * c[0] * c[1]), -(all[13] - W * c[0] * c[2]),
+                             q - (all[14] - W * c[1] * c[1]), -(all[15] - W * c[1] * c[2]), q - (all[16] - W * c[2] * c[2])};
+        const SymAdjugate a = sym_adjugate(I);
+        if (a.det > 1e-12 * a.tr * a.tr * a.tr) {
+          omega[0] = (a.c00 * T[0] + a.c01 * T[1] + a.c02 * T[2]) / a.det;
+          omega[1] = (a.c01 * T[0] + a.c11 * T[1] + a.c12 * T[2]) / a.det;
+          omega[2] = (a.c02 * T[0] + a.c12 * T[1] + a.c22 * T[2]) / a.det;
+        }
+      }
+    }
   }
   double energy = 0.0;
   for (int i = 0; i < nlocal; i++) {
     const double mag = std::sqrt(cgrad[i][0] * cgrad[i][0] + cgrad[i][1] * cgrad[i][1] + cgrad[i][2] * cgrad[i][2]);
     const double a = k * peos[i].vol * curv[i];
     const double share = peos[i].vol * mag;
-    f[i][0] += a * cgrad[i][0] - share * net[0];
-    f[i][1] += a * cgrad[i][1] - share * net[1];
-    f[i][2] += a * cgrad[i][2] - share * net[2];
+    const double r[3] = {x[i][0] - c[0], x[i][1] - c[1], x[i][2] - c[2]};
+    const double rot[3] = {omega[1] * r[2] - omega[2] * r[1], omega[2] * r[0] - omega[0] * r[2], omega[0] * r[1] - omega[1] * r[0]};
+    for (int d = 0; d < 3; d++) f[i][d] += a * cgrad[i][d] - share * (net[d] + rot[d]);
     const double e = k * share;
     energy += e;    // the surface energy sigma A, A = lambda sum_i V_i |n_i|
     if (eflag_atom) eatom[i] += e;
