@@ -414,6 +414,7 @@ def figures(res: dict, out: Path) -> set:
     wb = res.get("weber", [])
     if wb:
         ratios = sorted({r["ratio"] for r in wb}, reverse=True)
+        ppd_text = ", ".join(sorted({f"{r['ppd']:g}" for r in wb}))
         fig, ax = plt.subplots(figsize=(8, 2.4 + 0.8 * len(ratios)))
         for y, ratio in enumerate(ratios):
             rows = [r for r in wb if r["ratio"] == ratio]
@@ -424,11 +425,11 @@ def figures(res: dict, out: Path) -> set:
         ax.plot([], [], "o", color="tab:blue", label="coalescence")
         ax.plot([], [], "s", color="tab:red", label="reflexive separation")
         ax.plot([], [], "^", color="tab:orange", label="disintegrated")
-        ax.plot([], [], "x", color="k", label="stopped (density left the table)")
-        ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold")
+        ax.plot([], [], "x", color="k", label="stopped (Mach limit or density out of the table)")
+        ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold, Oh 0.003 (these drops: 0.037)")
         ax.set(yticks=range(len(ratios)), yticklabels=["equal drops" if q == 1 else f"d ratio {q:g}" for q in ratios],
                xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(ratios) + 0.5),
-               title="head-on collisions of water drops (d_small = 10 um)")
+               title=f"head-on collisions of water drops (d_small = 10 um, {ppd_text} particles per diameter)")
         ax.legend(fontsize=7, loc="upper center", ncol=3)
         ax.grid(alpha=0.3)
         fig.tight_layout()
@@ -599,13 +600,16 @@ def report(res: dict, made: set) -> str:
     # 4
     wb = res.get("weber", [])
     if wb:
+        wb_ppd = ", ".join(sorted({f"{r['ppd']:g}" for r in wb}))
         L += ["## 4. Head-on collisions: coalescence or reflexive separation", "",
               "Two drops on a line, centre of mass at rest, surfaces one spacing apart, We = rho U^2 d_small/sigma "
               "with U the relative speed; outcome at the end of the run from the fragments of at least half a "
               "drop (drops, not satellites): one = coalescence, two or more = reflexive separation, none = "
               "disintegrated; a run that stopped is 'failed', with its state at the last dump.  Ashgriz & Poo's threshold is for mm-size water drops (Ohnesorge number "
               "about 0.003); these 10 um drops have Oh = mu/sqrt(rho sigma d) = 0.037, and viscosity raises the "
-              "threshold.  Oh effective: with the artificial viscosity's mu (about alpha h c0 rho / 10).", "",
+              "threshold.  Oh effective: with the artificial viscosity's mu (about alpha h c0 rho / 10).  "
+              f"Resolution: {wb_ppd} particles per "
+              "diameter (the issue asks for 32: about an hour a run on this machine, not run yet).", "",
               "| d ratio | We | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max | drops | fragments (satellites) | outcome | wall |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"])):
@@ -775,8 +779,14 @@ def notes(res: dict) -> list[str]:
             L.append(f"- Energy at {r['ppd']:g} per diameter: KE + IE + sigma A changed by {en['first_period_over_ke0']:+.2f} KE_0 "
                      f"over the first period and {en['after_over_ke0']:+.2f} KE_0 after it"
                      + (" (non-increasing after the first period, as the viscosity requires)." if en["after_over_ke0"] <= 0
-                        else " (it should fall: the surface force still does net work, now mostly on the particles' "
-                             "disorder, not on the mode, which decays)."))
+                        else " (it should fall)."))
+    if any(r.get("energy") for r in osc):
+        L.append("- These energy columns cannot settle the energy target: the surface energy estimate sigma A, "
+                 "A = lambda sum V |n|, also counts the colour-gradient noise of a disordered interior (for relaxed "
+                 "10 um drops at t = 0 it is 0.975, 1.05 and 1.11 x 4 pi R^2 at 16, 24 and 32 per diameter, measured, "
+                 "growing with the number of interior particles), and the mode's energy KE_0 is 0.08 % of sigma A: "
+                 "the first period's fall (the interior's noise relaxing under shifting) and the later drift are "
+                 "the estimate's, not the mode's.  The mode itself decays (1/tau above), more slowly than Lamb's rate.")
     if osc and all(r["damping_per_us"] < 0 for r in osc):
         L.append("- The oscillation grows instead of decaying, at every resolution: the surface force does net work "
                  "on the drop: the net growth rate (minus the decay rate in the table) plus Lamb's 0.2/us of viscous "
@@ -821,7 +831,18 @@ def notes(res: dict) -> list[str]:
           "particles then oscillated with growing amplitude until it passed Mach 0.3.  Simple cubic drops meet row "
           "on row along the axis (a jet ran out along it at We 20 and 20 per diameter); hcp drops, which lack a "
           "mirror plane, showed that the CSF's net force is not zero (4 % of sum |f_y| 0.9 us after contact at "
-          "We 20; the merged drop reached 2 m/s sideways): hence relaxed packings and the net-force removal.", "",
+          "We 20; the merged drop reached 2 m/s sideways): hence relaxed packings and the net-force removal.  The "
+          "CSF also has a net torque: at We 40, 16 per diameter, the total angular momentum changed by about 450 "
+          "pg um^2/us within 1.8 us (1,900 without viscosity; 120, all in the first 0.3 us, without surface tension; "
+          "sum m |x||v| is 1.6e4-3.6e4), and the 300 um merged drop of the collisions study visibly turned.  "
+          "numerics.tension_net_force = 'remove_torque' takes the torque off too (docs/equations.md): the change "
+          "was then 130, all but 20 of it in the first 0.3 us, as without surface tension.  This report's runs used 'remove' "
+          "(net force only), still the default until they are rerun.", "",
+          "At We 60 and 24 per diameter (section 4) the run stopped 2.08 us in.  Rerun from its restart at 1.80 us "
+          "with a dump every 0.005 us: the first fast particles appeared at 1.99 us near the axis in the contact "
+          "plane, where the disc's centre had thinned (72-95 neighbours within the support there, against about "
+          "180 in the bulk: a film about two supports thick) and tore; the flow converging into the hole passed "
+          "Mach 0.3 within 0.09 us.  At 16 per diameter the same collision ran to the end as one drop.", "",
           "The Laplace excess, taken apart on static 10 um drops (reference solver, Wendland 3.5): the inward "
           "surface force per area of a relaxed drop is 1.138, 1.127, 1.134 x 2 sigma/R_V at 16, 24, 32 per "
           "diameter (R_V from the volume).  Of it: the curvature sources sit 0.7 spacings inside R_V (their "

@@ -189,7 +189,7 @@ def report(res: dict, out: Path) -> str:
           f"({100 * a[0]['tension_fraction']:.0f} % in tension), specific energies 0..50 um^2/us^2)", "",
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
           "(alpha 0.1, beta 0.2), or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF, layer model), "
-          "or the Newtonian viscous stress (1 mPa s) with the CSF's reliable model, its net force removed (the surface energy "
+          "or the Newtonian viscous stress (1 mPa s) with the CSF's reliable model, its net force and torque removed (the surface energy "
           "sigma A is the pe column, relative difference), and the paper's XSPH velocity "
           "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair), and "
           "particle shifting (A = 2, U = 30 m/s, dt = 1e-4 us; the shift column, and the free-surface flags: "
