@@ -159,6 +159,33 @@ def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():
     assert np.linalg.norm(force.sum(axis=0)) < 1e-9 * np.abs(force).sum()
 
 
+def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force_removed(tmp_path):
+    """Two relaxed 4 um drops head on with the water numerics (1030 particles), 0.3 us through
+    contact: with the net force removed the total momentum stays at round-off of sum m|v|
+    (measured 7e-16; bound 1e-10, far above the round-off of 17-digit dumps summed over 1030
+    particles); left in ('keep'), it drifts (measured 1.4e-2)."""
+    from lammps_drops.analysis import frames
+    from lammps_drops.engine.runner import run_folder
+    from lammps_drops.presets import WATER_NUMERICS
+    from lammps_drops.rundir import generate
+
+    drops = (Drop(centre_um=(-2.3, 0.0, 0.0), diameter_um=4.0, velocity_mps=(5.0, 0.0, 0.0)),
+             Drop(centre_um=(2.3, 0.0, 0.0), diameter_um=4.0, velocity_mps=(-5.0, 0.0, 0.0)))
+    drift = {}
+    for net in ("remove", "keep"):
+        sc = Scenario(name=f"p-{net}", drops=drops,
+                      material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=100.0),
+                      numerics=Numerics(spacing_um=0.4, alpha=0.02, tension_net_force=net, **WATER_NUMERICS),
+                      run=RunControl(end_time_us=0.3, dump_digits=17))
+        folder = generate(sc, tmp_path / net)
+        run_folder(folder, ranks=1, progress=False)
+        fr = list(frames(folder))
+        scale = np.abs(fr[0].v).sum()
+        drift[net] = max(np.linalg.norm(f.v.sum(axis=0)) for f in fr) / scale  # equal masses
+    assert drift["remove"] < 1e-10
+    assert drift["keep"] > 1e3 * drift["remove"]
+
+
 @pytest.mark.mpi
 def test_one_and_two_ranks_agree_with_surface_tension(tmp_path):
     """The colour gradients and curvature matrices cross rank boundaries (reverse comm) and the
