@@ -129,11 +129,11 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     if conserve and share.sum() > 0.0:
         # sum_i V_i kappa_i n_i vanishes only for a uniform kappa (sum_i V_i n_i = 0 exactly):
         # what is left is a force on the whole liquid that no pair balances
-        W_ = share.sum()
-        force -= share[:, None] * (net / W_)
+        total = share.sum()
+        force -= share[:, None] * (net / total)
         if conserve == 2:
             # the torque about the share-weighted centroid c, off again as s_i w x (x_i - c), I w = T
-            c = share @ x / W_
+            c = share @ x / total
             r = x - c
             T = np.cross(r, force).sum(axis=0)
             I = np.einsum("i,ij,ik->jk", share, r, r)
