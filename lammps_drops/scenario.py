@@ -89,6 +89,13 @@ def reduced_sound_speed_mps(largest_speed_mps: float) -> float:
     return 10.0 * math.ceil(MACH_FACTOR * largest_speed_mps / 10.0 - 1e-9)
 
 
+def _particle_estimate(diameter_um: float, spacing_um: float) -> float:
+    """About how many particles of spacing_um fill a drop of diameter_um: pi/6 (D/s)^3; inf where
+    the cube would overflow (a spacing of 1e-160 um is positive, so the validator lets it through)."""
+    ratio = diameter_um / spacing_um
+    return math.pi / 6 * ratio**3 if ratio < 1e100 else math.inf
+
+
 def _fail(path: str, value, allowed: str):
     raise ScenarioError(f"{path} = {value!r}: {allowed}")
 
@@ -634,14 +641,13 @@ class Scenario:
                       f"must be >= {MACH_FACTOR:g} x the largest expected speed, {v_ref:.4g} m/s ({why}), "
                       f"i.e. >= {MACH_FACTOR * v_ref:.4g} m/s")
         for i, d in enumerate(resolved):
-            ratio = d.diameter_um / num.spacing_um  # both bounded: the cube cannot overflow
-            est = math.pi / 6 * ratio**3
+            est = _particle_estimate(d.diameter_um, num.spacing_um)
             if est < MIN_PARTICLES_PER_DROP:
                 raise ScenarioError(
                     f"drops[{i}].diameter_um = {d.diameter_um}: about {est:.0f} particles at spacing "
                     f"{num.spacing_um:.4g} um; need >= {MIN_PARTICLES_PER_DROP} per drop: lower "
                     f"numerics.spacing_um or raise numerics.particles")
-        total = sum(math.pi / 6 * (d.diameter_um / num.spacing_um) ** 3 for d in resolved)
+        total = sum(_particle_estimate(d.diameter_um, num.spacing_um) for d in resolved)
         if total > MAX_PARTICLES:
             raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
         try:

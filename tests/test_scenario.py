@@ -34,6 +34,8 @@ def as_dict():
     ("numerics.pair_style", "sph/lj", r"numerics\.pair_style = 'sph/lj': must be one of tabeos"),
     ("numerics.cfl", 2.0, r"numerics\.cfl = 2\.0: must be <= 1\.0"),
     ("numerics.spacing_um", 3.0, r"about 19 particles .* need >= 100 per drop"),
+    # positive but so small that (D/s)^3 overflows a float (found by the property test)
+    ("numerics.spacing_um", 3e-162, r"about inf particles; must be <= 5000000"),
     ("numerics.dt_us", 1.0, r"numerics\.dt_us = 1\.0: must be <= the stability limit"),
     ("material.eos", "ideal", r"material\.eos = 'ideal': must be one of polynomial, paper, tait, shock-mg"),
     ("material.viscosity_mpas", -1, r"material\.viscosity_mpas = -1: must be >= 0"),
