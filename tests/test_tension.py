@@ -183,7 +183,7 @@ def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force
         scale = np.abs(fr[0].v).sum()
         drift[net] = max(np.linalg.norm(f.v.sum(axis=0)) for f in fr) / scale  # equal masses
     assert drift["remove"] < 1e-10
-    assert drift["keep"] > 1e3 * drift["remove"]
+    assert drift["keep"] > 1e-3  # the drift the removal prevents (measured 1.4e-2)
 
 
 @pytest.mark.mpi

@@ -33,8 +33,10 @@ sigma A, the area A = lambda sum_i V_i |n_i|, is reported as the pair energy (LA
 The force is a body force, not a sum of pair forces: sum_i V_i n_i = 0 exactly, but sum_i V_i
 kappa_i n_i only where kappa is uniform (a sphere).  With ``conserve`` (numerics.tension_net_force
 "remove") the net force F = sum_i f_i is taken off again, f_i -= V_i |n_i| F / sum_k V_k |n_k|,
-so that momentum is conserved to round-off; the net force of each of several separate bodies is
-not (only their sum).
+so that momentum is conserved to round-off; with ``conserve`` 2 ("remove_torque") also its torque T
+about the share-weighted centroid c, f_i -= V_i |n_i| w x (x_i - c) with I w = T and I the shares'
+moment of inertia about c, so that angular momentum is too.  Only the totals: the net force and
+torque of each of several separate bodies are not removed body by body.
 """
 from __future__ import annotations
 
@@ -71,8 +73,8 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
     geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
     W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve`` 1: the net force is taken off again,
-    from each particle in proportion to V_i |n_i| (diagnostics "net": the force removed); 2: also
-    the net torque, which needs the positions ``x`` (um)."""
+    from each particle in proportion to V_i |n_i|; 2: also the net torque, which needs the
+    positions ``x`` (um)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -125,12 +127,11 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
         raise ValueError(f"model = {model!r}: allowed: layer, reliable")
     force = (FREE_SURFACE_FACTOR * sigma * V * kappa)[:, None] * cn
     share = V * mag
-    net = force.sum(axis=0)
-    if conserve and share.sum() > 0.0:
+    total = share.sum()
+    if conserve and total > 0.0:
         # sum_i V_i kappa_i n_i vanishes only for a uniform kappa (sum_i V_i n_i = 0 exactly):
         # what is left is a force on the whole liquid that no pair balances
-        total = share.sum()
-        force -= share[:, None] * (net / total)
+        force -= share[:, None] * (force.sum(axis=0) / total)
         if conserve == 2:
             # the torque about the share-weighted centroid c, off again as s_i w x (x_i - c), I w = T
             c = share @ x / total
@@ -140,6 +141,6 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
             I = np.trace(I) * np.eye(3) - I
             omega = np.linalg.solve(I, T) if abs(np.linalg.det(I)) > 1e-12 * np.trace(I) ** 3 else np.zeros(3)
             force -= share[:, None] * np.cross(omega, r)
-    energy = float(sigma * FREE_SURFACE_FACTOR * np.sum(share))
-    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag, "net": net if conserve else np.zeros(3),
+    energy = float(sigma * FREE_SURFACE_FACTOR * total)
+    return force, energy, {"normal": cn, "curvature": kappa, "reliable": flag,
                            "source": source if model == "layer" else ok.astype(float)}
