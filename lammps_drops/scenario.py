@@ -386,12 +386,13 @@ class Numerics:
     (default: the curvature carried to every particle with a colour gradient, so the force fades
     into the liquid; an oscillating drop loses energy) or "reliable" (the force on the particles
     with a reliable normal only, as before 2026-12-15; an oscillating drop gains energy).
-    ``tension_net_force``: "remove" (default) takes the CSF's net force (sum_i V_i kappa_i n_i is
-    zero only where the curvature is uniform) off again, each particle in proportion to its share
-    V_i |n_i| of the surface, so that momentum is conserved; "remove_torque" also takes off its
-    net torque (as a rigid rotation field on the same shares), so that angular momentum is
-    conserved too (measured: the CSF's torque spun a head-on collision's merged drop); "keep"
-    leaves both (as before 2026-12-15: a deforming drop off a mirror-symmetric lattice drifts).
+    ``tension_net_force``: "remove_torque" (default) takes the CSF's net force (sum_i V_i kappa_i
+    n_i is zero only where the curvature is uniform) and its net torque off again, each particle
+    in proportion to its share V_i |n_i| of the surface (the torque as a rigid rotation field on
+    the same shares), so that momentum and angular momentum are conserved (measured: the CSF's
+    torque spun a head-on collision's merged drop); "remove" takes off the net force only (the
+    default of the studies run on 2026-12-15); "keep" leaves both (as before 2026-12-15: a
+    deforming drop off a mirror-symmetric lattice drifts).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -419,7 +420,7 @@ class Numerics:
     shifting: float = 0.0
     surface_threshold: float = 0.95
     tension_model: str = "layer"
-    tension_net_force: str = "remove"
+    tension_net_force: str = "remove_torque"
     viscosity_form: str = "morris"
     astress_eps: float = 0.2
     astress_n: float = 4.0

@@ -177,7 +177,7 @@ def report(res: dict) -> str:
          + ", ".join(f"`{c}`" for c in sorted({r['commit'] for t in res['thresholds'] for r in t['runs'] if r['commit']}))
          + " (finished runs are reused).", "",
          "Head-on collisions (B = 0) of two water drops, the larger 300 um across: Tait water with a reduced sound "
-         "speed (10 x the relative speed, `auto`), 1 mPa s, 0.072 N/m (CSF, its net force removed), artificial "
+         "speed (10 x the relative speed, `auto`), 1 mPa s, 0.072 N/m (CSF, its net force and torque removed), artificial "
          "viscosity 0.02, particle shifting A = 2, relaxed drop packings (the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
          "sqrt(rho d_s^3 / sigma) after the start, by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation (reflexive: the smaller drop's main drop still "

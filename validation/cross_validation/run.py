@@ -221,7 +221,7 @@ def report(res: dict, out: Path) -> str:
     L.append("")
     for key, title in (("b", "(b) Head-on two-drop collision, LAMMPS on 1 rank"),
                        ("d", "(d) The same collision, LAMMPS on 2 MPI ranks"),
-                       ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, layer model, its net force removed; "
+                       ("e", "(e) The same collision as physical water (CSF surface tension 0.072 N/m, layer model, its net force and torque removed; "
                              "Morris 1 mPa s; Tait with c0 = 300 m/s: 10 x the drops' closing speed; cubic kernel at 3 "
                              "spacings; particle shifting A = 2 with free-surface detection), LAMMPS on 1 rank.  Not the "
                              "water presets' numerics (Wendland 3.5, Newtonian): with them this contact amplifies a "

@@ -183,9 +183,9 @@ WATER_VARIANTS = (
     ("+ Newtonian viscosity instead of Morris", "cubic", 3.0, "newtonian 1.0", "tension 72.0 layer"),
     ("+ Wendland C2 at 3.5 spacings (the water numerics)", "wendland", 3.5, "newtonian 1.0", "tension 72.0 layer"),
     ("+ particle shifting A = 2", "wendland", 3.5, "newtonian 1.0", "tension 72.0 layer shift 2.0 10.0 0.95 {dx}"),
-    ("+ the surface force's net force removed (the default)", "wendland", 3.5, "newtonian 1.0",
+    ("+ the surface force's net force removed (remove)", "wendland", 3.5, "newtonian 1.0",
      "tension 72.0 layer conserve shift 2.0 10.0 0.95 {dx}"),
-    ("+ and its net torque (remove_torque)", "wendland", 3.5, "newtonian 1.0",
+    ("+ and its net torque (remove_torque, the default)", "wendland", 3.5, "newtonian 1.0",
      "tension 72.0 layer conserve_torque shift 2.0 10.0 0.95 {dx}"),
 )
 
