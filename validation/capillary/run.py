@@ -190,6 +190,26 @@ def _linear_theory(t_us: np.ndarray) -> dict:
     return {"d": a0 * sol.zeta(np.asarray(t_us) / tc), "beta": -sol.mode.real / tc, "omega_d": sol.mode.imag / tc, "oh": oh}
 
 
+def energy_with_effective_sigma(res: dict) -> None:
+    """E again, with the surface term scaled by sigma_eff / sigma of the resting drop of the same size and
+    resolution (section 1): the surface force acts with sigma_eff, so the energy it exchanges is sigma_eff A.
+    Adds 'sigma_eff' rows to each oscillation's energy where that Laplace run exists."""
+    lap = {r["ppd"]: r for r in res.get("laplace", []) if r.get("diameter_um") == OSC_DIAMETER_UM and "sigma_eff_npm" in r}
+    for r in res.get("oscillation", []):
+        en = r.get("energy") or {}
+        ser, k = en.get("series"), en.get("period_index")
+        if r["ppd"] not in lap or not ser or "surface_over_ke0" not in ser:
+            continue
+        factor = lap[r["ppd"]]["sigma_eff_npm"] / WATER_SURFACE_TENSION_NPM
+        e = np.asarray(ser["ke_over_ke0"]) + np.asarray(ser["el_over_ke0"]) + factor * np.asarray(ser["surface_over_ke0"])
+        first = e[:k + 1]
+        en["sigma_eff"] = {"factor": factor,
+                           "largest_rise_first_over_ke0": float(np.max(first - np.minimum.accumulate(first))),
+                           "largest_rise_after_over_ke0": (float(np.max(e[k:] - np.minimum.accumulate(e[k:])))
+                                                           if k < len(e) - 1 else None),
+                           "after_over_ke0": float(e[-1] - e[k]) if k < len(e) - 1 else None}
+
+
 def _elastic_energy_per_mass(eos, rho: np.ndarray) -> np.ndarray:
     """e_el(rho) = integral from rho0 to rho of p / rho'^2 drho' (um^2/us^2): the EOS's stored
     compression work, by the trapezoidal rule on a fine grid (1e-5 rho0; Tait is smooth there)."""
@@ -257,7 +277,9 @@ def _energy_budget(sc: Scenario, folder: Path, period_us: float) -> dict:
             "after_over_ke0": float((e[-1] - e[k]) / ke0) if after else None,
             "largest_rise_after_over_ke0": float(np.max(e[k:] - np.minimum.accumulate(e[k:])) / ke0) if after else None,
             "largest_rise_first_over_ke0": float(np.max(e[:k + 1] - np.minimum.accumulate(e[:k + 1])) / ke0),
-            "series": {"t_us": t.tolist(), "e_over_ke0": ((e - e[0]) / ke0).tolist(), "ke_over_ke0": (ke / ke0).tolist()},
+            "series": {"t_us": t.tolist(), "e_over_ke0": ((e - e[0]) / ke0).tolist(), "ke_over_ke0": (ke / ke0).tolist(),
+                       "el_over_ke0": (el / ke0).tolist(), "surface_over_ke0": (surf / ke0).tolist()},
+            "period_index": k,
             "etot_change_over_ke0": float((et[-1] - et[0]) / ke0),
             "etot_first_period_over_ke0": float((et[int(np.argmin(np.abs(tt - period_us)))] - et[0]) / ke0)}
 
@@ -861,6 +883,7 @@ def main(argv=None) -> int:
     old = args.out / "results.json"
     if old.is_file() and not args.tiny:
         res = {**json.loads(old.read_text()), **res}
+    energy_with_effective_sigma(res)
     omitted = [x.strip() for x in args.omit.split(",") if x.strip()]
     if set(omitted) - set(PARTS):
         p.error(f"--omit: unknown {', '.join(sorted(set(omitted) - set(PARTS)))}; allowed: {', '.join(PARTS)}")
@@ -909,10 +932,23 @@ def notes(res: dict) -> list[str]:
                      f"minimum after the first period (in the first: {en['largest_rise_first_over_ke0']:.2f} KE_0, "
                      "the start's sound).  The thermo's KE + IE + sigma A_CSF, which the model conserves, changed by "
                      f"{en['etot_change_over_ke0']:+.1f} KE_0 (sigma A_CSF counts the interior's colour-gradient noise).")
+            se = en.get("sigma_eff")
+            if se and se.get("largest_rise_after_over_ke0") is not None:
+                L.append(f"- With sigma_eff = {se['factor']:.3f} sigma (section 1's 10 um drop at {r['ppd']:g} per diameter) "
+                         f"in E's surface term, E rises at most {se['largest_rise_after_over_ke0']:.2f} KE_0 above its "
+                         f"running minimum after the first period and {se['largest_rise_first_over_ke0']:.2f} KE_0 in it, "
+                         f"and falls by {-se['after_over_ke0']:.2f} KE_0 after it: the surface force exchanges energy as a "
+                         "tension sigma_eff would, and drains it.  The same excess sets the frequency: omega scales as "
+                         f"sqrt(sigma), and sqrt({se['factor']:.3f}) - 1 = {100 * (math.sqrt(se['factor']) - 1):+.1f} % "
+                         f"against the measured {_pct(r.get('omega_theory_rel_error'))} from the exact theory.")
     if any((r.get("energy") or {}).get("after_over_ke0") is not None for r in osc):
-        L.append("- The mode's own energy falls by about 0.3 KE_0 after the first period (e^(-2 t/tau)); E falls by more: "
-                 "the hull's area shrinks at constant volume while the relaxed packing's rough surface smooths "
-                 "(sigma dA of a few KE_0, 0.01-0.02 % of sigma A), which is energy lost, not made.")
+        r0 = next(r for r in osc if (r.get("energy") or {}).get("after_over_ke0") is not None)
+        g, period = r0["theory"]["damping_per_us"], 2 * math.pi / r0["omega_rayleigh_rad_per_us"]
+        end = r0["series"]["t_us"][-1]
+        L.append(f"- The mode's own energy, KE_0 e^(-2 t/tau) at the theory's rate, falls by "
+                 f"{math.exp(-2 * g * period) - math.exp(-2 * g * end):.2f} KE_0 from the end of the first period to "
+                 "the end of the run; the rest of E's fall is not the mode's (E also holds the start's sound, which the "
+                 "delta-SPH diffusion and the viscosity damp over the run).")
     if osc and all(r["damping_per_us"] < 0 for r in osc):
         L.append("- The oscillation grows instead of decaying, at every resolution: the surface force does net work "
                  "on the drop: the net growth rate (minus the decay rate in the table) plus Lamb's 0.2/us of viscous "
