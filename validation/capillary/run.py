@@ -1016,6 +1016,20 @@ def notes(res: dict) -> list[str]:
           "from the Shepard colour C, took the sources' mean from 1.17-1.23 to 1.07-1.12 x 2/R_V; a quadratic "
           "least-squares fit of the normals (gradient and Hessian, 9 unknowns) centred the mean (0.96 x 2/r at "
           "the particles) but with a particle-to-particle spread of 16-32 %.  Neither is in the scheme yet.", "",
+          "Evening of 2026-12-15, on the last frame of this report's resting 10 um drops (section 1's runs; "
+          "reference solver's CSF on the LAMMPS positions and densities): the interior pressure is sigma times the "
+          "mean of the carried curvature weighted by V n.(-r_hat), not the surface force per area.  Both the surface "
+          "force and the pressure's push on the outer layer (2 P V_i n_i) are spread over the particles as V |n|, so "
+          "the area cancels: that weighted curvature is 1.191, 1.119, 1.089 x 2/R_V at 16, 24, 32 per diameter "
+          "(the time-averaged dP of section 1: 1.200, 1.126, 1.100), while the force per area is 1.097, 1.062, 1.048 "
+          "x 2 sigma/R_V and the weights sum to 0.921, 0.949, 0.963 x 4 pi R_V^2.  The weighted sources sit 0.73-0.74 "
+          "spacings inside R_V at every resolution (0.908, 0.938, 0.954 R_V).  Referring each particle's curvature to the "
+          "surface, kappa / (1 + kappa d / 2), with its depth d from its colour sum_j V_j W_ij and the kernel's "
+          "half-space profile (C(d) = 1/2 at the surface; that depth's weighted mean is 0.72-0.78 spacings, against "
+          "0.73-0.74 from the geometry), gives 1.081, 1.047, 1.035 x 2/R_V (the geometric depth: 1.077, 1.048, 1.037); "
+          "the rest is the one-sided divergence's first-order bias.  For a surface that is not a sphere the exact "
+          "correction uses both principal curvatures of the level set, k / (1 + k d) each (from the curvature "
+          "tensor the divergence already sums).  Not in the scheme yet: it changes every run of this report.", "",
           "Before commit 474b52e:", "",
           "- A pairwise cohesion force (Tartakovsky & Panchenko 2016 style: repulsive below 5/8 of the support, "
           "attractive above, shaped so that its bulk virial vanishes in the continuum), coefficient from the "
