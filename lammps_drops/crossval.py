@@ -73,6 +73,7 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["delta", repr(opt.delta)]
     if opt.tension:
         words += ["tension", repr(opt.tension), opt.tension_model] + ({1: ["conserve"], 2: ["conserve_torque"]}.get(int(opt.tension_conserve), []))
+        words += ["surface"] if opt.tension_surface else []
     if opt.reinit_every:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
     if opt.xsph_eps:
@@ -184,8 +185,9 @@ class EvalCase:
         """Every option switched on that the case allows: astress, delta, XSPH (eps' 0.5) and particle
         shifting (A 2, U 30 m/s) with every viscosity, beta with artificial viscosity; with Morris or the
         Newtonian stress, physical water's viscosity 1 mPa s and surface tension 72 mN/m (the CSF surface
-        force, layer model with Morris, reliable with the Newtonian stress: both models are covered, and
-        with the Newtonian stress its net force and torque removed, numerics.tension_net_force "remove_torque")."""
+        force, layer model with Morris, its curvature referred to the surface (numerics.tension_curvature
+        "surface"), reliable with the Newtonian stress: both models are covered, and with the Newtonian
+        stress its net force and torque removed, numerics.tension_net_force "remove_torque")."""
         H = support_spacings * spacing_um
         base = PairOptions(support_um=H, kernel=self.kernel, astress_eps=0.2, astress_n=4.0,
                            astress_dp_um=spacing_um, delta=0.1, xsph_eps=0.5, shift_coeff=2.0, shift_uref_mps=30.0,
@@ -194,7 +196,7 @@ class EvalCase:
             return replace(base, alpha=0.1, beta=0.2)
         if self.viscosity == "newtonian":
             return replace(base, mu_newton=1.0, tension=72.0, tension_model="reliable", tension_conserve=2)
-        return replace(base, mu=1.0, tension=72.0)
+        return replace(base, mu=1.0, tension=72.0, tension_surface=True)
 
 
 def evaluation_cases() -> list[EvalCase]:

@@ -39,6 +39,7 @@ KERNELS = ("cubic", "lucy", "wendland")
 REINIT_MODES = ("shepard", "sum", "mls")
 #: the surface force models of pair sph/tabeos's ``tension`` (docs/equations.md, "Surface tension")
 TENSION_MODELS = ("layer", "reliable")
+TENSION_CURVATURES = ("level", "surface")
 TENSION_NET_FORCES = ("remove", "remove_torque", "keep")
 #: the forms of the physical viscosity in pair sph/tabeos (docs/equations.md)
 VISCOSITY_FORMS = ("morris", "newtonian")
@@ -393,6 +394,11 @@ class Numerics:
     torque spun a head-on collision's merged drop); "remove" takes off the net force only (the
     default of the studies run on 2026-12-15); "keep" leaves both (as before 2026-12-15: a
     deforming drop off a mirror-symmetric lattice drifts).
+    ``tension_curvature`` (layer model): "level" (default) uses at each curvature source the
+    curvature of its own level set of the colour, which lies inside the surface (on a resting drop
+    the sources sit 0.74 spacings inside, and the pressure comes out 1.09 x 2 sigma/R at 32 per
+    diameter); "surface" refers it to the surface, its depth from the colour sum_j V_j W_ij and the
+    kernel's half-space profile (docs/equations.md).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -421,6 +427,7 @@ class Numerics:
     surface_threshold: float = 0.95
     tension_model: str = "layer"
     tension_net_force: str = "remove_torque"
+    tension_curvature: str = "level"
     viscosity_form: str = "morris"
     astress_eps: float = 0.2
     astress_n: float = 4.0
@@ -451,6 +458,9 @@ class Numerics:
         d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
         d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
         d["tension_net_force"] = _choice(f"{path}.tension_net_force", self.tension_net_force, TENSION_NET_FORCES)
+        d["tension_curvature"] = _choice(f"{path}.tension_curvature", self.tension_curvature, TENSION_CURVATURES)
+        if d["tension_curvature"] == "surface" and d["tension_model"] != "layer":
+            _fail(f"{path}.tension_curvature", self.tension_curvature, "'surface' is for tension_model = 'layer'")
         d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
@@ -951,6 +961,8 @@ class Scenario:
             d["material"].pop("surface_tension_npm", None)  # absent before it existed: keep those hashes
             d["numerics"].pop("tension_model", None)
             d["numerics"].pop("tension_net_force", None)
+        if d["numerics"].get("tension_curvature") == "level":
+            d["numerics"].pop("tension_curvature", None)  # absent before it existed
         if d["numerics"].get("tension_net_force") == "keep":
             d["numerics"].pop("tension_net_force", None)  # absent before it existed: the runs made then kept it
         # with surface tension the model is always hashed: runs made before it existed used "reliable"

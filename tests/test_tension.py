@@ -159,6 +159,107 @@ def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():
     assert np.linalg.norm(force.sum(axis=0)) < 1e-9 * np.abs(force).sum()
 
 
+@pytest.mark.parametrize("name", ["cubic", "lucy", "wendland"])
+def test_half_space_colour_table(name):
+    """phi(0) = 1/2 at the surface, 0 and 1 a support out and in, phi(u) + phi(-u) = 1, increasing; and
+    its slope at the surface is the kernel's planar mass w1(0) = 2 pi int_0^1 w(s) s ds (by a fine
+    trapezoidal rule: the 6-point Gauss rule the table uses is exact on each kernel piece)."""
+    from lammps_drops.reference.kernels import half_space_colour_table
+
+    k = make_kernel(name)
+    t = half_space_colour_table(k)
+    n = (len(t) - 1) // 2
+    assert t[n] == pytest.approx(0.5, abs=1e-14)
+    assert t[0] == pytest.approx(0.0, abs=1e-14) and t[-1] == pytest.approx(1.0, abs=1e-14)
+    assert np.max(np.abs(t + t[::-1] - 1.0)) < 1e-14
+    assert np.all(np.diff(t) >= 0.0)
+    s = np.linspace(0.0, 1.0, 200001)
+    w1 = 2 * math.pi * np.trapezoid(k.w(s, 1.0) * s, s)
+    assert (t[n + 1] - t[n - 1]) * n / 2 == pytest.approx(w1, rel=1e-5)   # central difference: O(1e-6)
+
+
+def test_depth_from_colour_finds_a_flat_surface_half_a_spacing_out():
+    """A slab of simple cubic particles: the colour of its outer layer says it lies half a spacing
+    inside the surface (the volume's edge), within 0.1 spacing (the continuum profile against a lattice)."""
+    from lammps_drops.geometry.lattice import lattice_points
+    from lammps_drops.reference.kernels import depth_from_colour, half_space_colour_table
+
+    dx, H = 1.0, 3.5
+    x = lattice_points("sc", dx, 12.0)
+    x = x[(np.abs(x[:, 0]) < 8) & (np.abs(x[:, 1]) < 8) & (x[:, 2] <= 0.0)]   # top layer at z = 0
+    k = make_kernel("wendland")
+    pairs = PairList(H, 0.0)
+    pairs.build(x)
+    d = x[pairs.i] - x[pairs.j]
+    W = k.w(np.sqrt(np.einsum("ij,ij->i", d, d)), H)
+    colour = np.full(len(x), k.w(0.0, H))
+    np.add.at(colour, pairs.i, W)
+    np.add.at(colour, pairs.j, W)
+    middle = (np.abs(x[:, 0]) < 3) & (np.abs(x[:, 1]) < 3)
+    depth = depth_from_colour(half_space_colour_table(k), colour, H)
+    top = middle & (x[:, 2] == 0.0)
+    second = middle & (x[:, 2] == -1.0)
+    assert np.all(np.abs(depth[top] - 0.5) < 0.1)
+    assert np.all(np.abs(depth[second] - 1.5) < 0.1)
+
+
+@pytest.mark.parametrize("shape", ["sphere", "cylinder"])
+def test_surface_referred_curvature_of_parallel_surfaces(shape):
+    """A level set of radius r inside a sphere (cylinder) of radius r + d: the exact curvature gradient
+    J = grad nh (nh = -r_hat into the liquid) gives 2/(r + d) (1/(r + d)) for the surface."""
+    rng = np.random.default_rng(5)
+    r_hat = rng.normal(size=(20, 3))
+    if shape == "cylinder":
+        r_hat[:, 2] = 0.0
+    r_hat /= np.linalg.norm(r_hat, axis=1)[:, None]
+    r, d = rng.uniform(2.0, 5.0, 20), rng.uniform(-0.5, 1.0, 20)
+    tangent = np.eye(3)[None] - r_hat[:, :, None] * r_hat[:, None, :]
+    if shape == "cylinder":
+        tangent = tangent - np.array([0.0, 0.0, 1.0])[None, :, None] * np.array([0.0, 0.0, 1.0])[None, None, :]
+    J = -tangent / r[:, None, None]            # d_a nh_b of nh = -r_hat
+    kappa = -np.einsum("kii->k", J)
+    got = tension.surface_referred(kappa, J, -r_hat, d)
+    assert got == pytest.approx((2.0 if shape == "sphere" else 1.0) / (r + d), rel=1e-12)
+
+
+def test_surface_referred_curvature_in_both_engines_and_on_a_relaxed_drop(tmp_path):
+    """LAMMPS and the reference agree to round-off with the curvature referred to the surface (a
+    jittered ball, Wendland at 3.5 spacings), and on a freshly relaxed 10 um drop at 24 per diameter
+    the V n.r-weighted curvature, which sets the interior pressure, comes nearer 2/R_V: measured 1.184
+    (level) and 1.099 (surface) x 2/R_V (on the settled drops of the capillary study 1.119 and 1.043);
+    the bound halfway between."""
+    from lammps_drops.geometry.drops import carve_drop
+    from lammps_drops.geometry.lattice import lattice_points
+    from lammps_drops.geometry.packing import relax_ball
+
+    rng = np.random.default_rng(3)
+    x = lattice_points("sc", 1.0, 5.0)
+    x = x[np.linalg.norm(x, axis=1) <= 3.6]
+    x = x + rng.uniform(-0.15, 0.15, x.shape)
+    p = _at_rest(x)
+    opt = PairOptions(support_um=3.5, kernel="wendland", tension=72.0, tension_model="layer", tension_conserve=2,
+                      tension_surface=True, rho_min=0.5, rho_max=1.5)
+    lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
+    ref = cv.reference_evaluation(p, opt, make_eos("paper"))
+    assert np.abs(lam["f"] - ref["f"]).max() < 1e-12 * np.abs(ref["f"]).max()   # summation order only
+    plain = cv.reference_evaluation(p, PairOptions(**{**opt.__dict__, "tension_surface": False}), make_eos("paper"))
+    assert not np.allclose(plain["f"], ref["f"])
+
+    dx, R = 10.0 / 24, 5.0
+    y = relax_ball(carve_drop("sc", dx, (0.0, 0.0, 0.0), 2 * R), np.zeros(3), dx, seed=0)
+    V = np.full(len(y), dx**3)
+    pairs = PairList(3.5 * dx, 0.0)
+    pairs.build(y)
+    r_v = (3 * V.sum() / (4 * math.pi)) ** (1 / 3)
+    out = {}
+    for surface in (False, True):
+        _, _, diag = tension.csf_at(y, np.ones(len(y)), V, pairs, make_kernel("wendland"), 3.5 * dx, 72.0,
+                                    model="layer", conserve=2, surface_curvature=surface)
+        w = V * np.einsum("ij,ij->i", diag["normal"], -y / np.linalg.norm(y, axis=1)[:, None])
+        out[surface] = np.sum(w * diag["curvature"]) / np.sum(w) * r_v / 2
+    assert out[False] > 1.14 > out[True]
+
+
 def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force_removed(tmp_path):
     """Two relaxed 4 um drops head on with the water numerics (1030 particles), 0.3 us through
     contact: with the net force removed the total momentum stays at round-off of sum m|v|
@@ -187,9 +288,11 @@ def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force
 
 
 @pytest.mark.mpi
-def test_one_and_two_ranks_agree_with_surface_tension(tmp_path):
-    """The colour gradients and curvature matrices cross rank boundaries (reverse comm) and the
-    unit normals go to the ghosts (forward comm): 1 and 2 ranks differ by summation order only."""
+@pytest.mark.parametrize("curvature", ["level", "surface"])
+def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature):
+    """The colour gradients and curvature matrices (and with 'surface' the colours) cross rank
+    boundaries (reverse comm) and the unit normals go to the ghosts (forward comm): 1 and 2 ranks
+    differ by summation order only."""
     from lammps_drops.analysis import frames
     from lammps_drops.engine.runner import run_folder
     from lammps_drops.rundir import generate
@@ -198,7 +301,8 @@ def test_one_and_two_ranks_agree_with_surface_tension(tmp_path):
              Drop(centre_um=(3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(-3.0, 0.0, 0.0)))
     sc = Scenario(name="csf-mpi", drops=drops,
                   material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=80.0),
-                  numerics=Numerics(spacing_um=0.5, alpha=0.05), run=RunControl(end_time_us=0.2, dump_digits=17))
+                  numerics=Numerics(spacing_um=0.5, alpha=0.05, tension_curvature=curvature),
+                  run=RunControl(end_time_us=0.2, dump_digits=17))
     a, b = generate(sc, tmp_path / "np1"), generate(sc, tmp_path / "np2")
     run_folder(a, ranks=1, progress=False)
     run_folder(b, ranks=2, progress=False)
@@ -232,6 +336,21 @@ def test_reduced_sound_speed_is_checked_against_the_largest_speed():
         _one_drop(eos="tait", eos_params={"c0_ref": 100.0}, sound_speed_mps=100.0)
     with pytest.raises(ScenarioError, match="surface_tension_npm"):
         _one_drop(surface_tension_npm=-0.1)
+
+
+def test_surface_referred_curvature_needs_the_layer_model():
+    def make(**num):
+        return Scenario(name="t", drops=(Drop(centre_um=(0.0, 0.0, 0.0), diameter_um=10.0),),
+                        material=Material(eos="tait", surface_tension_npm=0.072, sound_speed_mps=100.0),
+                        numerics=Numerics(spacing_um=1.0, **num), run=RunControl(end_time_us=0.1))
+
+    with pytest.raises(ScenarioError, match="tension_curvature.*layer"):
+        make(tension_model="reliable", tension_curvature="surface")
+    with pytest.raises(ScenarioError, match="tension_curvature"):
+        make(tension_curvature="exact")
+    assert "surface" in make(tension_curvature="surface").to_dict_for_hash()["numerics"]["tension_curvature"]
+    sc = make()
+    assert "tension_curvature" not in sc.to_dict_for_hash()["numerics"]   # 'level', absent before it existed
 
 
 def test_surface_tension_sets_a_capillary_time_step_limit():

@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import ReferenceRunError
 from .tension import csf
 from .viscous import newtonian
-from .kernels import make_kernel
+from .kernels import half_space_colour_table, make_kernel
 from .neighbours import PairList
 from .options import PairOptions
 
@@ -56,6 +56,8 @@ class Rates:
         self.h = self.kernel.smoothing_length(H)
         self.inv_wdp = 1.0 / float(self.kernel.w(options.astress_dp_um, H)) if options.astress_eps > 0 else 0.0
         self.w0 = float(self.kernel.w(0.0, H))
+        #: the surface-referred curvature's depth table (tension_surface), None without it
+        self.depth_table = half_space_colour_table(self.kernel) if options.tension_surface else None
         # delta-SPH's reference sound speed: c at rho0 on the reference curve, or the constant
         self.c_ref = options.csound_mps if options.csound_mps is not None else eos.c0
         #: the surface energy sigma A at the last evaluation (pg um^2/us^2; LAMMPS's pe)
@@ -195,7 +197,8 @@ class Rates:
             # CSF acts on each particle, not on pairs: added after the pair sums, as in the plugin
             W = self.kernel.w(r, self.H) if opt.tension_model == "layer" else None
             fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension, model=opt.tension_model,
-                                          W=W, w0=self.w0, conserve=opt.tension_conserve, x=x)
+                                          W=W, w0=self.w0, conserve=opt.tension_conserve, x=x,
+                                          depth_table=self.depth_table, H=self.H)
             f = f + fs
         return f, sums[:, 3], desph, at
 

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import depth_from_colour, half_space_colour_table
 from .moments import first_moment, pack_outer, unpack_symmetric
 
 #: normals with |n| h below this are not used (Morris 2000 used 0.01; 0.1 keeps the noisy
@@ -60,21 +61,41 @@ LAYER_SURFACE_RAMP = 0.1
 
 
 def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer",
-           conserve: int = 0) -> tuple[np.ndarray, float, dict]:
+           conserve: int = 0, surface_curvature: bool = False) -> tuple[np.ndarray, float, dict]:
     """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
     d = x[pairs.i] - x[pairs.j]
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    table = half_space_colour_table(kernel) if surface_curvature else None
     return csf(pairs, d, kernel.f(r, H), mass / rho, kernel.smoothing_length(H), sigma, model=model,
-               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve, x=x)
+               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve, x=x, depth_table=table, H=H)
+
+
+def surface_referred(kappa, J, nh, depth):
+    """The curvature of the surface a depth ``depth`` (um) beyond each particle, from the curvature
+    kappa of the particle's own level set and the gradient J = B^-1 G of its unit normal (J_ab ~
+    d_a nh_b, nh into the liquid): the level set's curvature tensor S = -sym(J) projected on the
+    tangent plane, T = P S P with P = 1 - nh nh^T, has the principal curvatures k_1, k_2, and a
+    parallel surface d further out has k / (1 + k d) each, so
+    kappa_s = (kappa + 2 K d) / (1 + kappa d + K d^2),  K = k_1 k_2 = ((tr T)^2 - tr T^2) / 2
+    (a sphere: 2 / (r + d); a cylinder: 1 / (r + d)).  The denominator is held at 0.5 or more."""
+    S = -0.5 * (J + np.swapaxes(J, 1, 2))
+    P = np.eye(3)[None, :, :] - nh[:, :, None] * nh[:, None, :]
+    T = P @ S @ P
+    tr = np.einsum("kii->k", T)
+    K = 0.5 * (tr * tr - np.einsum("kab,kba->k", T, T))
+    return (kappa + 2.0 * K * depth) / np.maximum(0.5, 1.0 + kappa * depth + K * depth * depth)
 
 
 def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0,
-        conserve: int = 0, x=None) -> tuple[np.ndarray, float, dict]:
+        conserve: int = 0, x=None, depth_table=None, H: float | None = None) -> tuple[np.ndarray, float, dict]:
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
     geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
     W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve`` 1: the net force is taken off again,
     from each particle in proportion to V_i |n_i|; 2: also the net torque, which needs the
-    positions ``x`` (um)."""
+    positions ``x`` (um).  ``depth_table`` (layer model; the kernel's
+    :func:`~lammps_drops.reference.kernels.half_space_colour_table`, with the support ``H`` um):
+    each source's curvature is referred to the surface (:func:`surface_referred`), its depth from
+    its colour sum_j V_j W_ij (j = i included)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -110,7 +131,17 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     trace = np.einsum("kii->k", B)
     ok = flag & (np.abs(np.linalg.det(B)) > CURV_MIN_DET * trace**3)
     kmax = 2.0 / h  # no curvature sharper than a sphere of radius h
-    kappa[ok] = np.clip(-np.einsum("kii->k", np.linalg.solve(B[ok], G[ok])), -kmax, kmax)
+    J = np.linalg.solve(B[ok], G[ok])
+    kappa_ok = -np.einsum("kii->k", J)
+    if depth_table is not None:
+        if model != "layer":
+            raise ValueError("the surface-referred curvature is for the layer model")
+        buf, on_i, on_j = pairs.buffer(1)
+        np.multiply(V[j], W, out=on_i[:, 0])
+        np.multiply(V[i], W, out=on_j[:, 0])
+        colour = pairs.scatter(buf)[:, 0] + V * w0
+        kappa_ok = surface_referred(kappa_ok, J, nh[ok], depth_from_colour(depth_table, colour[ok], H))
+    kappa[ok] = np.clip(kappa_ok, -kmax, kmax)
     if model == "layer":
         # Shepard average of the computed curvatures, carried to every particle
         has = ok * source

@@ -188,7 +188,7 @@ def report(res: dict, out: Path) -> str:
           "lattice drops, jitter 0.1 spacing, random velocities 5 m/s per component, densities 1 +- 0.005 rho0 "
           f"({100 * a[0]['tension_fraction']:.0f} % in tension), specific energies 0..50 um^2/us^2)", "",
           "Every option on: artificial stress (0.2, n = 4), delta-SPH 0.1, and either Monaghan viscosity "
-          "(alpha 0.1, beta 0.2), or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF, layer model), "
+          "(alpha 0.1, beta 0.2), or Morris viscosity (1 mPa s) with surface tension 72 mN/m (CSF, layer model, its curvature referred to the surface), "
           "or the Newtonian viscous stress (1 mPa s) with the CSF's reliable model, its net force and torque removed (the surface energy "
           "sigma A is the pe column, relative difference), and the paper's XSPH velocity "
           "correction (Eq. 7, eps' = 0.5; the xsph column, read from the pair style through fix pair), and "

@@ -49,6 +49,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   tension_sigma = 0.0;
   tension_layer = 1;
   tension_conserve = 0;
+  tension_surface = 0;
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
@@ -69,7 +70,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  pressure = rho_sum = vol_sum = curv = curv_has = nullptr;
+  pressure = rho_sum = vol_sum = curv = curv_has = colour = nullptr;
   cgrad = nhat = bmat = gmat = kbar_sum = visc_sum = visc_tau = xsph_dv = mls_sum = nullptr;
   shift_sum = shift_normal = shift_dr = shift_inv_wdp = nullptr;
   surface_flag = shift_covered = nullptr;
@@ -98,6 +99,7 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(curv);
   memory->destroy(curv_has);
   memory->destroy(kbar_sum);
+  memory->destroy(colour);
   memory->destroy(visc_sum);
   memory->destroy(visc_tau);
   memory->destroy(xsph_dv);
@@ -160,6 +162,7 @@ void PairSPHTabEOS::grow_peratom()
     memory->destroy(curv);
     memory->destroy(curv_has);
     memory->destroy(kbar_sum);
+    memory->destroy(colour);
     memory->create(cgrad, nmax, 3, "sph/tabeos:cgrad");
     memory->create(nhat, nmax, 3, "sph/tabeos:nhat");
     memory->create(bmat, nmax, 6, "sph/tabeos:bmat");
@@ -167,6 +170,7 @@ void PairSPHTabEOS::grow_peratom()
     memory->create(curv, nmax, "sph/tabeos:curv");
     memory->create(curv_has, nmax, "sph/tabeos:curv_has");
     memory->create(kbar_sum, nmax, 2, "sph/tabeos:kbar_sum");
+    memory->create(colour, nmax, "sph/tabeos:colour");
   }
   if (mu_newton > 0.0) {
     memory->destroy(visc_sum);
@@ -428,6 +432,12 @@ void PairSPHTabEOS::settings(int narg, char **arg)
         tension_conserve = (strcmp(arg[iarg], "conserve") == 0) ? 1 : 2;
         iarg++;
       }
+      // surface: the layer model's curvature referred to the surface (surface_curvature)
+      if (iarg < narg && strcmp(arg[iarg], "surface") == 0) {
+        if (!tension_layer) error->all(FLERR, "pair_style sph/tabeos: tension ... surface needs the layer model");
+        tension_surface = 1;
+        iarg++;
+      }
     } else if (kw == "reinit") {
       need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -636,6 +646,7 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
       for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
     } else if (comm_mode == REV_BFULL) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
+      if (tension_surface) buf[m++] = colour[i];
     } else if (comm_mode == REV_VISC) {
       for (int k = 0; k < VISC_NSUM; k++) buf[m++] = visc_sum[i][k];
     } else if (comm_mode == REV_KBAR) {
@@ -669,6 +680,7 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
       for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
     } else if (comm_mode == REV_BFULL) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
+      if (tension_surface) colour[j] += buf[m++];
     } else if (comm_mode == REV_VISC) {
       for (int k = 0; k < VISC_NSUM; k++) visc_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_KBAR) {

@@ -39,6 +39,7 @@ constexpr double NORMAL_EPS = 0.1;           // normals with |n| h below this ar
 constexpr double LAYER_SURFACE_LAMBDA = 0.65; // layer model: curvature sources where lambda_min(B) is at most this (a free surface),
 constexpr double LAYER_SURFACE_RAMP = 0.1;    // none above it + this, a smoothstep between (no round-off decides it)
 constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
+constexpr int DEPTH_TABLE_NODES = 1000;      // tension surface: the half-space colour table, 1/1000 of the support a step
 constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature
 constexpr double PI = 3.14159265358979323846;
 constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval

@@ -20,6 +20,7 @@ using namespace LAMMPS_NS::TabEOS;
 void PairSPHTabEOS::surface_terms()
 {
   with_kernel(kernel, [this](auto k) {
+    if (tension_surface && depth_table.empty()) this->build_depth_table<decltype(k)::value>();
     if (tension_layer) this->surface_moments<decltype(k)::value>();
     this->surface_normals();
     this->surface_curvature<decltype(k)::value>();
@@ -32,24 +33,84 @@ void PairSPHTabEOS::surface_terms()
 // bmat, which the curvature then reuses), lambda_min(B_i) about 1 inside, about 0.5 at a free surface
 template <int KERNEL> void PairSPHTabEOS::surface_moments()
 {
-  const int nall = atom->nlocal + atom->nghost;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   const PairEOS *pe = peos.data();
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
+  if (tension_surface)
+    for (int i = 0; i < nall; i++) colour[i] = 0.0;
   each_pair([](int, int) { return true; },
             [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
               const double iH = inv_cut[itype][jtype];
-              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+              double F, W;
+              Kernel<KERNEL>::fw(std::sqrt(rsq) * iH, iH, F, W);
               const double b[6] = {-F * dx * dx, -F * dx * dy, -F * dx * dz, -F * dy * dy, -F * dy * dz, -F * dz * dz};
               const double vj = pe[j].vol;
               for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
+              if (tension_surface) colour[i] += vj * W;
               if (to_j) {
                 const double vi = pe[i].vol;
                 for (int k = 0; k < 6; k++) bmat[j][k] += vi * b[k];
+                if (tension_surface) colour[j] += vi * W;
               }
             });
   comm_mode = REV_BFULL;
-  if (force->newton_pair) comm->reverse_comm(this, 6);
+  if (force->newton_pair) comm->reverse_comm(this, tension_surface ? 7 : 6);
+  if (tension_surface) {
+    const int *type = atom->type;
+    for (int i = 0; i < nlocal; i++) colour[i] += pe[i].vol * kernel_w_s<KERNEL>(0.0, inv_cut[type[i]][type[i]]);
+  }
+}
+
+// phi(u), u = d/H = -1 .. 1 in 2 n + 1 steps of 1/n: the colour a point at depth d below a flat
+// free surface has in the continuum, phi(u) = 1 - 2 pi int_u^1 w(s) s (s - u) ds for u >= 0 (w(s) =
+// H^3 W(s H)), phi(-u) = 1 - phi(u); 6-point Gauss-Legendre over each kernel piece (exact), as the
+// reference solver's half_space_colour_table
+template <int KERNEL> void PairSPHTabEOS::build_depth_table()
+{
+  static const double gx[6] = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831909,
+                               0.2386191860831909,  0.6612093864662645,  0.9324695142031521};
+  static const double gw[6] = {0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
+                               0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
+  const int n = DEPTH_TABLE_NODES;
+  std::vector<double> half(n + 1);
+  for (int k = 0; k <= n; k++) {
+    const double u = k / static_cast<double>(n);
+    double edges[3] = {u, 1.0, 1.0};
+    int nedge = 2;
+    if (KERNEL == KERNEL_CUBIC && u < 0.5) {    // the cubic spline's pieces meet at s = 1/2
+      edges[1] = 0.5;
+      nedge = 3;
+    }
+    double total = 0.0;
+    for (int e = 0; e + 1 < nedge; e++) {
+      const double a = edges[e], b = edges[e + 1];
+      for (int q = 0; q < 6; q++) {
+        const double s = 0.5 * (a + b) + 0.5 * (b - a) * gx[q];
+        total += 0.5 * (b - a) * gw[q] * kernel_w_s<KERNEL>(s, 1.0) * s * (s - u);
+      }
+    }
+    half[k] = 1.0 - 2.0 * PI * total;
+  }
+  depth_table.assign(2 * n + 1, 0.0);
+  for (int k = 0; k < n; k++) depth_table[k] = 1.0 - half[n - k];
+  for (int k = 0; k <= n; k++) depth_table[n + k] = half[k];
+}
+
+// d (um) with phi(d/H) = c: the first table node above c, then the line to the one below; +-H beyond
+double PairSPHTabEOS::depth_from_colour(double c, double H) const
+{
+  const int last = static_cast<int>(depth_table.size()) - 1;
+  const int n = last / 2;
+  if (c <= depth_table[0]) return -H;
+  if (c >= depth_table[last]) return H;
+  int k = static_cast<int>(std::upper_bound(depth_table.begin(), depth_table.end(), c) - depth_table.begin());
+  k = std::max(1, std::min(last, k));
+  const double lo = depth_table[k - 1], hi = depth_table[k];
+  const double t = std::max(0.0, std::min(1.0, (c - lo) / (hi > lo ? hi - lo : 1.0)));
+  const double ulo = (k - 1 - n) / static_cast<double>(n), uhi = (k - n) / static_cast<double>(n);
+  return (ulo + t * (uhi - ulo)) * H;
 }
 
 // the colour gradient n_i = sum_j V_j r_ij F_ij was summed by the pair loop (into cgrad,
@@ -131,9 +192,38 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     const double *G = gmat[i];
     const double div = (c00 * G[0] + c11 * G[4] + c22 * G[8] + c01 * (G[1] + G[3]) +
                         c02 * (G[2] + G[6]) + c12 * (G[5] + G[7])) / det;
+    double kappa = -div;
+    if (tension_surface) {
+      // referred to the surface a depth d further out (docs/equations.md): J = B^-1 G ~ grad nh,
+      // S = -sym(J), T = P S P on the tangent plane (P = 1 - nh nh^T): K = ((tr T)^2 - tr T^2) / 2,
+      // kappa_s = (kappa + 2 K d) / max(0.5, 1 + kappa d + K d^2)
+      const double Bi[3][3] = {{c00, c01, c02}, {c01, c11, c12}, {c02, c12, c22}};
+      double J[3][3];
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++)
+          J[p][q] = (Bi[p][0] * G[q] + Bi[p][1] * G[3 + q] + Bi[p][2] * G[6 + q]) / det;
+      const double *nh = nhat[i];
+      double S[3][3], P[3][3], PS[3][3], T[3][3];
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) {
+          S[p][q] = -0.5 * (J[p][q] + J[q][p]);
+          P[p][q] = (p == q ? 1.0 : 0.0) - nh[p] * nh[q];
+        }
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) PS[p][q] = P[p][0] * S[0][q] + P[p][1] * S[1][q] + P[p][2] * S[2][q];
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) T[p][q] = PS[p][0] * P[0][q] + PS[p][1] * P[1][q] + PS[p][2] * P[2][q];
+      const double trT = T[0][0] + T[1][1] + T[2][2];
+      double trT2 = 0.0;
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) trT2 += T[p][q] * T[q][p];
+      const double K = 0.5 * (trT * trT - trT2);
+      const double d = depth_from_colour(colour[i], cut[type[i]][type[i]]);
+      kappa = (kappa + 2.0 * K * d) / std::max(0.5, 1.0 + kappa * d + K * d * d);
+    }
     // no curvature sharper than a sphere of radius h: what the kernel cannot resolve is noise
     const double kmax = 2.0 / hsmooth[type[i]][type[i]];
-    curv[i] = std::max(-kmax, std::min(kmax, -div));
+    curv[i] = std::max(-kmax, std::min(kmax, kappa));
     curv_has[i] = source;
   }
 }
