@@ -51,6 +51,8 @@ MU_WATER = 1.0                            # mPa s = pg/(um us); nu = 1 um^2/us
 LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
 ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation threshold, equal drops (1990)
 NECK_PREFACTOR = (1.0, 1.6)
+#: candidate changes of the scheme, run beside it (part "surface"): name -> scenario overrides
+VARIANTS = {"": {}, "surface": {"numerics.tension_curvature": "surface"}}
 WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 
 
@@ -85,11 +87,11 @@ def laplace_scenario(diameter_um: float, ppd: float) -> Scenario:
                     run=RunControl(end_time_us=end, dump_interval_us=end / 150))
 
 
-def laplace(diameter_um: float, ppd: float, work: Path, reuse_only: bool) -> dict:
+def laplace(diameter_um: float, ppd: float, work: Path, reuse_only: bool, variant: str = "") -> dict:
     """dP = mean pressure within R/2 of the centre over the second half of the dumps, against
     2 sigma / R with R from the drop's volume (sum of m/rho)."""
-    sc = laplace_scenario(diameter_um, ppd)
-    folder = work / f"laplace-d{diameter_um:g}-ppd{ppd:g}"
+    sc = laplace_scenario(diameter_um, ppd).with_overrides(VARIANTS[variant])
+    folder = work / f"laplace-d{diameter_um:g}-ppd{ppd:g}{'-' + variant if variant else ''}"
     m = run_only(sc, folder, 1, reuse_only)
     if m.get("status") != "finished":
         return {"diameter_um": diameter_um, "ppd": ppd, "failed": (m.get("reason") or "")[:200]}
@@ -139,13 +141,13 @@ def _deformation(folder: Path):
     return np.array(t), np.array(d)
 
 
-def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0) -> dict:
+def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, variant: str = "") -> dict:
     """Fit d(t) = a exp(-t/tau) sin(omega_d t + phi) + b; omega_0^2 = omega_d^2 + 1/tau^2 against
     Rayleigh's 8 sigma / (rho R^3), 1/tau against Lamb's 5 nu / R^2."""
     from scipy.optimize import curve_fit
 
-    sc = oscillation_scenario(ppd, periods)
-    folder = work / f"oscillation-ppd{ppd:g}"
+    sc = oscillation_scenario(ppd, periods).with_overrides(VARIANTS[variant])
+    folder = work / f"oscillation-ppd{ppd:g}{'-' + variant if variant else ''}"
     m = run_only(sc, folder, 1, reuse_only)
     if m.get("status") != "finished":
         return {"ppd": ppd, "failed": (m.get("reason") or "")[:200]}
@@ -296,7 +298,7 @@ def neck_scenario(ppd: float, end_us: float = 1.5) -> Scenario:
     drops = (Drop(centre_um=(-x, 0.0, 0.0), diameter_um=NECK_DIAMETER_UM),
              Drop(centre_um=(x, 0.0, 0.0), diameter_um=NECK_DIAMETER_UM))
     return Scenario(name="neck", drops=drops, material=water(60.0), numerics=numerics(dx, 0.02),
-                    run=RunControl(end_time_us=end_us, dump_interval_us=end_us / 75))
+                    run=RunControl(end_time_us=end_us, dump_interval_us=end_us / 300))
 
 
 def neck_radius(x_um: np.ndarray, mol: np.ndarray, spacing_um: float) -> float:
@@ -350,7 +352,15 @@ def neck(ppd: float, work: Path, reuse_only: bool, end_us: float = 1.5) -> dict:
     b, _ = np.polyfit(np.log(tt), np.log(rr), 1)
     scale = (SIGMA * R / RHO0) ** 0.25
     C = float(np.sum(rr * np.sqrt(tt)) / (scale * np.sum(tt)))
-    out.update({"prefactor_C": C, "exponent": float(b), "onset_us": t_on,
+    # the onset is known to within its dump interval: the slope with the origin at either end of it
+    # (the same frames, less any that would come at t <= 0)
+    half = 0.5 * float(t[1] - t[0])
+    span = []
+    for shift in (-half, half * (1 - 1e-9)):
+        ts = tt - shift
+        ok = ts > 0
+        span.append(float(np.polyfit(np.log(ts[ok]), np.log(rr[ok]), 1)[0]) if ok.sum() >= 4 else None)
+    out.update({"prefactor_C": C, "exponent": float(b), "exponent_onset_span": span, "onset_us": t_on,
                 "t_range_us": [float(tt[0]), float(tt[-1])], "neck_range_um": [float(rr[0]), float(rr[-1])]})
     return out
 
@@ -721,6 +731,40 @@ def report(res: dict, made: set) -> str:
         if "oscillation" in made:
             L += ["", "![oscillation](figures/oscillation.png)"]
         L += [""]
+    # 1b
+    sf = res.get("surface") or {}
+    if sf.get("laplace") or sf.get("oscillation"):
+        base = {(r["diameter_um"], r["ppd"]): r for r in res.get("laplace", []) if "dp_kpa" in r}
+        L += ["## 1b. Candidate: the curvature referred to the surface", "",
+              "The same resting drops and oscillating drop with numerics.tension_curvature = 'surface' (docs/equations.md, "
+              "\"The curvature referred to the surface\"): each curvature source's curvature taken to the surface, its depth "
+              "from its colour.  Not yet the scheme's default, so not in the other sections; the column 'scheme' is "
+              "section 1's.", "",
+              "| D (um) | particles per diameter | dP (kPa) | 2 sigma/R (kPa) | error | scheme's error | sigma_eff (N/m) | within 5 % | wall |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        for r in sf.get("laplace", []):
+            if "dp_kpa" not in r:
+                L.append(f"| {r['diameter_um']:g} | {r['ppd']:g} | failed: {r.get('failed')} | | | | | | |")
+                continue
+            b = base.get((r["diameter_um"], r["ppd"]))
+            L.append(f"| {r['diameter_um']:g} | {r['ppd']:g} | {r['dp_kpa']:.2f} +- {r['dp_sem_kpa']:.2f} | {r['laplace_kpa']:.2f} | "
+                     f"{_pct(r['rel_error'])} | {_pct(b['rel_error']) if b else '-'} | {r['sigma_eff_npm']:.4f} | "
+                     f"{'yes' if abs(r['rel_error']) <= LAPLACE_TOL else 'no'} | {_wall_f(r)} |")
+        osc_s = [r for r in sf.get("oscillation", []) if "omega_0_rad_per_us" in r]
+        if osc_s:
+            L += ["", "| particles per diameter | omega_0 (rad/us) | against Rayleigh | against theory | 1/tau (1/us) | "
+                  "against Lamb | against theory | E's largest rise after the first period / KE_0 (with sigma_eff) | wall |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+            for r in osc_s:
+                en = r.get("energy") or {}
+                se = en.get("sigma_eff") or {}
+                rise = _signed(en.get("largest_rise_after_over_ke0"))
+                rise_eff = _signed(se.get("largest_rise_after_over_ke0"))
+                L.append(f"| {r['ppd']:g} | {r['omega_0_rad_per_us']:.4f} | {_pct(r['omega_rel_error'])} | "
+                         f"{_pct(r.get('omega_theory_rel_error'))} | {r['damping_per_us']:.4f} +- {r['damping_sd_per_us']:.4f} | "
+                         f"{_pct(r['damping_rel_error'])} | {_pct(r.get('damping_theory_rel_error'))} | {rise} ({rise_eff}) | "
+                         f"{_wall_f(r)} |")
+        L += [""]
     # 3
     nk = res.get("neck", [])
     if nk:
@@ -730,15 +774,20 @@ def report(res: dict, made: set) -> str:
               "Neck radius = sqrt(2 <rho^2>) + spacing/2 of the particles in a one-spacing slab midway between the "
               "centres (rho: distance from the line of centres), fitted over 2 spacings < r < 0.6 R: the log-log "
               "slope b, and C of r = C (sigma R/rho)^(1/4) t^(1/2) by least squares.  "
-              f"Targets: slope 1/2, C within {NECK_PREFACTOR[0]:g}-{NECK_PREFACTOR[1]:g}.", "",
-              "| particles per diameter | particles | onset (us) | fitted frames | t range (us) | neck range (um) | slope b | C | wall |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              f"Targets: slope 1/2, C within {NECK_PREFACTOR[0]:g}-{NECK_PREFACTOR[1]:g}.  The onset is known only to "
+              "within its dump interval, and the first fitted frames come a fraction of an interval after it: "
+              "'b over the onset interval' is the slope with the time origin at the interval's start (the last frame "
+              "without a bridge) and at its end (the first with one).", "",
+              "| particles per diameter | particles | onset (us) | fitted frames | t range (us) | neck range (um) | slope b | "
+              "b over the onset interval | C | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
         for r in nk:
             if "exponent" not in r:
-                L.append(f"| {r['ppd']:g} | {r.get('particles', '-')} | - | {r.get('fit_points', '-')} | failed: {r.get('failed')} | | | | |")
+                L.append(f"| {r['ppd']:g} | {r.get('particles', '-')} | - | {r.get('fit_points', '-')} | failed: {r.get('failed')} | | | | | |")
                 continue
+            span = " to ".join("-" if v is None else f"{v:.3f}" for v in r.get("exponent_onset_span") or [None, None])
             L.append(f"| {r['ppd']:g} | {r['particles']} | {r['onset_us']:.3f} | {r['fit_points']} | {r['t_range_us'][0]:.3f}-{r['t_range_us'][1]:.3f} | "
-                     f"{r['neck_range_um'][0]:.2f}-{r['neck_range_um'][1]:.2f} | {r['exponent']:.3f} | {r['prefactor_C']:.3f} | {_wall_f(r)} |")
+                     f"{r['neck_range_um'][0]:.2f}-{r['neck_range_um'][1]:.2f} | {r['exponent']:.3f} | {span} | {r['prefactor_C']:.3f} | {_wall_f(r)} |")
         if "neck" in made:
             L += ["", "![neck](figures/neck.png)"]
         L += [""]
@@ -813,7 +862,7 @@ def report(res: dict, made: set) -> str:
 
 # ----------------------------------------------------------------------------- main
 
-PARTS = ("laplace", "oscillation", "neck", "weber", "paper")
+PARTS = ("laplace", "oscillation", "neck", "weber", "paper", "surface")
 
 
 def main(argv=None) -> int:
@@ -874,6 +923,13 @@ def main(argv=None) -> int:
                 grid += [(0.625, we, 16) for we in (10, 20, 30, 45)]
         res["weber"] = [r for r in (guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1,
                                             1.0 if args.tiny else 6.0) for ratio, we, n in grid) if r]
+    if "surface" in parts:   # the candidate: the surface-referred curvature, at the finest resolution
+        n = 12 if args.tiny else 32
+        diameters = (10.0,) if args.tiny else (10.0, 16.0, 30.0)
+        res["surface"] = {
+            "laplace": [r for r in (guarded(laplace, d, n, args.work, args.reuse_only, "surface") for d in diameters) if r],
+            "oscillation": [r for r in (guarded(oscillation, n, args.work, args.reuse_only, 1.0 if args.tiny else 3.0,
+                                                "surface"),) if r]}
     if "paper" in parts:
         scale, end = (0.125, 0.3) if args.tiny else (1.0, None)
         res["paper"] = [r for r in (guarded(paper_as_water, name, scale, args.work, args.reuse_only, args.ranks, end)
@@ -884,6 +940,8 @@ def main(argv=None) -> int:
     if old.is_file() and not args.tiny:
         res = {**json.loads(old.read_text()), **res}
     energy_with_effective_sigma(res)
+    if res.get("surface"):
+        energy_with_effective_sigma(res["surface"])
     omitted = [x.strip() for x in args.omit.split(",") if x.strip()]
     if set(omitted) - set(PARTS):
         p.error(f"--omit: unknown {', '.join(sorted(set(omitted) - set(PARTS)))}; allowed: {', '.join(PARTS)}")
@@ -915,6 +973,19 @@ def notes(res: dict) -> list[str]:
             errors = " -> ".join(_pct(r["rel_error"]) for r in rows)
             ppds = ", ".join(f"{r['ppd']:g}" for r in rows)
             L.append(f"- D = {d:g} um: error {errors} at {ppds} particles per diameter.")
+    sf = res.get("surface") or {}
+    lap_s = [r for r in sf.get("laplace", []) if "rel_error" in r]
+    if lap_s:
+        worst = max(lap_s, key=lambda r: abs(r["rel_error"]))
+        L.append(f"- Candidate (section 1b), the curvature referred to the surface: Laplace errors "
+                 + ", ".join(f"{_pct(r['rel_error'])} (D = {r['diameter_um']:g} um)" for r in lap_s)
+                 + f" at {worst['ppd']:g} per diameter; "
+                 + ("all within 5 %." if abs(worst["rel_error"]) <= LAPLACE_TOL else
+                    f"the largest misses 5 % by {100 * (abs(worst['rel_error']) - LAPLACE_TOL):.1f} points."))
+    for r in (x for x in sf.get("oscillation", []) if "omega_rel_error" in x):
+        L.append(f"- Candidate at {r['ppd']:g} per diameter: frequency {_pct(r['omega_rel_error'])} against Rayleigh "
+                 f"({_pct(r.get('omega_theory_rel_error'))} against the exact theory), damping {_pct(r['damping_rel_error'])} "
+                 f"against Lamb ({_pct(r.get('damping_theory_rel_error'))} against the theory).")
     osc = [r for r in res.get("oscillation", []) if "omega_rel_error" in r]
     for r in osc:
         L.append(f"- Oscillation at {r['ppd']:g} per diameter: frequency {_pct(r['omega_rel_error'])}, damping "
@@ -957,7 +1028,10 @@ def notes(res: dict) -> list[str]:
                  "this: spurious fast particles (the Mach column) and torn sheets.")
     nk = [r for r in res.get("neck", []) if "exponent" in r]
     for r in nk:
-        L.append(f"- Neck at {r['ppd']:g} per diameter: slope {r['exponent']:.2f} (1/2), C = {r['prefactor_C']:.2f} (1.0-1.6).")
+        span = r.get("exponent_onset_span") or [None, None]
+        L.append(f"- Neck at {r['ppd']:g} per diameter: slope {r['exponent']:.2f} (1/2), C = {r['prefactor_C']:.2f} (1.0-1.6)"
+                 + (f"; {span[0]:.2f} to {span[1]:.2f} as the origin moves over the onset's dump interval."
+                    if None not in span else "."))
     wb = res.get("weber", [])
     bad = [r for r in wb if r["outcome"] == "failed"]
     if wb:

@@ -187,6 +187,8 @@ WATER_VARIANTS = (
      "tension 72.0 layer conserve shift 2.0 10.0 0.95 {dx}"),
     ("+ and its net torque (remove_torque, the default)", "wendland", 3.5, "newtonian 1.0",
      "tension 72.0 layer conserve_torque shift 2.0 10.0 0.95 {dx}"),
+    ("+ the curvature referred to the surface (tension_curvature surface)", "wendland", 3.5, "newtonian 1.0",
+     "tension 72.0 layer conserve_torque surface shift 2.0 10.0 0.95 {dx}"),
 )
 
 
