@@ -17,6 +17,7 @@ C2 kernel with support 3.5 spacings, particle shifting 2, relaxed drop packings
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import logging
 import math
@@ -229,6 +230,16 @@ def _l2_area_factor(d: np.ndarray) -> np.ndarray:
     volume 4/3 pi R_V^3) whose uniform solid has the deformation d = (<z^2> - <x^2+y^2>/2) / <r^2>:
     both by quadrature over theta on a table of eps, then d -> eps -> A by interpolation.  To second
     order it is 1 + (2/5) d^2; at |d| = 0.05 that formula is 6 % off in the excess, this is exact."""
+    d = np.asarray(d)
+    if np.any(np.abs(d) > 0.2):
+        raise ValueError(f"deformation {np.abs(d).max():.3f}: the l = 2 area table is for |d| <= 0.2")
+    ds, areas = _l2_area_table()
+    return np.interp(d, ds, areas)
+
+
+@functools.lru_cache(maxsize=1)
+def _l2_area_table() -> tuple[np.ndarray, np.ndarray]:
+    """(d, A / (4 pi R_V^2)) over eps = -0.3 .. 0.3 (:func:`_l2_area_factor`); built once."""
     th = np.linspace(0.0, math.pi, 2001)
     mu, sin = np.cos(th), np.sin(th)
     p2 = 0.5 * (3 * mu * mu - 1)
@@ -240,10 +251,7 @@ def _l2_area_factor(d: np.ndarray) -> np.ndarray:
         xy2 = np.trapezoid(r**5 * (1 - mu * mu) * sin, th)
         ds.append((z2 - 0.5 * xy2) / (z2 + xy2))
         areas.append(0.5 * np.trapezoid(r * sin * np.hypot(r, np.gradient(r, th)), th))
-    d = np.asarray(d)
-    if np.any(np.abs(d) > 0.2):
-        raise ValueError(f"deformation {np.abs(d).max():.3f}: the l = 2 area table is for |d| <= 0.2")
-    return np.interp(d, ds, areas)
+    return np.asarray(ds), np.asarray(areas)
 
 
 def _energy_budget(sc: Scenario, folder: Path, period_us: float) -> dict:
