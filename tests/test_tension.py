@@ -2,6 +2,7 @@
 engines and by hand, and the scenario fields that switch it on (physical water, a reduced sound speed)."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -161,21 +162,31 @@ def test_csf_on_a_lattice_sphere_gives_its_area_and_curvature():
 
 @pytest.mark.parametrize("name", ["cubic", "lucy", "wendland"])
 def test_half_space_colour_table(name):
-    """phi(0) = 1/2 at the surface, 0 and 1 a support out and in, phi(u) + phi(-u) = 1, increasing; and
-    its slope at the surface is the kernel's planar mass w1(0) = 2 pi int_0^1 w(s) s ds (by a fine
-    trapezoidal rule: the 6-point Gauss rule the table uses is exact on each kernel piece)."""
+    """phi(0) = 1/2 at the surface (the kernel's normalisation), increasing; its slope at the surface is
+    the kernel's planar mass w1(0) = 2 pi int_0^1 w(s) s ds; and phi(u) at interior nodes is the
+    integral of the planar profile, int_-1^u w1(z) dz with w1(z) = 2 pi int_|z|^1 w(s) s ds (the
+    other order of integration than the table's shells).  The references by trapezoidal rules of
+    2e5 steps (measured 1e-11, bound 1e-8); the slope by a central difference over the table's
+    1/1000 steps (O(1e-6), bound 1e-5)."""
     from lammps_drops.reference.kernels import half_space_colour_table
 
     k = make_kernel(name)
     t = half_space_colour_table(k)
     n = (len(t) - 1) // 2
     assert t[n] == pytest.approx(0.5, abs=1e-14)
-    assert t[0] == pytest.approx(0.0, abs=1e-14) and t[-1] == pytest.approx(1.0, abs=1e-14)
-    assert np.max(np.abs(t + t[::-1] - 1.0)) < 1e-14
     assert np.all(np.diff(t) >= 0.0)
     s = np.linspace(0.0, 1.0, 200001)
     w1 = 2 * math.pi * np.trapezoid(k.w(s, 1.0) * s, s)
-    assert (t[n + 1] - t[n - 1]) * n / 2 == pytest.approx(w1, rel=1e-5)   # central difference: O(1e-6)
+    assert (t[n + 1] - t[n - 1]) * n / 2 == pytest.approx(w1, rel=1e-5)
+    def running(f, x):   # cumulative trapezoidal integral from x[0]
+        return np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(x))))
+
+    shell = running(k.w(s, 1.0) * s, s)                      # int_0^s w s' ds'
+    z = np.linspace(-1.0, 1.0, 400001)
+    planar = 2 * math.pi * (shell[-1] - np.interp(np.abs(z), s, shell))
+    phi = running(planar, z)
+    for u in (-0.6, -0.2, 0.3, 0.7):
+        assert t[int(round((u + 1) * n))] == pytest.approx(np.interp(u, z, phi), abs=1e-8)
 
 
 def test_depth_from_colour_finds_a_flat_surface_half_a_spacing_out():
@@ -242,7 +253,7 @@ def test_surface_referred_curvature_in_both_engines_and_on_a_relaxed_drop(tmp_pa
     lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
     ref = cv.reference_evaluation(p, opt, make_eos("paper"))
     assert np.abs(lam["f"] - ref["f"]).max() < 1e-12 * np.abs(ref["f"]).max()   # summation order only
-    plain = cv.reference_evaluation(p, PairOptions(**{**opt.__dict__, "tension_surface": False}), make_eos("paper"))
+    plain = cv.reference_evaluation(p, dataclasses.replace(opt, tension_surface=False), make_eos("paper"))
     assert not np.allclose(plain["f"], ref["f"])
 
     dx, R = 10.0 / 24, 5.0
