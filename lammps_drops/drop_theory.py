@@ -6,7 +6,7 @@ mode decays at 0.87 of Lamb's rate.  This module solves the linearised problem e
 
 - :func:`normal_mode`: the complex rate s of the least damped mode, a root of the dispersion relation
   of a drop in vacuum (Reid 1960; Chandrasekhar 1961, ch. XI; Miller & Scriven 1968).
-- :func:`initial_value_deformation`: the surface displacement after a start from a sphere with the
+- :class:`InitialValueSolution`: the surface displacement after a start from a sphere with the
   mode's irrotational straining flow, as the capillary study's runs start.  It is the Laplace
   transform of the linear problem inverted by residues: the oscillating pair plus the real, purely
   viscous poles (Prosperetti 1977, 1980 solved the same initial-value problem another way).
@@ -135,8 +135,3 @@ class InitialValueSolution:
         t = np.asarray(t, dtype=float)
         z = 2.0 * (self.mode * self.mode_residue * np.exp(self.mode * t)).real
         return z + np.exp(np.multiply.outer(t, self.real_poles)) @ (self.real_poles * self.real_residues)
-
-
-def initial_value_deformation(t, oh: float, l: int = 2) -> np.ndarray:
-    """zeta(t) (t in t_c) of a sphere started with the l-mode's irrotational flow: see :class:`InitialValueSolution`."""
-    return InitialValueSolution(oh, l).zeta(t)

@@ -131,15 +131,22 @@ def oscillation_scenario(ppd: float, periods: float = 3.0) -> Scenario:
                     run=RunControl(end_time_us=end, dump_interval_us=end / 150))
 
 
-def _deformation(folder: Path):
-    """(t us, d) with d = (<z^2> - (<x^2> + <y^2>)/2) / <r^2> about the centre of mass: the l = 2 amplitude."""
-    t, d = [], []
+def _oscillation_series(sc: Scenario, folder: Path) -> dict:
+    """One pass over the dumps: t (us); d = (<z^2> - (<x^2> + <y^2>)/2) / <r^2> about the centre of
+    mass, the l = 2 amplitude; KE and the EOS's compression work E_el (pg um^2/us^2); R_V (um) from
+    the sum of m/rho."""
+    eos = sc.eos()
+    mass = sc.numerics.spacing_um**3 * RHO0
+    out = {"t": [], "d": [], "ke": [], "el": [], "r_v": []}
     for f in frames(folder):
         y = f.x - f.x.mean(axis=0)
         m2 = np.mean(y * y, axis=0)
-        t.append(f.time_us)
-        d.append((m2[2] - 0.5 * (m2[0] + m2[1])) / m2.sum())
-    return np.array(t), np.array(d)
+        out["t"].append(f.time_us)
+        out["d"].append((m2[2] - 0.5 * (m2[0] + m2[1])) / m2.sum())
+        out["ke"].append(0.5 * mass * float(np.sum(f.v * f.v)))
+        out["el"].append(mass * float(np.sum(_elastic_energy_per_mass(eos, f.rho))))
+        out["r_v"].append((3 * float(np.sum(mass / f.rho)) / (4 * math.pi)) ** (1 / 3))
+    return {k: np.asarray(v) for k, v in out.items()}
 
 
 def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, variant: str = "") -> dict:
@@ -152,7 +159,8 @@ def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, 
     m = run_only(sc, folder, 1, reuse_only)
     if m.get("status") != "finished":
         return {"ppd": ppd, "failed": (m.get("reason") or "")[:200]}
-    t, d = _deformation(folder)
+    series = _oscillation_series(sc, folder)
+    t, d = series["t"], series["d"]
     R = OSC_DIAMETER_UM / 2
     w_ray = math.sqrt(8 * SIGMA / (RHO0 * R**3))
     g_lamb = 5 * MU_WATER / RHO0 / R**2
@@ -177,7 +185,7 @@ def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, 
             "damping_theory_rel_error": float(g) / g_th - 1, "omega_theory_rel_error": w0 / w0_th - 1,
             "fit_rms": float(np.sqrt(np.mean((model(t, *popt) - d) ** 2))),
             "series": {"t_us": t.tolist(), "d": d.tolist()}, "fit": [float(v) for v in popt],
-            "energy": _energy_budget(sc, folder, 2 * math.pi / w_ray),
+            "energy": _energy_budget(series, folder, 2 * math.pi / w_ray),
             "wall_s": _wall(folder), "commit": _commit(folder)}
 
 
@@ -254,9 +262,9 @@ def _l2_area_table() -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(ds), np.asarray(areas)
 
 
-def _energy_budget(sc: Scenario, folder: Path, period_us: float) -> dict:
-    """The drop's mechanical energy E = KE + E_el + sigma A from the dumps, in units of the initial KE
-    (the mode's): KE from the particles' speeds, E_el the EOS's compression work, and A the area of
+def _energy_budget(series: dict, folder: Path, period_us: float) -> dict:
+    """The drop's mechanical energy E = KE + E_el + sigma A from the dumps (``series``, from
+    :func:`_oscillation_series`; ``folder`` for thermo.csv), in units of the initial KE (the mode's): KE from the particles' speeds, E_el the EOS's compression work, and A the area of
     the l = 2 shape with the drop's volume and deformation (:func:`_l2_area_factor`; R_V from the sum of
     m/rho, so the Laplace compression's release of surface energy is counted).  It counts the motions
     this run has (uniform compression, the mode, all kinetic energy), not the surface's roughness.
@@ -264,18 +272,8 @@ def _energy_budget(sc: Scenario, folder: Path, period_us: float) -> dict:
     sigma A_CSF (IE holds the viscous heat), which the model conserves: its change is the scheme's
     energy error, or the CSF's estimate lambda sum V |n|, which counts a disordered interior's
     colour-gradient noise too."""
-    eos = sc.eos()
-    mass = sc.numerics.spacing_um**3 * RHO0
-    t, ke, el, surf = [], [], [], []
-    for f in frames(folder):
-        y = f.x - f.x.mean(axis=0)
-        m2 = np.mean(y * y, axis=0)
-        r_v = (3 * float(np.sum(mass / f.rho)) / (4 * math.pi)) ** (1 / 3)
-        t.append(f.time_us)
-        ke.append(0.5 * mass * float(np.sum(f.v * f.v)))
-        el.append(mass * float(np.sum(_elastic_energy_per_mass(eos, f.rho))))
-        surf.append(SIGMA * 4 * math.pi * r_v**2 * float(_l2_area_factor((m2[2] - 0.5 * (m2[0] + m2[1])) / m2.sum())))
-    t, ke, el, surf = map(np.asarray, (t, ke, el, surf))
+    t, ke, el = series["t"], series["ke"], series["el"]
+    surf = SIGMA * 4 * math.pi * series["r_v"] ** 2 * _l2_area_factor(series["d"])
     e = ke + el + surf
     k = min(int(np.searchsorted(t, period_us)), len(t) - 1)
     after = k < len(t) - 1   # a run of one period (--tiny) has no after
