@@ -49,14 +49,18 @@ WATER_END_TIME_US = 4.0
 #: We 40, 16 per diameter, 255 of 4218 particles had a neighbour within 0.3 spacings 0.9 us after
 #: contact, with or without surface tension, delta-SPH, artificial stress or re-initialisation;
 #: none with shifting) and relaxed drop packings (no lattice rows meeting nose to nose on the
-#: axis of a head-on collision, no lattice planes to tear along)
+#: axis of a head-on collision, no lattice planes to tear along); each curvature source's curvature
+#: referred to the surface (numerics.tension_curvature "surface": Laplace +4.3/+2.8/+2.8 % at 10/16/30
+#: um and 32 per diameter against +10.0/+8.3/+8.3 % with the level sets' curvature; the l = 2 mode
+#: at -1.6 % of Rayleigh's frequency and the exact theory's damping, against +4.1 % and -6.1 %)
 WATER_KERNEL = "wendland"
 WATER_SUPPORT_SPACINGS = 3.5
 WATER_VISCOSITY_FORM = "newtonian"
 WATER_SHIFTING = 2.0
 WATER_PACKING = "relaxed"
+WATER_TENSION_CURVATURE = "surface"
 WATER_NUMERICS = {"kernel": WATER_KERNEL, "support_spacings": WATER_SUPPORT_SPACINGS, "viscosity_form": WATER_VISCOSITY_FORM,
-                  "shifting": WATER_SHIFTING, "packing": WATER_PACKING}
+                  "shifting": WATER_SHIFTING, "packing": WATER_PACKING, "tension_curvature": WATER_TENSION_CURVATURE}
 
 
 def paper_case(name: str, speed_mps: float, end_time_us: float, description: str = "",

@@ -399,7 +399,8 @@ class Numerics:
     the sources sit 0.74 spacings inside, and the pressure comes out 8-10 % above 2 sigma/R at 32
     per diameter); "surface" refers it to the surface, its depth from the colour sum_j V_j W_ij and
     the kernel's half-space profile (docs/equations.md; 3-4 % above 2 sigma/R, and an oscillating
-    drop's frequency and decay within 1 % of the exact linear theory, validation/capillary).
+    drop's frequency and decay within 1 % of the exact linear theory, validation/capillary; the
+    water presets' choice, lammps_drops.presets.WATER_NUMERICS).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
