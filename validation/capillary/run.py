@@ -3,14 +3,15 @@
 oscillation, neck growth, the Weber threshold of reflexive separation, the paper's cases as water.
 
     python validation/capillary/run.py                     # the whole study (about an hour, 2 cores)
-    python validation/capillary/run.py --parts laplace     # one part: laplace oscillation neck weber paper
+    python validation/capillary/run.py --parts laplace     # one part: laplace oscillation neck weber paper level
     python validation/capillary/run.py --tiny              # minutes: checks the study runs, not its physics
 
 Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).  Runs live in
 --work (default runs/capillary-study, not in git); a finished or failed run of the same scenario
 is reused, so an interrupted study continues where it stopped.  Water: Tait EOS with a reduced
 sound speed (material.sound_speed_mps), 1 mPa s, 0.072 N/m, the CSF surface force
-(docs/equations.md, layer model, its net force and torque removed), the Newtonian viscous stress, the Wendland
+(docs/equations.md, layer model, its net force and torque removed, the curvature referred to the
+surface), the Newtonian viscous stress, the Wendland
 C2 kernel with support 3.5 spacings, particle shifting 2, relaxed drop packings
 (lammps_drops.presets.WATER_NUMERICS).
 """
@@ -52,8 +53,9 @@ MU_WATER = 1.0                            # mPa s = pg/(um us); nu = 1 um^2/us
 LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
 ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation threshold, equal drops (1990)
 NECK_PREFACTOR = (1.0, 1.6)
-#: candidate changes of the scheme, run beside it (part "surface"): name -> scenario overrides
-VARIANTS = {"": {}, "surface": {"numerics.tension_curvature": "surface"}}
+#: other choices of the scheme, run beside it (part "level": the level sets' own curvature, the
+#: water scheme's default before the curvature referred to the surface): name -> scenario overrides
+VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}}
 WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 
 
@@ -262,6 +264,16 @@ def _l2_area_table() -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(ds), np.asarray(areas)
 
 
+def _largest_change(en: dict) -> str:
+    """The largest (least negative) change between successive half-period means of E, and how many."""
+    ch = en.get("half_period_mean_changes_over_ke0") or []
+    return f"{max(ch):+.3f} of {len(ch)}" if ch else "-"
+
+
+def _unsigned(x) -> str:
+    return "-" if x is None else f"{x:.3f}"
+
+
 def _energy_budget(series: dict, folder: Path, period_us: float) -> dict:
     """The drop's mechanical energy E = KE + E_el + sigma A from the dumps (``series``, from
     :func:`_oscillation_series`; ``folder`` for thermo.csv), in units of the initial KE (the mode's): KE from the particles' speeds, E_el the EOS's compression work, and A the area of
@@ -281,7 +293,15 @@ def _energy_budget(series: dict, folder: Path, period_us: float) -> dict:
     tt = np.array([r["Time"] for r in rows])
     et = np.array([r["v_etot"] for r in rows])
     ke0 = float(ke[0])
+    # E's half-period means after the first period: the noise of one frame (the scatter) is the
+    # difference of two large terms (E_el and sigma A each swing by about 0.4 KE_0 from frame to frame
+    # as the start's breathing sound rings), so a rise of a few times the scatter between frames
+    # says less than whether E's means over successive half periods fall
+    blocks = [e[(t >= t0) & (t < t0 + period_us / 2)] for t0 in np.arange(period_us, t[-1] - period_us / 4, period_us / 2)]
+    means = [float(np.mean(b)) for b in blocks if len(b) >= 3]
     return {"ke0": ke0, "first_period_over_ke0": float((e[k] - e[0]) / ke0),
+            "scatter_after_over_ke0": float(np.std(np.diff(e[k:])) / math.sqrt(2) / ke0) if len(t) - k > 3 else None,
+            "half_period_mean_changes_over_ke0": (np.diff(means) / ke0).tolist(),
             "after_over_ke0": float((e[-1] - e[k]) / ke0) if after else None,
             "largest_rise_after_over_ke0": float(np.max(e[k:] - np.minimum.accumulate(e[k:])) / ke0) if after else None,
             "largest_rise_first_over_ke0": float(np.max(e[:k + 1] - np.minimum.accumulate(e[:k + 1])) / ke0),
@@ -500,11 +520,11 @@ def figures(res: dict, out: Path) -> set:
             line, = ax.plot(t, d, ".", ms=3, label=f"{r['ppd']:g} per diameter: omega0 {r['omega_0_rad_per_us']:.3f} rad/us, "
                                                    f"decay rate {r['damping_per_us']:+.3f} /us")
             ax.plot(t, a * np.exp(-g * t) * np.sin(w * t + ph) + b, "-", color=line.get_color(), lw=0.8)
-        for r in ((res.get("surface") or {}).get("oscillation") or []):
+        for r in ((res.get("level") or {}).get("oscillation") or []):
             if "series" in r:
                 t, d = np.array(r["series"]["t_us"]), np.array(r["series"]["d"])
                 ax.plot(t, d, "x", ms=3, color="tab:purple",
-                        label=f"{r['ppd']:g} per diameter, curvature referred to the surface (section 2b): omega0 "
+                        label=f"{r['ppd']:g} per diameter, level sets' curvature (section 2b): omega0 "
                               f"{r['omega_0_rad_per_us']:.3f} rad/us, decay rate {r['damping_per_us']:+.3f} /us")
         r0 = osc[0]
         if "theory" in r0:
@@ -674,7 +694,9 @@ def report(res: dict, made: set) -> str:
          "2026-12-15, damps an irrotational flow at half the rate), surface tension 0.072 N/m by the continuum "
          "surface force with a first-order consistent curvature carried to every particle with a colour gradient "
          "(the layer model, docs/equations.md \"Surface tension\"; its net force and torque, which a "
-         "non-uniform curvature leaves, taken off again so that momentum and angular momentum are conserved), the Wendland C2 kernel with support 3.5 "
+         "non-uniform curvature leaves, taken off again so that momentum and angular momentum are conserved; "
+         "each source's curvature referred to the surface, its depth below it from its colour: docs/equations.md "
+         "\"The curvature referred to the surface\"), the Wendland C2 kernel with support 3.5 "
          "spacings (the cubic spline's pairing instability showed at the 3-spacing support used before), "
          "particle shifting A = 2 (without it particles pair up at an impact), drops in a relaxed packing "
          "(the lattice drop's particles relaxed as soft spheres in its ball: head-on simple cubic drops meet "
@@ -713,7 +735,11 @@ def report(res: dict, made: set) -> str:
               "EOS's compression work, A the area of the l = 2 shape with the drop's volume and deformation), its "
               "change over the first period and over the rest of the run, and its largest rise above its running "
               "minimum after the first period, in units of the mode's initial kinetic energy KE_0.  Viscosity "
-              "only lowers E; a rise is energy the scheme makes (or the estimate's noise).  The first period holds "
+              "only lowers E; a rise is energy the scheme makes, or the estimate's noise: the frame scatter is the "
+              "standard deviation of E's change from one dump to the next over root 2, small against E_el's and "
+              "sigma A's swings of about 0.4 KE_0 per dump, which cancel in E.  The half-period means: E averaged over "
+              "each half period after the first period, and the largest change from one mean to the next (negative: E "
+              "fell in every half period).  The first period holds "
               "the start's acoustic transient: the drops start at rho0, not compressed by their Laplace pressure, "
               "and the compression releases about 10 KE_0 of surface energy into sound.  "
               "Oh from the damping: the Ohnesorge number (on the diameter) of the viscosity whose exact normal mode "
@@ -727,11 +753,11 @@ def report(res: dict, made: set) -> str:
               "which is what the scheme should give.", "",
               "| particles per diameter | particles | omega_0 (rad/us) | Rayleigh | error | theory | error | 1/tau (1/us) | "
               "Lamb | error | theory | error | Oh from the damping (water) | dE first period / KE_0 | dE after / KE_0 | "
-              "largest rise after / KE_0 | wall |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "largest rise after / KE_0 (frame scatter) | half-period means' largest change / KE_0 | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in osc:
             if "omega_0_rad_per_us" not in r:
-                L.append(f"| {r['ppd']:g} | - | failed: {r.get('failed')} | | | | | | | | | | | | | | |")
+                L.append(f"| {r['ppd']:g} | - | failed: {r.get('failed')} | | | | | | | | | | | | | | | |")
                 continue
             en = r.get("energy") or {}
             th = r.get("theory") or {}
@@ -741,19 +767,20 @@ def report(res: dict, made: set) -> str:
                      f"{r['damping_lamb_per_us']:.4f} | {_pct(r['damping_rel_error'])} | "
                      f"{th.get('damping_per_us', float('nan')):.4f} | {_pct(r.get('damping_theory_rel_error'))} | {_damping_oh(r)} | "
                      f"{_signed(en.get('first_period_over_ke0'))} | "
-                     f"{_signed(en.get('after_over_ke0'))} | {_signed(en.get('largest_rise_after_over_ke0'))} | {_wall_f(r)} |")
+                     f"{_signed(en.get('after_over_ke0'))} | {_signed(en.get('largest_rise_after_over_ke0'))} "
+                     f"({_unsigned(en.get('scatter_after_over_ke0'))}) | {_largest_change(en)} | {_wall_f(r)} |")
         if "oscillation" in made:
             L += ["", "![oscillation](figures/oscillation.png)"]
         L += [""]
     # 2b
-    sf = res.get("surface") or {}
+    sf = res.get("level") or {}
     if sf.get("laplace") or sf.get("oscillation"):
         base = {(r["diameter_um"], r["ppd"]): r for r in res.get("laplace", []) if "dp_kpa" in r}
-        L += ["## 2b. Candidate: the curvature referred to the surface", "",
-              "The same resting drops and oscillating drop with numerics.tension_curvature = 'surface' (docs/equations.md, "
-              "\"The curvature referred to the surface\"): each curvature source's curvature taken to the surface, its depth "
-              "from its colour.  Not yet the scheme's default, so not in the other sections; the column \"scheme's error\" "
-              "is section 1's.", "",
+        L += ["## 2b. Beside it: the level sets' curvature", "",
+              "The same resting drops and oscillating drop at 32 per diameter with numerics.tension_curvature = 'level', "
+              "the water scheme before the curvature referred to the surface became its default (docs/equations.md, "
+              "\"The curvature referred to the surface\"): each curvature source uses the curvature of its own level set "
+              "of the colour, which lies inside the surface.  The column \"scheme's error\" is section 1's.", "",
               "| D (um) | particles per diameter | dP (kPa) | 2 sigma/R (kPa) | error | scheme's error | sigma_eff (N/m) | within 5 % | wall |",
               "|---|---|---|---|---|---|---|---|---|"]
         for r in sf.get("laplace", []):
@@ -767,8 +794,9 @@ def report(res: dict, made: set) -> str:
         osc_s = [r for r in sf.get("oscillation", []) if "omega_0_rad_per_us" in r]
         if osc_s:
             L += ["", "| particles per diameter | omega_0 (rad/us) | against Rayleigh | against theory | 1/tau (1/us) | "
-                  "against Lamb | against theory | E's largest rise after the first period / KE_0 (with sigma_eff) | wall |",
-                  "|---|---|---|---|---|---|---|---|---|"]
+                  "against Lamb | against theory | E's largest rise after the first period / KE_0 (with sigma_eff) | "
+                  "half-period means' largest change / KE_0 | wall |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
             for r in osc_s:
                 en = r.get("energy") or {}
                 se = en.get("sigma_eff") or {}
@@ -777,7 +805,7 @@ def report(res: dict, made: set) -> str:
                 L.append(f"| {r['ppd']:g} | {r['omega_0_rad_per_us']:.4f} | {_pct(r['omega_rel_error'])} | "
                          f"{_pct(r.get('omega_theory_rel_error'))} | {r['damping_per_us']:.4f} +- {r['damping_sd_per_us']:.4f} | "
                          f"{_pct(r['damping_rel_error'])} | {_pct(r.get('damping_theory_rel_error'))} | {rise} ({rise_eff}) | "
-                         f"{_wall_f(r)} |")
+                         f"{_largest_change(en)} | {_wall_f(r)} |")
         L += [""]
     # 3
     nk = res.get("neck", [])
@@ -816,8 +844,10 @@ def report(res: dict, made: set) -> str:
               "disintegrated; a run that stopped is 'failed', with its state at the last dump.  Ashgriz & Poo's threshold is for mm-size water drops (Ohnesorge number "
               "about 0.003); these 10 um drops have Oh = mu/sqrt(rho sigma d) = 0.037, and viscosity raises the "
               "threshold.  Oh effective: with the artificial viscosity's mu (about alpha h c0 rho / 10).  "
-              f"Resolution: {wb_ppd} particles per "
-              "diameter (the issue asks for 32: about an hour a run on this machine, not run yet).", "",
+              f"Resolution: {wb_ppd} particles per diameter."
+              + (" Not run yet at this resolution (0.5-1.7 h a run on one core of this machine at 32 per diameter): "
+                 + ", ".join(f"We = {x['we']:g} (d ratio {x['ratio']:g})" for x in res.get("weber_not_run", [])) + "."
+                 if res.get("weber_not_run") else ""), "",
               "| d ratio | We | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max | drops | fragments (satellites) | outcome | wall |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"])):
@@ -876,7 +906,7 @@ def report(res: dict, made: set) -> str:
 
 # ----------------------------------------------------------------------------- main
 
-PARTS = ("laplace", "oscillation", "neck", "weber", "paper", "surface")
+PARTS = ("laplace", "oscillation", "neck", "weber", "paper", "level")
 
 
 def main(argv=None) -> int:
@@ -935,15 +965,20 @@ def main(argv=None) -> int:
             grid = [(1.0, float(we), args.weber_ppd) for we in args.weber_we.split(",") if we.strip()]
             if args.unequal:
                 grid += [(0.625, we, 16) for we in (10, 20, 30, 45)]
-        res["weber"] = [r for r in (guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1,
-                                            1.0 if args.tiny else 6.0) for ratio, we, n in grid) if r]
-    if "surface" in parts:   # the candidate: the surface-referred curvature, at the finest resolution
+        res["weber"], res["weber_not_run"] = [], []
+        for ratio, we, n in grid:
+            r = guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1, 1.0 if args.tiny else 6.0)
+            if r:
+                res["weber"].append(r)
+            else:
+                res["weber_not_run"].append({"ratio": ratio, "we": we, "ppd": n})
+    if "level" in parts:   # the level sets' curvature beside the scheme, at the finest resolution
         n = 12 if args.tiny else 32
         diameters = (10.0,) if args.tiny else (10.0, 16.0, 30.0)
-        res["surface"] = {
-            "laplace": [r for r in (guarded(laplace, d, n, args.work, args.reuse_only, "surface") for d in diameters) if r],
+        res["level"] = {
+            "laplace": [r for r in (guarded(laplace, d, n, args.work, args.reuse_only, "level") for d in diameters) if r],
             "oscillation": [r for r in (guarded(oscillation, n, args.work, args.reuse_only, 1.0 if args.tiny else 3.0,
-                                                "surface"),) if r]}
+                                                "level"),) if r]}
     if "paper" in parts:
         scale, end = (0.125, 0.3) if args.tiny else (1.0, None)
         res["paper"] = [r for r in (guarded(paper_as_water, name, scale, args.work, args.reuse_only, args.ranks, end)
@@ -954,13 +989,16 @@ def main(argv=None) -> int:
     if old.is_file() and not args.tiny:
         res = {**json.loads(old.read_text()), **res}
     energy_with_effective_sigma(res)
-    if res.get("surface"):
-        energy_with_effective_sigma(res["surface"])
+    res.pop("surface", None)   # the part's name before 'surface' became the default
+    if res.get("level"):
+        energy_with_effective_sigma(res["level"])
     omitted = [x.strip() for x in args.omit.split(",") if x.strip()]
     if set(omitted) - set(PARTS):
         p.error(f"--omit: unknown {', '.join(sorted(set(omitted) - set(PARTS)))}; allowed: {', '.join(PARTS)}")
     for part in omitted:
         res.pop(part, None)
+        if part == "weber":
+            res.pop("weber_not_run", None)
     res["omitted"] = sorted(set(omitted) | (set(res.get("omitted", [])) - set(parts)))
     made = figures(res, args.out / "figures")
     res["notes"] = notes(res)
@@ -987,17 +1025,17 @@ def notes(res: dict) -> list[str]:
             errors = " -> ".join(_pct(r["rel_error"]) for r in rows)
             ppds = ", ".join(f"{r['ppd']:g}" for r in rows)
             L.append(f"- D = {d:g} um: error {errors} at {ppds} particles per diameter.")
-    sf = res.get("surface") or {}
+    sf = res.get("level") or {}
     lap_s = [r for r in sf.get("laplace", []) if "rel_error" in r]
     if lap_s:
         worst = max(lap_s, key=lambda r: abs(r["rel_error"]))
-        L.append(f"- Candidate (section 2b), the curvature referred to the surface: Laplace errors "
+        L.append(f"- Beside it (section 2b), the level sets' curvature: Laplace errors "
                  + ", ".join(f"{_pct(r['rel_error'])} (D = {r['diameter_um']:g} um)" for r in lap_s)
                  + f" at {worst['ppd']:g} per diameter; "
                  + ("all within 5 %." if abs(worst["rel_error"]) <= LAPLACE_TOL else
                     f"the largest misses 5 % by {100 * (abs(worst['rel_error']) - LAPLACE_TOL):.1f} points."))
     for r in (x for x in sf.get("oscillation", []) if "omega_rel_error" in x):
-        L.append(f"- Candidate at {r['ppd']:g} per diameter: frequency {_pct(r['omega_rel_error'])} against Rayleigh "
+        L.append(f"- Level sets' curvature at {r['ppd']:g} per diameter: frequency {_pct(r['omega_rel_error'])} against Rayleigh "
                  f"({_pct(r.get('omega_theory_rel_error'))} against the exact theory), damping {_pct(r['damping_rel_error'])} "
                  f"against Lamb ({_pct(r.get('damping_theory_rel_error'))} against the theory).")
     osc = [r for r in res.get("oscillation", []) if "omega_rel_error" in r]
@@ -1117,7 +1155,7 @@ def notes(res: dict) -> list[str]:
           "0.73-0.74 from the geometry), gives 1.081, 1.047, 1.035 x 2/R_V (the geometric depth: 1.077, 1.048, 1.037); "
           "the rest is the one-sided divergence's first-order bias.  For a surface that is not a sphere the exact "
           "correction uses both principal curvatures of the level set, k / (1 + k d) each (from the curvature "
-          "tensor the divergence already sums).  Section 2b runs it.", "",
+          "tensor the divergence already sums).  It is the water scheme's default now (sections 1-4; section 2b runs the level sets' curvature beside it).", "",
           "Why the neck grows slower than t^(1/2) (section 3), on this report's 24 per diameter run: at neck radii "
           "1.06, 1.44, 2.18, 3.12 um the bridge's mean curvature 1/r - 2R/r^2 is -8.0, -4.1, -1.7, -0.7 /um (the "
           "saddle's meridional radius r^2/2R is 0.11-0.97 um), while the carried curvature of the curvature sources "
