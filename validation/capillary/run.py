@@ -55,7 +55,7 @@ ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation thresho
 NECK_PREFACTOR = (1.0, 1.6)
 #: other choices of the scheme, run beside it (part "level": the level sets' own curvature, the
 #: water scheme's default before the curvature referred to the surface): name -> scenario overrides
-VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}}
+VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}, "flat": {"numerics.tension_films": "flat"}}
 WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 
 
@@ -187,6 +187,9 @@ def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, 
             "damping_theory_rel_error": float(g) / g_th - 1, "omega_theory_rel_error": w0 / w0_th - 1,
             "fit_rms": float(np.sqrt(np.mean((model(t, *popt) - d) ** 2))),
             "series": {"t_us": t.tolist(), "d": d.tolist()}, "fit": [float(v) for v in popt],
+            # the mean about which d oscillates, period by period: a drift is a lasting change of shape
+            "d_mean_per_period": [float(np.mean(d[(t >= k * 2 * math.pi / w_ray) & (t < (k + 1) * 2 * math.pi / w_ray)]))
+                                  for k in range(max(1, int(t[-1] / (2 * math.pi / w_ray) + 0.01)))],
             "energy": _energy_budget(series, folder, 2 * math.pi / w_ray),
             "wall_s": _wall(folder), "commit": _commit(folder)}
 
@@ -1055,6 +1058,16 @@ def notes(res: dict) -> list[str]:
                      f"minimum after the first period (in the first: {en['largest_rise_first_over_ke0']:.2f} KE_0, "
                      "the start's sound).  The thermo's KE + IE + sigma A_CSF, which the model conserves, changed by "
                      f"{en['etot_change_over_ke0']:+.1f} KE_0 (sigma A_CSF counts the interior's colour-gradient noise).")
+            ch = en.get("half_period_mean_changes_over_ke0") or []
+            if ch:
+                up = [c for c in ch if c > 0]
+                L.append(f"- E's means over the half periods after the first at {r['ppd']:g} per diameter: "
+                         + ("fell in every one of the " + str(len(ch)) + f" steps (the smallest fall {-max(ch):.3f} KE_0)."
+                            if not up else
+                            f"rose in {len(up)} of {len(ch)} steps (by up to {max(up):.3f} KE_0, against a frame scatter of "
+                            f"{_unsigned(en.get('scatter_after_over_ke0'))} KE_0); the deformation's mean over successive "
+                            "periods was " + ", ".join(f"{v:+.4f}" for v in r.get("d_mean_per_period", []))
+                            + f" (amplitude {abs(r['amplitude']):.3f}): the drop drifts to a lasting shape as E rises."))
             se = en.get("sigma_eff")
             if se and se.get("largest_rise_after_over_ke0") is not None:
                 L.append(f"- With sigma_eff = {se['factor']:.3f} sigma (section 1's 10 um drop at {r['ppd']:g} per diameter) "
