@@ -40,7 +40,6 @@ REINIT_MODES = ("shepard", "sum", "mls")
 #: the surface force models of pair sph/tabeos's ``tension`` (docs/equations.md, "Surface tension")
 TENSION_MODELS = ("layer", "reliable")
 TENSION_CURVATURES = ("level", "surface")
-TENSION_FILMS = ("curved", "flat")
 TENSION_NET_FORCES = ("remove", "remove_torque", "keep")
 #: the forms of the physical viscosity in pair sph/tabeos (docs/equations.md)
 VISCOSITY_FORMS = ("morris", "newtonian")
@@ -402,13 +401,6 @@ class Numerics:
     the kernel's half-space profile (docs/equations.md; 3-4 % above 2 sigma/R, and an oscillating
     drop's frequency and decay within 1 % of the exact linear theory, validation/capillary; the
     water presets' choice, lammps_drops.presets.WATER_NUMERICS).
-    ``tension_films``: "curved" (default) computes the curvature everywhere; "flat" sets it to zero
-    at a particle with a reliable neighbour whose unit normal points more than 90 degrees from its
-    own, as in a film or filament thinner than the kernel support: there the normal turns over
-    across the film within a few particle layers, which the divergence reads as a curvature of
-    about 2 / thickness (a squeeze that thins the film until it tears: head on at We 60,
-    validation/capillary/REPORT.md) where a film's faces are flat.  A filament that thin loses its
-    curvature too, so its capillary pinch-off is not modelled.
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -438,7 +430,6 @@ class Numerics:
     tension_model: str = "layer"
     tension_net_force: str = "remove_torque"
     tension_curvature: str = "level"
-    tension_films: str = "curved"
     viscosity_form: str = "morris"
     astress_eps: float = 0.2
     astress_n: float = 4.0
@@ -470,7 +461,6 @@ class Numerics:
         d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
         d["tension_net_force"] = _choice(f"{path}.tension_net_force", self.tension_net_force, TENSION_NET_FORCES)
         d["tension_curvature"] = _choice(f"{path}.tension_curvature", self.tension_curvature, TENSION_CURVATURES)
-        d["tension_films"] = _choice(f"{path}.tension_films", self.tension_films, TENSION_FILMS)
         if d["tension_curvature"] == "surface" and d["tension_model"] != "layer":
             _fail(f"{path}.tension_curvature", self.tension_curvature, "'surface' is for tension_model = 'layer'")
         d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
@@ -975,8 +965,6 @@ class Scenario:
             d["numerics"].pop("tension_net_force", None)
         if d["numerics"].get("tension_curvature") == "level":
             d["numerics"].pop("tension_curvature", None)  # absent before it existed
-        if d["numerics"].get("tension_films") == "curved":
-            d["numerics"].pop("tension_films", None)  # absent before it existed
         if d["numerics"].get("tension_net_force") == "keep":
             d["numerics"].pop("tension_net_force", None)  # absent before it existed: the runs made then kept it
         # with surface tension the model is always hashed: runs made before it existed used "reliable"

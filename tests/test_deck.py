@@ -51,12 +51,12 @@ def test_builtin_pair_style_deck():
     assert "sph/tabeos" not in deck.split("pair_style")[1]
 
 
-def test_water_deck_names_each_surface_tension_choice():
-    """The scenario's surface-tension choices reach the pair_style line in the keyword order the
-    plugin parses (model, net force, surface, flat_films)."""
+def test_water_deck_names_its_surface_tension_choices():
+    """The water presets' surface-tension choices reach the pair_style line in the keyword order
+    the plugin parses (model, net force, surface); the level sets' curvature drops 'surface'."""
     s = preset("water-coalescence").with_overrides({"numerics.particles": 8000, "run.end_time_us": 0.05})
     line = next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
-    assert " tension " in line and "layer conserve_torque surface" in line and "flat_films" not in line
-    s = s.with_overrides({"numerics.tension_films": "flat"})
+    assert " tension " in line and "layer conserve_torque surface" in line
+    s = s.with_overrides({"numerics.tension_curvature": "level"})
     line = next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
-    assert "layer conserve_torque surface flat_films" in line
+    assert "layer conserve_torque" in line and "conserve_torque surface" not in line

@@ -299,12 +299,11 @@ def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force
 
 
 @pytest.mark.mpi
-@pytest.mark.parametrize("curvature,films", [("level", "curved"), ("surface", "curved"), ("surface", "flat")])
-def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature, films):
-    """The colour gradients and curvature matrices (and with 'surface' the colours, with 'flat'
-    films the counts of opposing normals, which the drops' contact has) cross rank boundaries
-    (reverse comm) and the unit normals go to the ghosts (forward comm): 1 and 2 ranks differ by
-    summation order only."""
+@pytest.mark.parametrize("curvature", ["level", "surface"])
+def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature):
+    """The colour gradients and curvature matrices (and with 'surface' the colours) cross rank
+    boundaries (reverse comm) and the unit normals go to the ghosts (forward comm): 1 and 2 ranks
+    differ by summation order only."""
     from lammps_drops.analysis import frames
     from lammps_drops.engine.runner import run_folder
     from lammps_drops.rundir import generate
@@ -313,7 +312,7 @@ def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature, films
              Drop(centre_um=(3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(-3.0, 0.0, 0.0)))
     sc = Scenario(name="csf-mpi", drops=drops,
                   material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=80.0),
-                  numerics=Numerics(spacing_um=0.5, alpha=0.05, tension_curvature=curvature, tension_films=films),
+                  numerics=Numerics(spacing_um=0.5, alpha=0.05, tension_curvature=curvature),
                   run=RunControl(end_time_us=0.2, dump_digits=17))
     a, b = generate(sc, tmp_path / "np1"), generate(sc, tmp_path / "np2")
     run_folder(a, ranks=1, progress=False)
@@ -363,11 +362,6 @@ def test_surface_referred_curvature_needs_the_layer_model():
     assert "surface" in make(tension_curvature="surface").to_dict_for_hash()["numerics"]["tension_curvature"]
     sc = make()
     assert "tension_curvature" not in sc.to_dict_for_hash()["numerics"]   # 'level', absent before it existed
-    # tension_films: a choice, its default absent from the hash (runs made before it keep theirs)
-    with pytest.raises(ScenarioError, match="tension_films.*curved.*flat"):
-        make(tension_films="thin")
-    assert "tension_films" not in sc.to_dict_for_hash()["numerics"]
-    assert make(tension_films="flat").to_dict_for_hash()["numerics"]["tension_films"] == "flat"
 
 
 def test_surface_tension_sets_a_capillary_time_step_limit():
@@ -474,38 +468,3 @@ def test_layer_model_takes_curvature_from_the_free_surface_only(kernel, support)
     assert np.count_nonzero(diag["reliable"] & (r < R - 2.5)) > 100
     assert np.all(diag["source"][r < R - 2.0] == 0.0)
     assert np.all(diag["source"][r > R - 0.8] == 1.0) and np.all(diag["reliable"][r > R - 0.8])
-
-
-def test_flat_films_take_the_curvature_off_a_film_thinner_than_the_support_in_both_engines(tmp_path):
-    """A disc-shaped film 3 spacings thick (a support of 3.5 spacings sees both faces) beside a
-    ball of radius 2 supports: with the curvature computed everywhere the film's faces read as a
-    rounded edge (its particles away from the rim carry more than a third of 2/h, the clip, where
-    the faces are flat); with flat_films they carry none, the ball's particles keep theirs exactly,
-    and LAMMPS and the reference agree to round-off (the pair lists of the two differ by a skin,
-    whose pairs beyond the support must not count as a film's other face)."""
-    from lammps_drops.geometry.lattice import lattice_points
-
-    rng = np.random.default_rng(5)
-    g = lattice_points("sc", 1.0, 12.0)
-    film = g[(np.abs(g[:, 2] + 0.0) <= 1.0) & (np.hypot(g[:, 0], g[:, 1]) <= 8.0)]          # 3 layers, radius 8
-    ball = g[np.linalg.norm(g, axis=1) <= 7.0] + np.array([30.0, 0.0, 0.0])   # radius 2 supports: no film
-    x = np.vstack([film, ball])
-    x = x + rng.uniform(-0.1, 0.1, x.shape)
-    p = _at_rest(x)
-    opt = PairOptions(support_um=3.5, kernel="wendland", tension=72.0, tension_model="layer", tension_conserve=0,
-                      tension_surface=True, tension_flat_films=True, rho_min=0.5, rho_max=1.5)
-    lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
-    ref = cv.reference_evaluation(p, opt, make_eos("paper"))
-    assert np.abs(lam["f"] - ref["f"]).max() < 1e-12 * np.abs(ref["f"]).max()   # summation order only
-    m = np.ones(len(x))
-    pairs = PairList(3.5, 0.0)
-    pairs.build(x)
-    inner = np.arange(len(x)) < len(film)
-    inner &= np.hypot(x[:, 0], x[:, 1]) < 4.0        # more than a support from the rim, whose sources the layer model carries
-    diag = {flat: tension.csf_at(x, m, m, pairs, make_kernel("wendland"), 3.5, 72.0, model="layer",
-                                 surface_curvature=True, flat_films=flat)[2] for flat in (False, True)}
-    h = make_kernel("wendland").smoothing_length(3.5)
-    assert np.median(diag[False]["curvature"][inner]) > (2.0 / h) / 3
-    assert np.all(diag[True]["curvature"][inner] == 0.0)
-    on_ball = np.arange(len(x)) >= len(film)
-    assert diag[True]["curvature"][on_ball] == pytest.approx(diag[False]["curvature"][on_ball], rel=1e-12, abs=1e-15)

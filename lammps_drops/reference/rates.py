@@ -198,7 +198,7 @@ class Rates:
             W = self.kernel.w(r, self.H) if opt.tension_model == "layer" else None
             fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension, model=opt.tension_model,
                                           W=W, w0=self.w0, conserve=opt.tension_conserve, x=x,
-                                          depth_table=self.depth_table, H=self.H, flat_films=opt.tension_flat_films)
+                                          depth_table=self.depth_table, H=self.H)
             f = f + fs
         return f, sums[:, 3], desph, at
 

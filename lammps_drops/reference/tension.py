@@ -50,11 +50,6 @@ from .moments import first_moment, pack_outer, unpack_symmetric
 NORMAL_EPS = 0.1
 #: the free-surface factor lambda
 FREE_SURFACE_FACTOR = 2.0
-#: flat films (numerics.tension_films "flat"): a particle with a reliable neighbour whose unit
-#: normal is more than 90 degrees from its own (nh_i . nh_j < this) is in a film or filament thinner
-#: than the support, whose two faces the kernel sees as one rounded edge (curvature about 2 /
-#: thickness, clipped at 2/h): its curvature is set to zero
-FILM_COS = 0.0
 #: det(B)/tr(B)^3 below this (1/27 for an isotropic neighbourhood, ~1e-2 at a flat surface): no curvature
 CURV_MIN_DET = 1e-3
 #: layer model: curvature sources have weight 1 where lambda_min of the full moment matrix is at
@@ -66,14 +61,13 @@ LAYER_SURFACE_RAMP = 0.1
 
 
 def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer",
-           conserve: int = 0, surface_curvature: bool = False, flat_films: bool = False) -> tuple[np.ndarray, float, dict]:
+           conserve: int = 0, surface_curvature: bool = False) -> tuple[np.ndarray, float, dict]:
     """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
     d = x[pairs.i] - x[pairs.j]
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
     table = half_space_colour_table(kernel) if surface_curvature else None
     return csf(pairs, d, kernel.f(r, H), mass / rho, kernel.smoothing_length(H), sigma, model=model,
-               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve, x=x, depth_table=table, H=H,
-               flat_films=flat_films)
+               W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve, x=x, depth_table=table, H=H)
 
 
 def surface_referred(kappa, J, nh, depth):
@@ -93,8 +87,7 @@ def surface_referred(kappa, J, nh, depth):
 
 
 def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0,
-        conserve: int = 0, x=None, depth_table=None, H: float | None = None,
-        flat_films: bool = False) -> tuple[np.ndarray, float, dict]:
+        conserve: int = 0, x=None, depth_table=None, H: float | None = None) -> tuple[np.ndarray, float, dict]:
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
     geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
     W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve`` 1: the net force is taken off again,
@@ -102,11 +95,7 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     positions ``x`` (um).  ``depth_table`` (layer model; the kernel's
     :func:`~lammps_drops.reference.kernels.half_space_colour_table`, with the support ``H`` um):
     each source's curvature is referred to the surface (:func:`surface_referred`), its depth from
-    its colour sum_j V_j W_ij (j = i included).  ``flat_films``: zero curvature at a particle with a
-    reliable neighbour whose unit normal points more than 90 degrees away from its own (nh_i . nh_j
-    < FILM_COS): in a film thinner than the support the normal turns over across the film within a
-    few layers, which the divergence reads as a curvature of about 2 / thickness (a squeeze that
-    thins the film further), where the film's faces are flat."""
+    its colour sum_j V_j W_ij (j = i included)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -125,15 +114,7 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     # divergence of the unit normal, first-order consistent over the reliable neighbours:
     # div_i = tr(B_i^-1 G_i), B_i = -sum_j V_j F_ij r_ij r_ij^T, G_i = sum_j V_j F_ij r_ij (nh_j - nh_i)^T;
     # both ends of a pair get the same outer products, weighted by the other's volume
-    both = flag[i] & flag[j]
-    if flat_films:
-        # pairs within the support only (F = 0 beyond it; the rates' pair list has a skin)
-        opposed = (both & (F != 0.0) & (np.einsum("ij,ij->i", nh[i], nh[j]) < FILM_COS)).astype(float)
-        buf, on_i, on_j = pairs.buffer(1)
-        on_i[:, 0] = opposed
-        on_j[:, 0] = opposed
-        film = pairs.scatter(buf)[:, 0] > 0.0
-    both = both.astype(float)
+    both = (flag[i] & flag[j]).astype(float)
     Fb = F * both
     dn = nh[j] - nh[i]
     buf, on_i, on_j = pairs.buffer(15)
@@ -161,8 +142,6 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
         colour = pairs.scatter(buf)[:, 0] + V * w0
         kappa_ok = surface_referred(kappa_ok, J, nh[ok], depth_from_colour(depth_table, colour[ok], H))
     kappa[ok] = np.clip(kappa_ok, -kmax, kmax)
-    if flat_films:
-        kappa[film] = 0.0
     if model == "layer":
         # Shepard average of the computed curvatures, carried to every particle
         has = ok * source

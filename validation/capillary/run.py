@@ -55,7 +55,7 @@ ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation thresho
 NECK_PREFACTOR = (1.0, 1.6)
 #: other choices of the scheme, run beside it (part "level": the level sets' own curvature, the
 #: water scheme's default before the curvature referred to the surface): name -> scenario overrides
-VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}, "flat": {"numerics.tension_films": "flat"}}
+VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}}
 WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 
 
@@ -417,10 +417,10 @@ def ashgriz_poo_threshold(ratio: float) -> float:
 
 
 def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.0, ranks: int = 1,
-          end_us: float = 6.0, variant: str = "") -> dict:
+          end_us: float = 6.0) -> dict:
     d_s = 10.0
-    sc = weber_scenario(we, ppd, d_s, d_s / ratio, end_us).with_overrides(VARIANTS[variant])
-    folder = work / f"weber-r{ratio:g}-we{we:g}-ppd{ppd:g}{'-' + variant if variant else ''}"
+    sc = weber_scenario(we, ppd, d_s, d_s / ratio, end_us)
+    folder = work / f"weber-r{ratio:g}-we{we:g}-ppd{ppd:g}"
     s = run_and_analyze(sc, folder, ranks, reuse_only)
     # drops, not satellites: fragments of at least half the smaller drop (the analysis's satellite line)
     big = s["fragments"] - s["satellites"]
@@ -600,12 +600,10 @@ def figures(res: dict, out: Path) -> set:
         save_png(fig, out / "weber.png")
         made.add("weber")
         plt.close(fig)
-    films = res.get("films", [])
-    for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)] + films:
+    for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)]:
         src = Path(r["snapshots"])
         if src.is_file():
-            key = (f"water-{r['case']}" if "case" in r else
-                   f"films-we{r['we']:g}-ppd{r['ppd']:g}" if r in films else f"weber-r{r['ratio']:g}-we{r['we']:g}")
+            key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}"
             shutil.copyfile(src, out / f"{key}-snapshots.png")
             made.add(key)
     return made
@@ -882,29 +880,6 @@ def report(res: dict, made: set) -> str:
         for k in sorted(k for k in made if k.startswith("weber-r")):
             L += ["", f"![{k}](figures/{k}-snapshots.png)"]
         L += [""]
-    # 4b
-    fl = res.get("films", [])
-    if fl or res.get("films_not_run"):
-        same = {(r["we"], r["ppd"]): r for r in wb}
-        L += ["## 4b. Head on with flat films", "",
-              "The collisions of section 4 that stopped, again with numerics.tension_films = 'flat' (docs/equations.md, "
-              "\"Films thinner than the support\"): no curvature at a particle with a reliable neighbour whose unit normal "
-              "points more than 90 degrees from its own, as across a sheet thinner than the support, which the kernel "
-              "otherwise reads as a sharply curved surface and squeezes.  Not yet the scheme's default.  'Section 4' is the "
-              "same collision's outcome there (at the same resolution; '-' where section 4 has no such run).", "",
-              "| We | particles per diameter | particles | c0 (m/s) | Mach max | drops | fragments (satellites) | outcome | section 4 | wall |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
-        for r in sorted(fl, key=lambda r: (r["we"], r["ppd"])):
-            b = same.get((r["we"], r["ppd"]))
-            L.append(f"| {r['we']:g} | {r['ppd']:g} | {r['particles']} | {r['sound_speed_mps']:g} | {_f(r['mach_max'], 2)} | "
-                     f"{r['drops']} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
-                     f"{' (' + _short_failure(r['failed']) + ')' if r.get('failed') else ''} | "
-                     f"{b['outcome'] if b else '-'} | {_wall_f(r)} |")
-        for x in res.get("films_not_run", []):
-            L.append(f"| {x['we']:g} | {x['ppd']:g} | not run yet | | | | | | | |")
-        for k in sorted(k for k in made if k.startswith("films-")):
-            L += ["", f"![{k}](figures/{k}-snapshots.png)"]
-        L += [""]
     # 5
     pp = res.get("paper", [])
     if pp:
@@ -934,7 +909,7 @@ def report(res: dict, made: set) -> str:
 
 # ----------------------------------------------------------------------------- main
 
-PARTS = ("laplace", "oscillation", "neck", "weber", "paper", "level", "films")
+PARTS = ("laplace", "oscillation", "neck", "weber", "paper", "level")
 
 
 def main(argv=None) -> int:
@@ -1000,12 +975,6 @@ def main(argv=None) -> int:
                 res["weber"].append(r)
             else:
                 res["weber_not_run"].append({"ratio": ratio, "we": we, "ppd": n})
-    if "films" in parts:   # head on with flat films (numerics.tension_films 'flat'), where the scheme's runs stopped
-        grid = [(10.0, 12)] if args.tiny else [(60.0, 24), (60.0, 32)]
-        res["films"], res["films_not_run"] = [], []
-        for we, n in grid:
-            r = guarded(weber, we, n, args.work, args.reuse_only, 1.0, 1, 1.0 if args.tiny else 6.0, "flat")
-            (res["films"].append(r) if r else res["films_not_run"].append({"we": we, "ppd": n}))
     if "level" in parts:   # the level sets' curvature beside the scheme, at the finest resolution
         n = 12 if args.tiny else 32
         diameters = (10.0,) if args.tiny else (10.0, 16.0, 30.0)
@@ -1031,8 +1000,8 @@ def main(argv=None) -> int:
         p.error(f"--omit: unknown {', '.join(sorted(set(omitted) - set(PARTS)))}; allowed: {', '.join(PARTS)}")
     for part in omitted:
         res.pop(part, None)
-        if part in ("weber", "films"):
-            res.pop(f"{part}_not_run", None)
+        if part == "weber":
+            res.pop("weber_not_run", None)
     res["omitted"] = sorted(set(omitted) | (set(res.get("omitted", [])) - set(parts)))
     made = figures(res, args.out / "figures")
     res["notes"] = notes(res)

@@ -34,7 +34,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   restartinfo = 0;    // the deck re-issues pair_style and pair_coeff after read_restart
   single_enable = 0;
   comm_forward = 9;    // the most: T/rho^2 of the newtonian stress
-  comm_reverse = 16;
+  comm_reverse = 15;
 
   kernel = KERNEL_CUBIC;
   alpha = beta = 0.0;
@@ -50,7 +50,6 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   tension_layer = 1;
   tension_conserve = 0;
   tension_surface = 0;
-  tension_flat_films = 0;
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
@@ -71,7 +70,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
-  pressure = rho_sum = vol_sum = curv = curv_has = colour = film = nullptr;
+  pressure = rho_sum = vol_sum = curv = curv_has = colour = nullptr;
   cgrad = nhat = bmat = gmat = kbar_sum = visc_sum = visc_tau = xsph_dv = mls_sum = nullptr;
   shift_sum = shift_normal = shift_dr = shift_inv_wdp = nullptr;
   surface_flag = shift_covered = nullptr;
@@ -101,7 +100,6 @@ PairSPHTabEOS::~PairSPHTabEOS()
   memory->destroy(curv_has);
   memory->destroy(kbar_sum);
   memory->destroy(colour);
-  memory->destroy(film);
   memory->destroy(visc_sum);
   memory->destroy(visc_tau);
   memory->destroy(xsph_dv);
@@ -165,7 +163,6 @@ void PairSPHTabEOS::grow_peratom()
     memory->destroy(curv_has);
     memory->destroy(kbar_sum);
     memory->destroy(colour);
-    memory->destroy(film);
     memory->create(cgrad, nmax, 3, "sph/tabeos:cgrad");
     memory->create(nhat, nmax, 3, "sph/tabeos:nhat");
     memory->create(bmat, nmax, 6, "sph/tabeos:bmat");
@@ -174,7 +171,6 @@ void PairSPHTabEOS::grow_peratom()
     memory->create(curv_has, nmax, "sph/tabeos:curv_has");
     memory->create(kbar_sum, nmax, 2, "sph/tabeos:kbar_sum");
     memory->create(colour, nmax, "sph/tabeos:colour");
-    memory->create(film, nmax, "sph/tabeos:film");
   }
   if (mu_newton > 0.0) {
     memory->destroy(visc_sum);
@@ -442,11 +438,6 @@ void PairSPHTabEOS::settings(int narg, char **arg)
         tension_surface = 1;
         iarg++;
       }
-      // flat_films: no curvature in a film thinner than the support (surface_curvature)
-      if (iarg < narg && strcmp(arg[iarg], "flat_films") == 0) {
-        tension_flat_films = 1;
-        iarg++;
-      }
     } else if (kw == "reinit") {
       need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -653,7 +644,6 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
       for (int k = 0; k < 9; k++) buf[m++] = gmat[i][k];
-      if (tension_flat_films) buf[m++] = film[i];
     } else if (comm_mode == REV_BFULL) {
       for (int k = 0; k < 6; k++) buf[m++] = bmat[i][k];
       if (tension_surface) buf[m++] = colour[i];
@@ -688,7 +678,6 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
     } else if (comm_mode == REV_CURV) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
       for (int k = 0; k < 9; k++) gmat[j][k] += buf[m++];
-      if (tension_flat_films) film[j] += buf[m++];
     } else if (comm_mode == REV_BFULL) {
       for (int k = 0; k < 6; k++) bmat[j][k] += buf[m++];
       if (tension_surface) colour[j] += buf[m++];

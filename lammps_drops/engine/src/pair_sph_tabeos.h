@@ -61,7 +61,6 @@ class PairSPHTabEOS : public Pair {
   int tension_conserve;    // 0: plain CSF; 1: its net force removed (momentum conserved); 2: also its net torque
   int tension_layer;       // 1: curvature carried to every particle (model layer), 0: reliable normals only
   int tension_surface;     // layer model: 1: each source's curvature referred to the surface (keyword surface)
-  int tension_flat_films;  // 1: zero curvature where a reliable neighbour's normal opposes i's (keyword flat_films)
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
   double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)
@@ -105,7 +104,6 @@ class PairSPHTabEOS : public Pair {
   double **visc_tau;      // newtonian: T_i / rho_i^2, T = mu (L^T - 2/3 tr L I) (9, row-major)
   double **kbar_sum;      // layer model: sum_j V_j W_ij K_j kappa_j and sum_j V_j W_ij K_j
   double *colour;         // tension_surface: the colour sum_j V_j W_ij, j = i included
-  double *film;           // tension_flat_films: how many reliable neighbours have a normal opposing i's
   std::vector<double> depth_table;    // tension_surface: the kernel's half-space colour phi(u), u = -1..1
   double **shift_sum;     // shifting gradient, colour gradient, B (SHIFT_NSUM per atom)
   double **shift_normal;  // outward unit normal of free-surface candidates, else 0

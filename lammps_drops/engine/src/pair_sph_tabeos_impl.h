@@ -41,7 +41,6 @@ constexpr double LAYER_SURFACE_RAMP = 0.1;    // none above it + this, a smooths
 constexpr double FREE_SURFACE_FACTOR = 2.0;  // lambda: the liquid holds half the smoothed interface
 constexpr int DEPTH_TABLE_NODES = 1000;      // tension surface: the half-space colour table, 1/1000 of the support a step
 constexpr double CURV_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: no curvature
-constexpr double FILM_COS = 0.0;             // flat_films: a reliable neighbour with nh_i . nh_j below this: i is in a film
 constexpr double PI = 3.14159265358979323846;
 constexpr int NCOEF = 12;    // 3 functions x 4 cubic coefficients per table interval
 // the adjugate (cofactors c_ab), determinant and trace of a symmetric 3x3 matrix (packed xx xy xz yy yz zz):

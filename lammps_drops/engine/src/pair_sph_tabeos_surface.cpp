@@ -151,16 +151,10 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   for (int i = 0; i < nall; i++) {
     for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
     for (int k = 0; k < 9; k++) gmat[i][k] = 0.0;
-    if (tension_flat_films) film[i] = 0.0;
   }
   each_pair([&](int i, int) { return reliable(i); },
             [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
               if (!reliable(j)) return;
-              if (tension_flat_films &&
-                  nhat[i][0] * nhat[j][0] + nhat[i][1] * nhat[j][1] + nhat[i][2] * nhat[j][2] < FILM_COS) {
-                film[i] += 1.0;    // the two normals point more than 90 degrees apart: a film's two faces
-                if (to_j) film[j] += 1.0;
-              }
               const double d[3] = {dx, dy, dz};
               const double iH = inv_cut[itype][jtype];
               const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
@@ -181,7 +175,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
               }
             });
   comm_mode = REV_CURV;
-  if (newton_pair) comm->reverse_comm(this, tension_flat_films ? 16 : 15);
+  if (newton_pair) comm->reverse_comm(this, 15);
   const int *type = atom->type;
   for (int i = 0; i < nlocal; i++) {
     curv[i] = 0.0;
@@ -230,9 +224,6 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     // no curvature sharper than a sphere of radius h: what the kernel cannot resolve is noise
     const double kmax = 2.0 / hsmooth[type[i]][type[i]];
     curv[i] = std::max(-kmax, std::min(kmax, kappa));
-    // in a film thinner than the support the normal turns over within a few layers, which the
-    // divergence reads as a curvature of about 2 / thickness where the faces are flat: none there
-    if (tension_flat_films && film[i] > 0.0) curv[i] = 0.0;
     curv_has[i] = source;
   }
 }
