@@ -22,6 +22,7 @@ import functools
 import json
 import logging
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -579,7 +580,7 @@ def figures(res: dict, out: Path) -> set:
     if wb:
         ratios = sorted({r["ratio"] for r in wb}, reverse=True)
         ppd_text = ", ".join(sorted({f"{r['ppd']:g}" for r in wb}))
-        fig, ax = plt.subplots(figsize=(8, 2.4 + 0.8 * len(ratios)))
+        fig, ax = plt.subplots(figsize=(8, 3.2 + 0.8 * len(ratios)))
         for y, ratio in enumerate(ratios):
             rows = [r for r in wb if r["ratio"] == ratio]
             for r in rows:
@@ -592,9 +593,9 @@ def figures(res: dict, out: Path) -> set:
         ax.plot([], [], "x", color="k", label="stopped (Mach limit or density out of the table)")
         ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold, Oh 0.003 (these drops: 0.037)")
         ax.set(yticks=range(len(ratios)), yticklabels=["equal drops" if q == 1 else f"d ratio {q:g}" for q in ratios],
-               xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(ratios) + 0.5),
+               xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(ratios) - 0.4),
                title=f"head-on collisions of water drops (d_small = 10 um, {ppd_text} particles per diameter)")
-        ax.legend(fontsize=7, loc="upper center", ncol=3)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=2)   # below the axes: it fits
         ax.grid(alpha=0.3)
         fig.tight_layout()
         save_png(fig, out / "weber.png")
@@ -619,6 +620,13 @@ def _shown(rows: list[dict]) -> set:
 
 
 # ----------------------------------------------------------------------------- report
+
+def _mach(r: dict) -> str:
+    """The largest Mach number of a run's dumps; for a run the Mach guard stopped, the guard's value
+    at the stop beside it (the last dump comes before the fast particles)."""
+    m = re.search(r"Mach number ([0-9.]+)", r.get("failed") or "")
+    return _f(r["mach_max"], 2) + (f" ({float(m.group(1)):.2f} at the stop)" if m else "")
+
 
 def _stop_kinds(rows: list[dict]) -> str:
     """How the failed runs stopped, counted: 'Mach limit' / 'density out of the EOS table' / other."""
@@ -851,12 +859,12 @@ def report(res: dict, made: set) -> str:
               + (" Not run yet at this resolution (0.5-1.7 h a run on one core of this machine at 32 per diameter): "
                  + ", ".join(f"We = {x['we']:g} (d ratio {x['ratio']:g})" for x in res.get("weber_not_run", [])) + "."
                  if res.get("weber_not_run") else ""), "",
-              "| d ratio | We | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max | drops | fragments (satellites) | outcome | wall |",
+              "| d ratio | We | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max (dumps) | drops | fragments (satellites) | outcome | wall |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"])):
             L.append(f"| {r['ratio']:g} | {r['we']:g} | {r['speed_rel_mps']:.2f} | {r['particles']} | {r['sound_speed_mps']:g} | "
                      f"{_oh(r)} | "
-                     f"{_f(r['mach_max'], 2)} | {r['drops']} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
+                     f"{_mach(r)} | {r['drops']} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
                      f"{' (' + _short_failure(r['failed']) + ')' if r.get('failed') else ''} | {_wall_f(r)} |")
         L += [""]
         for ratio in sorted({r["ratio"] for r in wb}, reverse=True):
