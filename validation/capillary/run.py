@@ -1166,8 +1166,9 @@ def notes(res: dict) -> list[str]:
           "layer by layer); no curvature at a particle with a neighbour whose normal points more than 90 degrees away "
           "(the squeeze gone from the sheet, the resting and oscillating drops unchanged to the last bit, but the rim "
           "of a sheet thinner than the support has opposing normals too: at We 60 and 24 per diameter KE + IE + sigma "
-          "A rose from 97,500 to 158,800 pg um^2/us^2 by 0.96 us and KE stayed at 37,600 against 5,400 with the "
-          "curvature, the disc spreading without the force that slows it; dropped).  A sheet thinner than the support "
+          "A rose from 97,500 to 158,800 pg um^2/us^2 by 0.96 us and KE stayed at 37,600, against 5,400 and 8,700 at "
+          "that time in the runs with the curvature (24 per diameter, level sets'; 32, surface-referred), the disc "
+          "spreading without the force that slows it; dropped).  A sheet thinner than the support "
           "needs a surface force that knows its two faces, or the resolution to keep it two supports thick (for this "
           "sheet about 70 particles per diameter).", "",
           "The Laplace excess, taken apart on static 10 um drops (reference solver, Wendland 3.5): the inward "
