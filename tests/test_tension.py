@@ -168,6 +168,8 @@ def test_half_space_colour_table(name):
     other order of integration than the table's shells).  The references by trapezoidal rules of
     2e5 steps (measured 1e-11, bound 1e-8); the slope by a central difference over the table's
     1/1000 steps (O(1e-6), bound 1e-5)."""
+    from scipy.integrate import cumulative_trapezoid
+
     from lammps_drops.reference.kernels import half_space_colour_table
 
     k = make_kernel(name)
@@ -178,13 +180,10 @@ def test_half_space_colour_table(name):
     s = np.linspace(0.0, 1.0, 200001)
     w1 = 2 * math.pi * np.trapezoid(k.w(s, 1.0) * s, s)
     assert (t[n + 1] - t[n - 1]) * n / 2 == pytest.approx(w1, rel=1e-5)
-    def running(f, x):   # cumulative trapezoidal integral from x[0]
-        return np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(x))))
-
-    shell = running(k.w(s, 1.0) * s, s)                      # int_0^s w s' ds'
+    shell = cumulative_trapezoid(k.w(s, 1.0) * s, s, initial=0.0)      # int_0^s w s' ds'
     z = np.linspace(-1.0, 1.0, 400001)
     planar = 2 * math.pi * (shell[-1] - np.interp(np.abs(z), s, shell))
-    phi = running(planar, z)
+    phi = cumulative_trapezoid(planar, z, initial=0.0)
     for u in (-0.6, -0.2, 0.3, 0.7):
         assert t[int(round((u + 1) * n))] == pytest.approx(np.interp(u, z, phi), abs=1e-8)
 

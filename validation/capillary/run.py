@@ -52,12 +52,11 @@ RHO0 = make_eos("tait").rho0              # pg/um^3
 MU_WATER = 1.0                            # mPa s = pg/(um us); nu = 1 um^2/us
 #: targets of the issue
 LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
-ASHGRIZ_POO_EQUAL = 18.7                  # head-on reflexive separation threshold, equal drops (1990)
-NECK_PREFACTOR = (1.0, 1.6)
+NECK_PREFACTOR = (1.0, 1.6)               # C of the inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 #: other choices of the scheme, run beside it (part "level": the level sets' own curvature, the
 #: water scheme's default before the curvature referred to the surface): name -> scenario overrides
 VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}}
-WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)               # inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
+WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)
 
 
 def water(sound_mps: float, mu: float = MU_WATER) -> Material:
@@ -138,7 +137,7 @@ def _oscillation_series(sc: Scenario, folder: Path) -> dict:
     """One pass over the dumps: t (us); d = (<z^2> - (<x^2> + <y^2>)/2) / <r^2> about the centre of
     mass, the l = 2 amplitude; KE and the EOS's compression work E_el (pg um^2/us^2); R_V (um) from
     the sum of m/rho."""
-    eos = sc.eos()
+    e_el = _elastic_energy_per_mass(sc.eos())
     mass = sc.numerics.spacing_um**3 * RHO0
     out = {"t": [], "d": [], "ke": [], "el": [], "r_v": []}
     for f in frames(folder):
@@ -147,7 +146,7 @@ def _oscillation_series(sc: Scenario, folder: Path) -> dict:
         out["t"].append(f.time_us)
         out["d"].append((m2[2] - 0.5 * (m2[0] + m2[1])) / m2.sum())
         out["ke"].append(0.5 * mass * float(np.sum(f.v * f.v)))
-        out["el"].append(mass * float(np.sum(_elastic_energy_per_mass(eos, f.rho))))
+        out["el"].append(mass * float(np.sum(e_el(f.rho))))
         out["r_v"].append((3 * float(np.sum(mass / f.rho)) / (4 * math.pi)) ** (1 / 3))
     return {k: np.asarray(v) for k, v in out.items()}
 
@@ -166,6 +165,7 @@ def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, 
     t, d = series["t"], series["d"]
     R = OSC_DIAMETER_UM / 2
     w_ray = math.sqrt(8 * SIGMA / (RHO0 * R**3))
+    period = 2 * math.pi / w_ray   # us, Rayleigh's
     g_lamb = 5 * MU_WATER / RHO0 / R**2
 
     def model(tt, a, g, w, ph, b):
@@ -189,9 +189,8 @@ def oscillation(ppd: float, work: Path, reuse_only: bool, periods: float = 3.0, 
             "fit_rms": float(np.sqrt(np.mean((model(t, *popt) - d) ** 2))),
             "series": {"t_us": t.tolist(), "d": d.tolist()}, "fit": [float(v) for v in popt],
             # the mean about which d oscillates, period by period: a drift is a lasting change of shape
-            "d_mean_per_period": [float(np.mean(d[(t >= k * 2 * math.pi / w_ray) & (t < (k + 1) * 2 * math.pi / w_ray)]))
-                                  for k in range(max(1, int(t[-1] / (2 * math.pi / w_ray) + 0.01)))],
-            "energy": _energy_budget(series, folder, 2 * math.pi / w_ray),
+            "d_mean_per_period": _window_means(t, d, 0.0, period),
+            "energy": _energy_budget(series, folder, period),
             "wall_s": _wall(folder), "commit": _commit(folder)}
 
 
@@ -227,16 +226,23 @@ def energy_with_effective_sigma(res: dict) -> None:
                            "after_over_ke0": float(e[-1] - e[k]) if k < len(e) - 1 else None}
 
 
-def _elastic_energy_per_mass(eos, rho: np.ndarray) -> np.ndarray:
-    """e_el(rho) = integral from rho0 to rho of p / rho'^2 drho' (um^2/us^2): the EOS's stored
-    compression work, by the trapezoidal rule on a fine grid (1e-5 rho0; Tait is smooth there)."""
+def _elastic_energy_per_mass(eos):
+    """e_el(rho) = integral from rho0 to rho of p / rho'^2 drho' (um^2/us^2), the EOS's stored
+    compression work, as a function of rho (pg/um^3): the trapezoidal rule on a fine grid (1e-5 rho0;
+    Tait is smooth there), built once per run and interpolated for each frame."""
+    from scipy.integrate import cumulative_trapezoid
+
     lo, hi = 0.8 * eos.rho0, 1.2 * eos.rho0
-    if rho.min() < lo or rho.max() > hi:
-        raise ValueError(f"densities {rho.min():.4f}-{rho.max():.4f} outside the grid {lo:.3f}-{hi:.3f}")
     grid = np.linspace(lo, hi, 40001)
-    f = eos.pressure(grid) / grid**2
-    cum = np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(grid))))
-    return np.interp(rho, grid, cum) - np.interp(eos.rho0, grid, cum)
+    cum = cumulative_trapezoid(eos.pressure(grid) / grid**2, grid, initial=0.0)
+    cum -= np.interp(eos.rho0, grid, cum)
+
+    def e_el(rho: np.ndarray) -> np.ndarray:
+        if rho.min() < lo or rho.max() > hi:
+            raise ValueError(f"densities {rho.min():.4f}-{rho.max():.4f} outside the grid {lo:.3f}-{hi:.3f}")
+        return np.interp(rho, grid, cum)
+
+    return e_el
 
 
 def _l2_area_factor(d: np.ndarray) -> np.ndarray:
@@ -274,8 +280,16 @@ def _largest_change(en: dict) -> str:
     return f"{max(ch):+.3f} of {len(ch)}" if ch else "-"
 
 
-def _unsigned(x) -> str:
-    return "-" if x is None else f"{x:.3f}"
+def _window_means(t: np.ndarray, y: np.ndarray, start: float, width: float) -> list[float]:
+    """Means of y over the successive windows [start + k width, start + (k + 1) width) of the times t
+    (us) that the run covers (the last may end up to a quarter window after the last dump), each
+    of at least 3 dumps."""
+    out = []
+    for t0 in np.arange(start, t[-1] - width / 4, width):
+        inside = (t >= t0) & (t < t0 + width)
+        if inside.sum() >= 3:
+            out.append(float(np.mean(y[inside])))
+    return out
 
 
 def _energy_budget(series: dict, folder: Path, period_us: float) -> dict:
@@ -301,8 +315,7 @@ def _energy_budget(series: dict, folder: Path, period_us: float) -> dict:
     # difference of two large terms (E_el and sigma A each swing by about 0.4 KE_0 from frame to frame
     # as the start's breathing sound rings), so a rise of a few times the scatter between frames
     # says less than whether E's means over successive half periods fall
-    blocks = [e[(t >= t0) & (t < t0 + period_us / 2)] for t0 in np.arange(period_us, t[-1] - period_us / 4, period_us / 2)]
-    means = [float(np.mean(b)) for b in blocks if len(b) >= 3]
+    means = _window_means(t, e, period_us, period_us / 2)
     return {"ke0": ke0, "first_period_over_ke0": float((e[k] - e[0]) / ke0),
             "scatter_after_over_ke0": float(np.std(np.diff(e[k:])) / math.sqrt(2) / ke0) if len(t) - k > 3 else None,
             "half_period_mean_changes_over_ke0": (np.diff(means) / ke0).tolist(),
@@ -779,7 +792,7 @@ def report(res: dict, made: set) -> str:
                      f"{th.get('damping_per_us', float('nan')):.4f} | {_pct(r.get('damping_theory_rel_error'))} | {_damping_oh(r)} | "
                      f"{_signed(en.get('first_period_over_ke0'))} | "
                      f"{_signed(en.get('after_over_ke0'))} | {_signed(en.get('largest_rise_after_over_ke0'))} "
-                     f"({_unsigned(en.get('scatter_after_over_ke0'))}) | {_largest_change(en)} | {_wall_f(r)} |")
+                     f"({_f(en.get('scatter_after_over_ke0'), 2)}) | {_largest_change(en)} | {_wall_f(r)} |")
         if "oscillation" in made:
             L += ["", "![oscillation](figures/oscillation.png)"]
         L += [""]
@@ -1000,7 +1013,6 @@ def main(argv=None) -> int:
     if old.is_file() and not args.tiny:
         res = {**json.loads(old.read_text()), **res}
     energy_with_effective_sigma(res)
-    res.pop("surface", None)   # the part's name before 'surface' became the default
     if res.get("level"):
         energy_with_effective_sigma(res["level"])
     omitted = [x.strip() for x in args.omit.split(",") if x.strip()]
@@ -1073,7 +1085,7 @@ def notes(res: dict) -> list[str]:
                          + ("fell in every one of the " + str(len(ch)) + f" steps (the smallest fall {-max(ch):.3f} KE_0)."
                             if not up else
                             f"rose in {len(up)} of {len(ch)} steps (by up to {max(up):.3f} KE_0, against a frame scatter of "
-                            f"{_unsigned(en.get('scatter_after_over_ke0'))} KE_0); the deformation's mean over successive "
+                            f"{_f(en.get('scatter_after_over_ke0'), 2)} KE_0); the deformation's mean over successive "
                             "periods was " + ", ".join(f"{v:+.4f}" for v in r.get("d_mean_per_period", []))
                             + f" (amplitude {abs(r['amplitude']):.3f}): the drop drifts to a lasting shape as E rises."))
             se = en.get("sigma_eff")
