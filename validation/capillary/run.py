@@ -616,9 +616,11 @@ def figures(res: dict, out: Path) -> set:
         plt.close(fig)
     for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)]:
         src = Path(r["snapshots"])
+        key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}"
         if src.is_file():
-            key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}"
             shutil.copyfile(src, out / f"{key}-snapshots.png")
+            made.add(key)
+        elif (out / f"{key}-snapshots.png").is_file():   # copied by an earlier invocation, its run since cleaned away
             made.add(key)
     return made
 
@@ -1011,7 +1013,10 @@ def main(argv=None) -> int:
     # parts not run now keep their last results (several invocations may build one report)
     old = args.out / "results.json"
     if old.is_file() and not args.tiny:
-        res = {**json.loads(old.read_text()), **res}
+        last = json.loads(old.read_text())
+        if "weber" in res:
+            res["weber"], res["weber_not_run"] = merge_weber(last, res)
+        res = {**last, **res}
     energy_with_effective_sigma(res)
     if res.get("level"):
         energy_with_effective_sigma(res["level"])
@@ -1029,6 +1034,22 @@ def main(argv=None) -> int:
     atomic_write_text(args.out / "REPORT.md", report(res, made))
     log.info("wrote %s (%.0f s)", args.out / "REPORT.md", res["study_wall_s"])
     return 0
+
+
+def _weber_key(r: dict) -> tuple:
+    return (float(r["ratio"]), float(r["we"]), float(r["ppd"]))
+
+
+def merge_weber(last: dict, now: dict) -> tuple[list, list]:
+    """The Weber sweep of several invocations (--weber-we shares it between processes, and a run's
+    folder may be gone): the rows run now replace the last results' rows of the same (d ratio, We,
+    particles per diameter), the others are kept (each row names the commit it was run at); a
+    point is 'not run' only where no invocation has a row for it."""
+    rows = {_weber_key(r): r for r in last.get("weber", [])}
+    rows.update({_weber_key(r): r for r in now.get("weber", [])})
+    missing = {_weber_key(x): x for x in last.get("weber_not_run", []) + now.get("weber_not_run", [])}
+    return (sorted(rows.values(), key=lambda r: (-r["ratio"], r["we"], r["ppd"])),
+            [x for k, x in sorted(missing.items()) if k not in rows])
 
 
 def notes(res: dict) -> list[str]:
