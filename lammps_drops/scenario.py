@@ -128,6 +128,12 @@ def _vec3(path, value, bound=None):
     return tuple(_num(f"{path}[{i}]", v, ge=-bound, le=bound) for i, v in enumerate(value))
 
 
+def _flag(path, value):
+    if not isinstance(value, bool):
+        _fail(path, value, "must be true or false")
+    return value
+
+
 def _choice(path, value, allowed):
     if value not in allowed:
         _fail(path, value, f"must be one of {', '.join(map(str, allowed))}")
@@ -401,6 +407,12 @@ class Numerics:
     the kernel's half-space profile (docs/equations.md; 3-4 % above 2 sigma/R, and an oscillating
     drop's frequency and decay within 1 % of the exact linear theory, validation/capillary; the
     water presets' choice, lammps_drops.presets.WATER_NUMERICS).
+    ``tension_own_side``: False (default) takes the curvature's divergence over every pair of
+    particles with reliable normals; True leaves out the pairs whose normals are more than 90
+    degrees apart, there and in the layer model's Shepard average (docs/equations.md): the two
+    faces of a sheet thinner than the kernel support are then each a flat surface, not one
+    cylinder of the sheet's thickness (which squeezed a head-on collision's disc at We 60 until it
+    tore, validation/capillary).
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -430,6 +442,7 @@ class Numerics:
     tension_model: str = "layer"
     tension_net_force: str = "remove_torque"
     tension_curvature: str = "level"
+    tension_own_side: bool = False
     viscosity_form: str = "morris"
     astress_eps: float = 0.2
     astress_n: float = 4.0
@@ -463,6 +476,7 @@ class Numerics:
         d["tension_curvature"] = _choice(f"{path}.tension_curvature", self.tension_curvature, TENSION_CURVATURES)
         if d["tension_curvature"] == "surface" and d["tension_model"] != "layer":
             _fail(f"{path}.tension_curvature", self.tension_curvature, "'surface' is for tension_model = 'layer'")
+        d["tension_own_side"] = _flag(f"{path}.tension_own_side", self.tension_own_side)
         d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
@@ -965,6 +979,8 @@ class Scenario:
             d["numerics"].pop("tension_net_force", None)
         if d["numerics"].get("tension_curvature") == "level":
             d["numerics"].pop("tension_curvature", None)  # absent before it existed
+        if not d["numerics"].get("tension_own_side"):
+            d["numerics"].pop("tension_own_side", None)  # absent before it existed
         if d["numerics"].get("tension_net_force") == "keep":
             d["numerics"].pop("tension_net_force", None)  # absent before it existed: the runs made then kept it
         # with surface tension the model is always hashed: runs made before it existed used "reliable"

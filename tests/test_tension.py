@@ -270,6 +270,75 @@ def test_surface_referred_curvature_in_both_engines_and_on_a_relaxed_drop(tmp_pa
     assert out[False] > 1.14 > out[True]
 
 
+def _sheet(layers: int, half_width: int = 12, seed: int = 1):
+    """A flat sheet of ``layers`` simple cubic layers (spacing 1 um), (2 half_width + 1)^2 across,
+    jittered by up to 0.1 spacing; the sheet's normal is z."""
+    rng = np.random.default_rng(seed)
+    g = np.arange(-half_width, half_width + 1, 1.0)
+    X, Y, Z = np.meshgrid(g, g, np.arange(layers) - (layers - 1) / 2, indexing="ij")
+    x = np.c_[X.ravel(), Y.ravel(), Z.ravel()]
+    return x + rng.uniform(-0.1, 0.1, x.shape)
+
+
+def test_own_side_curvature_flattens_a_thin_sheet_and_keeps_a_filament_and_a_drop():
+    """Wendland at 3.5 spacings, the curvature referred to the surface.  A sheet 3 layers thick
+    (thinner than the support): its faces are flat, but both faces' normals enter each divergence
+    and it reads as a rounded edge, mean curvature 0.65/um in the middle (measured); with
+    own_side 0.001 (measured; bound 0.05, the jitter's noise).  A filament of radius 1.6 spacings
+    keeps its curvature (1.860 and 1.846 x 1/R_V, measured: its normals are never opposed within
+    the support; bound 2 %), and a relaxed 10 um drop at 24 per diameter has no pair of opposed
+    normals: its force is the same to the last bit."""
+    from lammps_drops.geometry.drops import carve_drop
+    from lammps_drops.geometry.lattice import lattice_points
+    from lammps_drops.geometry.packing import relax_ball
+
+    k, S = make_kernel("wendland"), 3.5
+
+    def curvature(x, own, V=None, support=S):
+        V = np.ones(len(x)) if V is None else V
+        pairs = PairList(support, 0.0)
+        pairs.build(x)
+        return tension.csf_at(x, np.ones(len(x)), V, pairs, k, support, 72.0, model="layer", conserve=2,
+                              surface_curvature=True, own_side=own)
+
+    x = _sheet(3)
+    mid = (np.abs(x[:, 0]) < 5) & (np.abs(x[:, 1]) < 5)
+    assert curvature(x, False)[2]["curvature"][mid].mean() > 0.5
+    assert np.abs(curvature(x, True)[2]["curvature"][mid]).max() < 0.05
+
+    x = lattice_points("sc", 1.0, 12.0)
+    x = x[(np.hypot(x[:, 0], x[:, 1]) <= 1.6) & (np.abs(x[:, 2]) <= 10)]
+    mid = np.abs(x[:, 2]) < 3
+    radial = np.c_[x[:, 0], x[:, 1], np.zeros(len(x))] / np.maximum(np.hypot(x[:, 0], x[:, 1]), 1e-9)[:, None]
+
+    def mean_curvature(diag):
+        w = -np.einsum("ij,ij->i", diag["normal"], radial) * mid
+        return np.sum(w * diag["curvature"]) / np.sum(w)
+
+    both, own = mean_curvature(curvature(x, False)[2]), mean_curvature(curvature(x, True)[2])
+    assert own == pytest.approx(both, rel=0.02) and own > 0
+
+    dx = 10.0 / 24
+    y = relax_ball(carve_drop("sc", dx, (0.0, 0.0, 0.0), 10.0), np.zeros(3), dx, seed=0)
+    V = np.full(len(y), dx**3)
+    f_both, e_both, _ = curvature(y, False, V, S * dx)
+    f_own, e_own, _ = curvature(y, True, V, S * dx)
+    assert np.array_equal(f_both, f_own) and e_both == e_own
+
+
+def test_own_side_curvature_in_both_engines(tmp_path):
+    """LAMMPS (keyword ownside) and the reference agree to round-off on a 3-layer sheet, where
+    leaving out the opposed pairs changes the force by 75 % of its largest value (measured)."""
+    p = _at_rest(_sheet(3, half_width=7))
+    opt = PairOptions(support_um=3.5, kernel="wendland", tension=72.0, tension_model="layer", tension_conserve=2,
+                      tension_surface=True, tension_own_side=True, rho_min=0.5, rho_max=1.5)
+    lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
+    ref = cv.reference_evaluation(p, opt, make_eos("paper"))
+    assert np.abs(lam["f"] - ref["f"]).max() < 1e-12 * np.abs(ref["f"]).max()   # summation order only
+    both = cv.reference_evaluation(p, dataclasses.replace(opt, tension_own_side=False), make_eos("paper"))
+    assert np.abs(both["f"] - ref["f"]).max() > 0.3 * np.abs(ref["f"]).max()
+
+
 def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force_removed(tmp_path):
     """Two relaxed 4 um drops head on with the water numerics (1030 particles), 0.3 us through
     contact: with the net force removed the total momentum stays at round-off of sum m|v|
@@ -298,11 +367,12 @@ def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force
 
 
 @pytest.mark.mpi
-@pytest.mark.parametrize("curvature", ["level", "surface"])
-def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature):
+@pytest.mark.parametrize("curvature,own_side", [("level", False), ("surface", False), ("surface", True)])
+def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature, own_side):
     """The colour gradients and curvature matrices (and with 'surface' the colours) cross rank
-    boundaries (reverse comm) and the unit normals go to the ghosts (forward comm): 1 and 2 ranks
-    differ by summation order only."""
+    boundaries (reverse comm) and the unit normals go to the ghosts (forward comm; own_side
+    compares them with the owners' across the gap between the drops): 1 and 2 ranks differ by
+    summation order only."""
     from lammps_drops.analysis import frames
     from lammps_drops.engine.runner import run_folder
     from lammps_drops.rundir import generate
@@ -311,7 +381,7 @@ def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature):
              Drop(centre_um=(3.6, 0.0, 0.0), diameter_um=6.0, velocity_mps=(-3.0, 0.0, 0.0)))
     sc = Scenario(name="csf-mpi", drops=drops,
                   material=Material(eos="tait", viscosity_mpas=1.0, surface_tension_npm=0.072, sound_speed_mps=80.0),
-                  numerics=Numerics(spacing_um=0.5, alpha=0.05, tension_curvature=curvature),
+                  numerics=Numerics(spacing_um=0.5, alpha=0.05, tension_curvature=curvature, tension_own_side=own_side),
                   run=RunControl(end_time_us=0.2, dump_digits=17))
     a, b = generate(sc, tmp_path / "np1"), generate(sc, tmp_path / "np2")
     run_folder(a, ranks=1, progress=False)
@@ -384,6 +454,14 @@ def test_paper_model_hash_is_unchanged_by_the_new_field():
     sc = preset("coalescence")
     assert "surface_tension_npm" not in sc.to_dict_for_hash()["material"]
     assert sc.content_hash() != _one_drop(surface_tension_npm=0.01).content_hash()
+
+
+def test_own_side_is_hashed_only_when_on_and_must_be_a_bool():
+    sc = preset("water-coalescence")
+    assert "tension_own_side" not in sc.to_dict_for_hash()["numerics"]   # the runs made before it are reused
+    assert sc.with_overrides({"numerics.tension_own_side": True}).content_hash() != sc.content_hash()
+    with pytest.raises(ScenarioError, match="numerics.tension_own_side"):
+        sc.with_overrides({"numerics.tension_own_side": 1})
 
 
 # ----------------------------------------------------------------------------- a tiny Laplace case

@@ -25,6 +25,8 @@ class PairOptions:
     tension_conserve 0: plain CSF, 1: its net force taken off again (``conserve``), 2: and its net
                      torque (``conserve_torque``)
     tension_surface  layer model: each source's curvature referred to the surface (``surface``)
+    tension_own_side pairs with opposed unit normals left out of the curvature (``ownside``: a thin
+                     sheet's faces each get their own)
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
@@ -46,6 +48,7 @@ class PairOptions:
     tension_model: str = "layer"
     tension_conserve: int = 0
     tension_surface: bool = False
+    tension_own_side: bool = False
     reinit_every: int = 0
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
@@ -98,7 +101,8 @@ class PairOptions:
                        mu_newton=mat.viscosity_mpas if num.viscosity_form == "newtonian" else 0.0, astress_eps=num.astress_eps, astress_n=num.astress_n,
                        astress_dp_um=num.spacing_um, delta=num.delta, tension=mat.surface_tension,
                        tension_model=num.tension_model, tension_conserve={"remove": 1, "remove_torque": 2}.get(num.tension_net_force, 0),
-                       tension_surface=num.tension_curvature == "surface", reinit_every=num.reinit_every,
+                       tension_surface=num.tension_curvature == "surface",
+                       tension_own_side=num.tension_own_side, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
                        shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,
                        shift_dp_um=num.spacing_um, **table)

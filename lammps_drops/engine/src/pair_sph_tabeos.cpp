@@ -50,6 +50,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   tension_layer = 1;
   tension_conserve = 0;
   tension_surface = 0;
+  tension_own_side = 0;
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
@@ -436,6 +437,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       if (iarg < narg && strcmp(arg[iarg], "surface") == 0) {
         if (!tension_layer) error->all(FLERR, "pair_style sph/tabeos: tension ... surface needs the layer model");
         tension_surface = 1;
+        iarg++;
+      }
+      // ownside: a thin sheet's two faces each their own curvature (surface_curvature)
+      if (iarg < narg && strcmp(arg[iarg], "ownside") == 0) {
+        tension_own_side = 1;
         iarg++;
       }
     } else if (kw == "reinit") {
