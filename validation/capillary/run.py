@@ -55,7 +55,10 @@ LAPLACE_TOL, OMEGA_TOL, DAMPING_TOL = 0.05, 0.05, 0.15
 NECK_PREFACTOR = (1.0, 1.6)               # C of the inertial neck growth r = C (sigma R / rho)^(1/4) t^(1/2)
 #: other choices of the scheme, run beside it (part "level": the level sets' own curvature, the
 #: water scheme's default before the curvature referred to the surface): name -> scenario overrides
-VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"}}
+VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"},
+            "ownside": {"numerics.tension_own_side": True}}
+#: how the report names a variant
+VARIANT_NAMES = {"level": "the level sets' curvature", "ownside": "each face its own curvature (tension_own_side)"}
 WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)
 
 
@@ -431,10 +434,10 @@ def ashgriz_poo_threshold(ratio: float) -> float:
 
 
 def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.0, ranks: int = 1,
-          end_us: float = 6.0) -> dict:
+          end_us: float = 6.0, variant: str = "") -> dict:
     d_s = 10.0
-    sc = weber_scenario(we, ppd, d_s, d_s / ratio, end_us)
-    folder = work / f"weber-r{ratio:g}-we{we:g}-ppd{ppd:g}"
+    sc = weber_scenario(we, ppd, d_s, d_s / ratio, end_us).with_overrides(VARIANTS[variant])
+    folder = work / f"weber-r{ratio:g}-we{we:g}-ppd{ppd:g}{'-' + variant if variant else ''}"
     s = run_and_analyze(sc, folder, ranks, reuse_only)
     # drops, not satellites: fragments of at least half the smaller drop (the analysis's satellite line)
     big = s["fragments"] - s["satellites"]
@@ -442,7 +445,7 @@ def weber(we: float, ppd: float, work: Path, reuse_only: bool, ratio: float = 1.
         outcome = "failed"
     else:
         outcome = {0: "disintegrated", 1: "coalescence"}.get(big, "reflexive separation")
-    return {"we": we, "ratio": ratio, "ppd": ppd, "particles": s["particles"], "fragments": s["fragments"], "drops": big,
+    return {"we": we, "ratio": ratio, "ppd": ppd, "variant": variant, "particles": s["particles"], "fragments": s["fragments"], "drops": big,
             "satellites": s["satellites"], "regime": s["regime"], "outcome": outcome, "mach_max": s.get("mach_max"),
             "ohnesorge": sc.ohnesorge(),
             "speed_rel_mps": math.sqrt(we * SIGMA / (RHO0 * d_s)), "sound_speed_mps": sc.material.sound_speed_mps,
@@ -591,11 +594,11 @@ def figures(res: dict, out: Path) -> set:
         plt.close(fig)
     wb = res.get("weber", [])
     if wb:
-        ratios = sorted({r["ratio"] for r in wb}, reverse=True)
+        groups = _weber_groups(wb)
         ppd_text = ", ".join(sorted({f"{r['ppd']:g}" for r in wb}))
-        fig, ax = plt.subplots(figsize=(8, 3.2 + 0.8 * len(ratios)))
-        for y, ratio in enumerate(ratios):
-            rows = [r for r in wb if r["ratio"] == ratio]
+        fig, ax = plt.subplots(figsize=(8, 3.2 + 0.8 * len(groups)))
+        for y, (ratio, variant) in enumerate(groups):
+            rows = [r for r in wb if r["ratio"] == ratio and r.get("variant", "") == variant]
             for r in rows:
                 mk = {"coalescence": "o", "reflexive separation": "s", "disintegrated": "^", "failed": "x"}[r["outcome"]]
                 ax.plot(r["we"], y, mk, ms=9, color={"o": "tab:blue", "s": "tab:red", "^": "tab:orange", "x": "k"}[mk])
@@ -605,8 +608,8 @@ def figures(res: dict, out: Path) -> set:
         ax.plot([], [], "^", color="tab:orange", label="disintegrated")
         ax.plot([], [], "x", color="k", label="stopped (Mach limit or density out of the table)")
         ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold, Oh 0.003 (these drops: 0.037)")
-        ax.set(yticks=range(len(ratios)), yticklabels=["equal drops" if q == 1 else f"d ratio {q:g}" for q in ratios],
-               xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(ratios) - 0.4),
+        ax.set(yticks=range(len(groups)), yticklabels=[_group_label(q, v) for q, v in groups],
+               xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(groups) - 0.4),
                title=f"head-on collisions of water drops (d_small = 10 um, {ppd_text} particles per diameter)")
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=2)   # below the axes: it fits
         ax.grid(alpha=0.3)
@@ -614,9 +617,10 @@ def figures(res: dict, out: Path) -> set:
         save_png(fig, out / "weber.png")
         made.add("weber")
         plt.close(fig)
-    for r in res.get("paper", []) + [w for w in wb if w["we"] in _shown(wb)]:
+    for r in res.get("paper", []) + [w for w in wb if (w["we"], w.get("variant", "")) in _shown(wb)]:
         src = Path(r["snapshots"])
-        key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}"
+        key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}" + (
+            f"-{r['variant']}" if r.get("variant") else "")
         if src.is_file():
             shutil.copyfile(src, out / f"{key}-snapshots.png")
             made.add(key)
@@ -625,13 +629,26 @@ def figures(res: dict, out: Path) -> set:
     return made
 
 
+def _weber_groups(rows: list[dict]) -> list[tuple[float, str]]:
+    """(d ratio, variant) of the Weber rows: the scheme's first, equal drops first."""
+    return sorted({(r["ratio"], r.get("variant", "")) for r in rows}, key=lambda g: (-g[0], g[1]))
+
+
+def _group_label(ratio: float, variant: str) -> str:
+    return ("equal drops" if ratio == 1 else f"d ratio {ratio:g}") + (f", {VARIANT_NAMES[variant]}" if variant else "")
+
+
 def _shown(rows: list[dict]) -> set:
-    """The Weber runs whose snapshots go into the report: each side of the equal-drop threshold,
-    and the slowest collision that stopped (how it failed)."""
-    equal = [r for r in rows if r["ratio"] == 1.0]
-    lo, hi = threshold(equal)
-    failed = [r["we"] for r in equal if r["outcome"] == "failed"]
-    return {w for w in (lo, hi, min(failed) if failed else None) if w is not None}
+    """(We, variant) of the Weber runs whose snapshots go into the report: for equal drops, each
+    side of the threshold and the slowest collision that stopped (how it failed), for the scheme
+    and each variant."""
+    out = set()
+    for variant in {r.get("variant", "") for r in rows}:
+        equal = [r for r in rows if r["ratio"] == 1.0 and r.get("variant", "") == variant]
+        lo, hi = threshold(equal)
+        failed = [r["we"] for r in equal if r["outcome"] == "failed"]
+        out |= {(w, variant) for w in (lo, hi, min(failed) if failed else None) if w is not None}
+    return out
 
 
 # ----------------------------------------------------------------------------- report
@@ -872,18 +889,20 @@ def report(res: dict, made: set) -> str:
               "threshold.  Oh effective: with the artificial viscosity's mu (about alpha h c0 rho / 10).  "
               f"Resolution: {wb_ppd} particles per diameter."
               + (" Not run yet at this resolution (0.5-1.7 h a run on one core of this machine at 32 per diameter): "
-                 + ", ".join(f"We = {x['we']:g} (d ratio {x['ratio']:g})" for x in res.get("weber_not_run", [])) + "."
+                 + ", ".join(f"We = {x['we']:g} (d ratio {x['ratio']:g}{', ' + x['variant'] if x.get('variant') else ''})"
+                            for x in res.get("weber_not_run", [])) + "."
                  if res.get("weber_not_run") else ""), "",
-              "| d ratio | We | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max (dumps) | drops | fragments (satellites) | outcome | wall |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
-        for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"])):
-            L.append(f"| {r['ratio']:g} | {r['we']:g} | {r['speed_rel_mps']:.2f} | {r['particles']} | {r['sound_speed_mps']:g} | "
+              "| d ratio | We | scheme | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max (dumps) | drops | fragments (satellites) | outcome | wall |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"], r.get("variant", ""))):
+            scheme = f"the scheme + {r['variant']}" if r.get("variant") else "the scheme"
+            L.append(f"| {r['ratio']:g} | {r['we']:g} | {scheme} | {r['speed_rel_mps']:.2f} | {r['particles']} | {r['sound_speed_mps']:g} | "
                      f"{_oh(r)} | "
                      f"{_mach(r)} | {r['drops']} | {r['fragments']} ({r['satellites']}) | {r['outcome']}"
                      f"{' (' + _short_failure(r['failed']) + ')' if r.get('failed') else ''} | {_wall_f(r)} |")
         L += [""]
-        for ratio in sorted({r["ratio"] for r in wb}, reverse=True):
-            lo, hi = threshold([r for r in wb if r["ratio"] == ratio])
+        for ratio, variant in _weber_groups(wb):
+            lo, hi = threshold([r for r in wb if r["ratio"] == ratio and r.get("variant", "") == variant])
             ap = ashgriz_poo_threshold(ratio)
             if lo is not None and hi is not None:
                 verdict = (f"between We = {lo:g} and {hi:g}; Ashgriz & Poo {ap:.1f} "
@@ -893,11 +912,12 @@ def report(res: dict, made: set) -> str:
             elif hi is None:
                 verdict = (f"above We = {lo:g} (no separation seen"
                            + ("; the faster collisions disintegrated or stopped" if any(
-                               r["outcome"] in ("failed", "disintegrated") and r["we"] > lo for r in wb if r["ratio"] == ratio) else "")
+                               r["outcome"] in ("failed", "disintegrated") and r["we"] > lo for r in wb
+                               if r["ratio"] == ratio and r.get("variant", "") == variant) else "")
                            + f"); Ashgriz & Poo {ap:.1f}")
             else:
                 verdict = f"below We = {hi:g} (no coalescence seen); Ashgriz & Poo {ap:.1f}"
-            L.append(f"- diameter ratio {ratio:g}: the threshold is {verdict}.")
+            L.append(f"- diameter ratio {ratio:g}{', ' + VARIANT_NAMES[variant] if variant else ''}: the threshold is {verdict}.")
         if "weber" in made:
             L += ["", "![weber](figures/weber.png)"]
         for k in sorted(k for k in made if k.startswith("weber-r")):
@@ -948,6 +968,9 @@ def main(argv=None) -> int:
                    "target is 32: about an hour a run on this machine)")
     p.add_argument("--weber-we", default=",".join(f"{w:g}" for w in WEBER_SWEEP),
                    help="comma-separated Weber numbers of the sweep (to share it between processes)")
+    p.add_argument("--weber-variant", default="", choices=sorted(VARIANTS),
+                   help="the Weber sweep with one of the study's variants of the scheme ('ownside': "
+                        "numerics.tension_own_side); its rows sit beside the scheme's")
     p.add_argument("--omit", default="", help="comma-separated parts to drop from the report and results.json "
                    "(their last results came from an older scheme and were not rerun)")
     args = p.parse_args(argv)
@@ -993,11 +1016,12 @@ def main(argv=None) -> int:
                 grid += [(0.625, we, 16) for we in (10, 20, 30, 45)]
         res["weber"], res["weber_not_run"] = [], []
         for ratio, we, n in grid:
-            r = guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1, 1.0 if args.tiny else 6.0)
+            r = guarded(weber, we, n, args.work, args.reuse_only, ratio, args.ranks if ratio != 1 else 1, 1.0 if args.tiny else 6.0,
+                        args.weber_variant)
             if r:
                 res["weber"].append(r)
             else:
-                res["weber_not_run"].append({"ratio": ratio, "we": we, "ppd": n})
+                res["weber_not_run"].append({"ratio": ratio, "we": we, "ppd": n, "variant": args.weber_variant})
     if "level" in parts:   # the level sets' curvature beside the scheme, at the finest resolution
         n = 12 if args.tiny else 32
         diameters = (10.0,) if args.tiny else (10.0, 16.0, 30.0)
@@ -1037,7 +1061,7 @@ def main(argv=None) -> int:
 
 
 def _weber_key(r: dict) -> tuple:
-    return (float(r["ratio"]), float(r["we"]), float(r["ppd"]))
+    return (float(r["ratio"]), float(r["we"]), float(r["ppd"]), r.get("variant", ""))
 
 
 def merge_weber(last: dict, now: dict) -> tuple[list, list]:
@@ -1048,7 +1072,7 @@ def merge_weber(last: dict, now: dict) -> tuple[list, list]:
     rows = {_weber_key(r): r for r in last.get("weber", [])}
     rows.update({_weber_key(r): r for r in now.get("weber", [])})
     missing = {_weber_key(x): x for x in last.get("weber_not_run", []) + now.get("weber_not_run", [])}
-    return (sorted(rows.values(), key=lambda r: (-r["ratio"], r["we"], r["ppd"])),
+    return (sorted(rows.values(), key=lambda r: (-r["ratio"], r["we"], r["ppd"], r.get("variant", ""))),
             [x for k, x in sorted(missing.items()) if k not in rows])
 
 
