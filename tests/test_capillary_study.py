@@ -21,3 +21,33 @@ def test_capillary_study_tiny(tmp_path):
     for heading in ("## 1. Laplace", "## 2. Oscillation", "## 3. Neck", "## 4. Head-on", "## 5. The paper"):
         assert heading in text
     assert (tmp_path / "out" / "figures" / "laplace.png").is_file()
+
+
+def _study_module():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "validation" / "capillary" / "run.py"
+    spec = importlib.util.spec_from_file_location("capillary_study", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_weber_rows_merge_across_invocations():
+    """A row run now replaces the last results' row of the same (d ratio, We, resolution, variant);
+    other rows are kept, a variant's row sits beside the scheme's, and a point is 'not run' only
+    where no invocation has a row for it."""
+    merge = _study_module().merge_weber
+
+    def row(we, variant="", outcome="coalescence"):
+        return {"ratio": 1.0, "we": float(we), "ppd": 32, "variant": variant, "outcome": outcome}
+
+    last = {"weber": [row(5), row(60, outcome="failed")], "weber_not_run": [{"ratio": 1.0, "we": 20.0, "ppd": 32}]}
+    now = {"weber": [row(20), row(60, "ownside")], "weber_not_run": [{"ratio": 1.0, "we": 40.0, "ppd": 32, "variant": ""}]}
+    rows, not_run = merge(last, now)
+    assert [(r["we"], r["variant"], r["outcome"]) for r in rows] == [
+        (5.0, "", "coalescence"), (20.0, "", "coalescence"), (60.0, "", "failed"), (60.0, "ownside", "coalescence")]
+    assert [x["we"] for x in not_run] == [40.0]
+    rows, _ = merge({"weber": rows}, {"weber": [row(60, outcome="coalescence")]})
+    assert [r["outcome"] for r in rows if r["we"] == 60.0 and not r["variant"]] == ["coalescence"]

@@ -610,7 +610,7 @@ def figures(res: dict, out: Path) -> set:
         ax.plot([], [], "k--", label="Ashgriz & Poo (1990) threshold, Oh 0.003 (these drops: 0.037)")
         ax.set(yticks=range(len(groups)), yticklabels=[_group_label(q, v) for q, v in groups],
                xlabel="We = rho U^2 d_small / sigma", ylim=(-0.6, len(groups) - 0.4),
-               title=f"head-on collisions of water drops (d_small = 10 um, {ppd_text} particles per diameter)")
+               title=f"head-on collisions of water drops\n(d_small = 10 um, {ppd_text} particles per diameter)")
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=2)   # below the axes: it fits
         ax.grid(alpha=0.3)
         fig.tight_layout()
@@ -651,7 +651,8 @@ def _weber_groups(rows: list[dict]) -> list[tuple[float, str]]:
 
 
 def _group_label(ratio: float, variant: str) -> str:
-    return ("equal drops" if ratio == 1 else f"d ratio {ratio:g}") + (f", {VARIANT_NAMES[variant]}" if variant else "")
+    """The Weber figure's row label: short, a variant on a second line."""
+    return ("equal drops" if ratio == 1 else f"d ratio {ratio:g}") + (f",\n+ {variant}" if variant else "")
 
 
 def _shown(rows: list[dict]) -> set:
@@ -1238,9 +1239,9 @@ def notes(res: dict) -> list[str]:
           "within its 3-4 particle layers (n.x from +0.86 to -0.83, all of them reliable), which the divergence reads "
           "as the edge of a rounded body.  The surface force pulled the sheet's particles towards its mid-plane at "
           "155-240 um/us^2 on average, where its faces are flat: a squeeze that drives liquid out of the thinnest part, "
-          "which thins faster and tears.  Tried: the curvature's sums over the neighbours whose normal is within 90 "
-          "degrees of the particle's own only (the sheet's particles still at the clip: the normal turns gradually, "
-          "layer by layer); no curvature at a particle with a neighbour whose normal points more than 90 degrees away "
+          "which thins faster and tears.  Tried on that frame: the curvature's sums over the neighbours whose normal is within 90 "
+          "degrees of the particle's own only (on the sheet, already thinned, its particles stayed at the clip: the "
+          "normal turns gradually, layer by layer); no curvature at a particle with a neighbour whose normal points more than 90 degrees away "
           "(the squeeze gone from the sheet, the resting and oscillating drops unchanged to the last bit, but the rim "
           "of a sheet thinner than the support has opposing normals too: at We 60 and 24 per diameter KE + IE + sigma "
           "A rose from 97,500 to 158,800 pg um^2/us^2 by 0.96 us and KE stayed at 37,600, against 5,400 and 8,700 at "
@@ -1248,6 +1249,20 @@ def notes(res: dict) -> list[str]:
           "spreading without the force that slows it; dropped).  A sheet thinner than the support "
           "needs a surface force that knows its two faces, or the resolution to keep it two supports thick (for this "
           "sheet about 70 particles per diameter).", "",
+          "The first of those rules from the start of a run, numerics.tension_own_side (docs/equations.md; section 4's "
+          "variant row): the pairs with opposed unit normals left out of the divergence and of the Shepard average.  On "
+          "a flat sheet 3 layers thick the faces' curvature falls from 0.65 to 0.001/um, a filament keeps its own, a "
+          "drop is not changed at all (tests/test_tension.py).  At We 60 and 32 per diameter the run went to 6 us as "
+          "one drop (Mach 0.19 in the dumps), where without it it stopped at 1.90 us; its KE + IE + sigma A fell from "
+          "106,400 to 85,600 pg um^2/us^2, with one rise of 2.9 % (1.68 to 1.92 us, the thin disc), and one particle "
+          "was shot off the disc's edge at about 2.4 us (it sets the snapshots' axes).  At 24 per diameter (scratch "
+          "runs, not in the table) the collision ran to the end as one drop with and without it; without it KE + IE + "
+          "sigma A rose by 5.5 % (0.78 to 1.86 us) while the disc stayed spread (KE 1,300 and sigma A 58,800 at 1.8 "
+          "us), with it by 1.8 % (0.66 to 1.38 us) and the disc recoiled sooner (KE 6,700, sigma A 49,700 at 1.8 us).  "
+          "One run each side at 32 per diameter does not say when a sheet tears; and the option changes the neck "
+          "(the drops' facing surfaces have opposed normals across the gap: after 0.6 us at 16 per diameter the "
+          "positions differ by up to 0.85 um) and in principle every collision, so it is not the scheme's default "
+          "until the neck and the sweep are rerun with it.", "",
           "The Laplace excess, taken apart on static 10 um drops (reference solver, Wendland 3.5): the inward "
           "surface force per area of a relaxed drop is 1.138, 1.127, 1.134 x 2 sigma/R_V at 16, 24, 32 per "
           "diameter (R_V from the volume).  Of it: the curvature sources sit 0.7 spacings inside R_V (their "
