@@ -61,7 +61,7 @@ class PairSPHTabEOS : public Pair {
   int tension_conserve;    // 0: plain CSF; 1: its net force removed (momentum conserved); 2: also its net torque
   int tension_layer;       // 1: curvature carried to every particle (model layer), 0: reliable normals only
   int tension_surface;     // layer model: 1: each source's curvature referred to the surface (keyword surface)
-  int tension_own_side;   // 1: pairs with opposed unit normals left out of the curvature (keyword ownside)
+  int tension_own_side;    // 1: pairs with opposed unit normals left out of the curvature (keyword ownside)
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
   double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)

@@ -9,6 +9,13 @@
 using namespace LAMMPS_NS;
 using namespace LAMMPS_NS::TabEOS;
 
+// ownside: unit normals more than 90 degrees apart (a thin sheet's two faces, or two drops' facing
+// surfaces); an unreliable normal is 0 and never opposed
+static inline bool opposed_normals(double **nhat, int i, int j)
+{
+  return nhat[i][0] * nhat[j][0] + nhat[i][1] * nhat[j][1] + nhat[i][2] * nhat[j][2] < 0.0;
+}
+
 /* ----------------------------------------------------------------------
    surface tension: the continuum surface force (Brackbill et al. 1992; Morris 2000)
    at a free surface, docs/equations.md "Surface tension"; three steps:
@@ -147,9 +154,6 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   const int newton_pair = force->newton_pair;
   const PairEOS *pe = peos.data();
   auto reliable = [&](int k) { return !(nhat[k][0] == 0.0 && nhat[k][1] == 0.0 && nhat[k][2] == 0.0); };
-  auto same_side = [&](int a, int b) {
-    return nhat[a][0] * nhat[b][0] + nhat[a][1] * nhat[b][1] + nhat[a][2] * nhat[b][2] >= 0.0;
-  };
 
   for (int i = 0; i < nall; i++) {
     for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
@@ -158,7 +162,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
   each_pair([&](int i, int) { return reliable(i); },
             [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
               if (!reliable(j)) return;
-              if (tension_own_side && !same_side(i, j)) return;
+              if (tension_own_side && opposed_normals(nhat, i, j)) return;
               const double d[3] = {dx, dy, dz};
               const double iH = inv_cut[itype][jtype];
               const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
@@ -246,8 +250,7 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature_layer()
   each_pair([&](int, int) { return true; },
             [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
               // ownside: opposed normals (a thin sheet's two faces) do not share their curvature
-              if (tension_own_side &&
-                  nhat[i][0] * nhat[j][0] + nhat[i][1] * nhat[j][1] + nhat[i][2] * nhat[j][2] < 0.0) return;
+              if (tension_own_side && opposed_normals(nhat, i, j)) return;
               const double iH = inv_cut[itype][jtype];
               const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
               const double wj = pe[j].vol * w * curv_has[j];
