@@ -412,7 +412,8 @@ class Numerics:
     degrees apart, there and in the layer model's Shepard average (docs/equations.md): the two
     faces of a sheet thinner than the kernel support are then each a flat surface, not one
     cylinder of the sheet's thickness (which squeezed a head-on collision's disc at We 60 until it
-    tore, validation/capillary).
+    tore, validation/capillary); but two drops' facing surfaces across a narrow gap have opposed
+    normals too, and with it two drops at rest one spacing apart form no bridge.
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without

@@ -1259,10 +1259,12 @@ def notes(res: dict) -> list[str]:
           "runs, not in the table) the collision ran to the end as one drop with and without it; without it KE + IE + "
           "sigma A rose by 5.5 % (0.78 to 1.86 us) while the disc stayed spread (KE 1,300 and sigma A 58,800 at 1.8 "
           "us), with it by 1.8 % (0.66 to 1.38 us) and the disc recoiled sooner (KE 6,700, sigma A 49,700 at 1.8 us).  "
-          "One run each side at 32 per diameter does not say when a sheet tears; and the option changes the neck "
-          "(the drops' facing surfaces have opposed normals across the gap: after 0.6 us at 16 per diameter the "
-          "positions differ by up to 0.85 um) and in principle every collision, so it is not the scheme's default "
-          "until the neck and the sweep are rerun with it.", "",
+          "One run each side at 32 per diameter does not say when a sheet tears.  And the option breaks the neck: "
+          "the drops' facing surfaces have opposed normals across the gap too, and the concave curvature the joint "
+          "colour has across a narrow gap, which pulls them together, is gone; two drops at rest one spacing apart "
+          "(section 3's case, scratch runs) formed no bridge within 1.5 us at 24 or 32 per diameter (at 32 the gap "
+          "stayed 0.6-0.7 um wide throughout), where without it the bridge grows as t^0.44 and t^0.46.  A rule that tells a sheet's faces (liquid between the pair) from a gap (vacuum "
+          "between) is needed before it can be the scheme's default.", "",
           "The Laplace excess, taken apart on static 10 um drops (reference solver, Wendland 3.5): the inward "
           "surface force per area of a relaxed drop is 1.138, 1.127, 1.134 x 2 sigma/R_V at 16, 24, 32 per "
           "diameter (R_V from the volume).  Of it: the curvature sources sit 0.7 spacings inside R_V (their "
