@@ -598,7 +598,7 @@ def figures(res: dict, out: Path) -> set:
         ppd_text = ", ".join(sorted({f"{r['ppd']:g}" for r in wb}))
         fig, ax = plt.subplots(figsize=(8, 3.2 + 0.8 * len(groups)))
         for y, (ratio, variant) in enumerate(groups):
-            rows = [r for r in wb if r["ratio"] == ratio and r.get("variant", "") == variant]
+            rows = [r for r in wb if r["ratio"] == ratio and _variant(r) == variant]
             for r in rows:
                 mk = {"coalescence": "o", "reflexive separation": "s", "disintegrated": "^", "failed": "x"}[r["outcome"]]
                 ax.plot(r["we"], y, mk, ms=9, color={"o": "tab:blue", "s": "tab:red", "^": "tab:orange", "x": "k"}[mk])
@@ -617,7 +617,7 @@ def figures(res: dict, out: Path) -> set:
         save_png(fig, out / "weber.png")
         made.add("weber")
         plt.close(fig)
-    for r in res.get("paper", []) + [w for w in wb if (w["we"], w.get("variant", "")) in _shown(wb)]:
+    for r in res.get("paper", []) + [w for w in wb if (w["we"], _variant(w)) in _shown(wb)]:
         src = Path(r["snapshots"])
         key = f"water-{r['case']}" if "case" in r else f"weber-r{r['ratio']:g}-we{r['we']:g}" + (
             f"-{r['variant']}" if r.get("variant") else "")
@@ -638,16 +638,21 @@ def _regenerate_commands(res: dict) -> str:
     cmd = "python validation/capillary/run.py"
     first = cmd + (f" --parts {','.join(shown)}" if set(shown) != set(PARTS) else "") + (f" --weber-ppd {ppd:g}" if ppd else "")
     L = [f"`{first}`"]
-    for variant in sorted({r.get("variant", "") for r in wb} - {""}):
+    for variant in sorted({_variant(r) for r in wb} - {""}):
         rows = [r for r in wb if r.get("variant") == variant]
         wes = ",".join(f"{w:g}" for w in sorted({r["we"] for r in rows}))
         L.append(f"`{cmd} --parts weber --weber-ppd {max(r['ppd'] for r in rows):g} --weber-we {wes} --weber-variant {variant}`")
     return " then ".join(L)
 
 
+def _variant(row: dict) -> str:
+    """A Weber row's variant of the scheme ("" for the scheme; rows made before variants had none)."""
+    return row.get("variant", "")
+
+
 def _weber_groups(rows: list[dict]) -> list[tuple[float, str]]:
     """(d ratio, variant) of the Weber rows: the scheme's first, equal drops first."""
-    return sorted({(r["ratio"], r.get("variant", "")) for r in rows}, key=lambda g: (-g[0], g[1]))
+    return sorted({(r["ratio"], _variant(r)) for r in rows}, key=lambda g: (-g[0], g[1]))
 
 
 def _group_label(ratio: float, variant: str) -> str:
@@ -660,8 +665,8 @@ def _shown(rows: list[dict]) -> set:
     side of the threshold and the slowest collision that stopped (how it failed), for the scheme
     and each variant."""
     out = set()
-    for variant in {r.get("variant", "") for r in rows}:
-        equal = [r for r in rows if r["ratio"] == 1.0 and r.get("variant", "") == variant]
+    for variant in {_variant(r) for r in rows}:
+        equal = [r for r in rows if r["ratio"] == 1.0 and _variant(r) == variant]
         lo, hi = threshold(equal)
         failed = [r["we"] for r in equal if r["outcome"] == "failed"]
         out |= {(w, variant) for w in (lo, hi, min(failed) if failed else None) if w is not None}
@@ -913,7 +918,7 @@ def report(res: dict, made: set) -> str:
                  if res.get("weber_not_run") else ""), "",
               "| d ratio | We | scheme | U (m/s) | particles | c0 (m/s) | Oh (effective) | Mach max (dumps) | drops | fragments (satellites) | outcome | wall |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-        for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"], r.get("variant", ""))):
+        for r in sorted(wb, key=lambda r: (-r["ratio"], r["we"], _variant(r))):
             scheme = f"the scheme + {r['variant']}" if r.get("variant") else "the scheme"
             L.append(f"| {r['ratio']:g} | {r['we']:g} | {scheme} | {r['speed_rel_mps']:.2f} | {r['particles']} | {r['sound_speed_mps']:g} | "
                      f"{_oh(r)} | "
@@ -921,7 +926,7 @@ def report(res: dict, made: set) -> str:
                      f"{' (' + _short_failure(r['failed']) + ')' if r.get('failed') else ''} | {_wall_f(r)} |")
         L += [""]
         for ratio, variant in _weber_groups(wb):
-            lo, hi = threshold([r for r in wb if r["ratio"] == ratio and r.get("variant", "") == variant])
+            lo, hi = threshold([r for r in wb if r["ratio"] == ratio and _variant(r) == variant])
             ap = ashgriz_poo_threshold(ratio)
             if lo is not None and hi is not None:
                 verdict = (f"between We = {lo:g} and {hi:g}; Ashgriz & Poo {ap:.1f} "
@@ -932,7 +937,7 @@ def report(res: dict, made: set) -> str:
                 verdict = (f"above We = {lo:g} (no separation seen"
                            + ("; the faster collisions disintegrated or stopped" if any(
                                r["outcome"] in ("failed", "disintegrated") and r["we"] > lo for r in wb
-                               if r["ratio"] == ratio and r.get("variant", "") == variant) else "")
+                               if r["ratio"] == ratio and _variant(r) == variant) else "")
                            + f"); Ashgriz & Poo {ap:.1f}")
             else:
                 verdict = f"below We = {hi:g} (no coalescence seen); Ashgriz & Poo {ap:.1f}"
@@ -1080,18 +1085,18 @@ def main(argv=None) -> int:
 
 
 def _weber_key(r: dict) -> tuple:
-    return (float(r["ratio"]), float(r["we"]), float(r["ppd"]), r.get("variant", ""))
+    return (float(r["ratio"]), float(r["we"]), float(r["ppd"]), _variant(r))
 
 
 def merge_weber(last: dict, now: dict) -> tuple[list, list]:
     """The Weber sweep of several invocations (--weber-we shares it between processes, and a run's
     folder may be gone): the rows run now replace the last results' rows of the same (d ratio, We,
-    particles per diameter), the others are kept (each row names the commit it was run at); a
+    particles per diameter, variant), the others are kept (each row names the commit it was run at); a
     point is 'not run' only where no invocation has a row for it."""
     rows = {_weber_key(r): r for r in last.get("weber", [])}
     rows.update({_weber_key(r): r for r in now.get("weber", [])})
     missing = {_weber_key(x): x for x in last.get("weber_not_run", []) + now.get("weber_not_run", [])}
-    return (sorted(rows.values(), key=lambda r: (-r["ratio"], r["we"], r["ppd"], r.get("variant", ""))),
+    return (sorted(rows.values(), key=lambda r: (-r["ratio"], r["we"], r["ppd"], _variant(r))),
             [x for k, x in sorted(missing.items()) if k not in rows])
 
 
@@ -1181,8 +1186,8 @@ def notes(res: dict) -> list[str]:
         L.append(f"- Neck at {r['ppd']:g} per diameter: slope {r['exponent']:.2f} (1/2), C = {r['prefactor_C']:.2f} (1.0-1.6)"
                  + (f"; {span[0]:.2f} to {span[1]:.2f} as the origin moves over the onset's dump interval."
                     if None not in span else "."))
-    for variant in sorted({r.get("variant", "") for r in res.get("weber", [])}):
-        wb = [r for r in res["weber"] if r.get("variant", "") == variant]
+    for variant in sorted({_variant(r) for r in res.get("weber", [])}):
+        wb = [r for r in res["weber"] if _variant(r) == variant]
         bad = [r for r in wb if r["outcome"] == "failed"]
         stopped = ", ".join("We = {:g}".format(r["we"]) for r in bad)
         ends = ", ".join(f"We {r['we']:g} {r['outcome']}" for r in sorted(wb, key=lambda r: r["we"]) if r not in bad)
