@@ -123,8 +123,10 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     # both ends of a pair get the same outer products, weighted by the other's volume
     both = flag[i] & flag[j]
     # own_side: a pair of opposed normals (the two faces of a thin sheet) is not one surface
-    same = np.einsum("ij,ij->i", nh[i], nh[j]) >= 0.0 if own_side else np.ones(len(i), dtype=bool)
-    both = (both & same).astype(float)
+    same = np.einsum("ij,ij->i", nh[i], nh[j]) >= 0.0 if own_side else None
+    if same is not None:
+        both &= same
+    both = both.astype(float)
     Fb = F * both
     dn = nh[j] - nh[i]
     buf, on_i, on_j = pairs.buffer(15)
@@ -155,7 +157,8 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     if model == "layer":
         # Shepard average of the computed curvatures, carried to every particle
         has = ok * source
-        W = W * same
+        if same is not None:
+            W = W * same
         buf, on_i, on_j = pairs.buffer(2)
         np.multiply(V[j] * W * has[j], kappa[j], out=on_i[:, 0])
         np.multiply(V[j] * W, has[j], out=on_i[:, 1])
