@@ -26,7 +26,7 @@ import numpy as np
 
 from .errors import EOSError, ScenarioError
 from .eos import EOS_NAMES, make_eos
-from .eos.models import EOS
+from .eos.models import EOS, TensionLimitedEOS
 from .eos.table import TableGrid, check_stable
 from .geometry import LATTICES, PACKINGS, spacing_for_count
 from .units import convert
@@ -418,6 +418,12 @@ class Numerics:
     other, r_ij . (nh_j - nh_i) > 0 with r_ij = x_i - x_j (the normals point into the liquid, so
     liquid lies between them: a sheet's faces), and keeps the pairs across a gap; not with
     ``tension_own_side``.
+    ``pressure_floor_kpa``: None (default) or the tension the liquid can carry, a negative
+    pressure P_f (kPa) or "auto", -rho0 U^2 with U the largest expected speed (the flow's dynamic
+    pressure): the EOS is the base EOS down to P_f / 2 and bends over smoothly to P_f below it
+    (eos.TensionLimitedEOS; docs/equations.md, "Tension limit"), so that a ligament stretched
+    thinner than the particles can resolve breaks instead of pulling back and snapping; tait or
+    the paper's EOS, sph/tabeos only.
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -450,6 +456,7 @@ class Numerics:
     tension_own_side: bool = False
     tension_sheet_faces: bool = False
     viscosity_form: str = "morris"
+    pressure_floor_kpa: float | str | None = None
     astress_eps: float = 0.2
     astress_n: float = 4.0
     delta: float = 0.1
@@ -488,6 +495,12 @@ class Numerics:
             _fail(f"{path}.tension_sheet_faces", self.tension_sheet_faces,
                   "not with tension_own_side (which leaves out every opposed pair, these among them)")
         d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
+        floor = self.pressure_floor_kpa
+        if floor is not None and floor != "auto":
+            if isinstance(floor, str) or _num(f"{path}.pressure_floor_kpa", floor, ge=-1e7) >= 0:
+                _fail(f"{path}.pressure_floor_kpa", floor, "must be a negative pressure (kPa), 'auto' or left out")
+            floor = float(floor)
+        d["pressure_floor_kpa"] = floor
         d["astress_eps"] = _num(f"{path}.astress_eps", self.astress_eps, ge=0)
         d["astress_n"] = _num(f"{path}.astress_n", self.astress_n, gt=0)
         d["delta"] = _num(f"{path}.delta", self.delta, ge=0)
@@ -680,6 +693,10 @@ class Scenario:
         if num.pair_style in BUILTIN_STYLES and mat.surface_tension_npm:
             _fail("material.surface_tension_npm", mat.surface_tension_npm,
                   f"must be 0 with numerics.pair_style = {num.pair_style} (only tabeos has surface tension)")
+        if num.pressure_floor_kpa is not None and (num.pair_style != "tabeos" or mat.eos not in ("tait", "paper", "polynomial")):
+            _fail("numerics.pressure_floor_kpa", num.pressure_floor_kpa,
+                  f"needs pair_style tabeos and eos tait or paper (a pressure of the density alone), "
+                  f"not {num.pair_style} with {mat.eos}")
         if num.pair_style == "sph/taitwater" and mat.viscosity_mpas:
             _fail("material.viscosity_mpas", mat.viscosity_mpas, "must be 0 with sph/taitwater (use sph/taitwater/morris)")
         object.__setattr__(self, "_sound_auto", mat.sound_speed_mps == "auto")
@@ -705,7 +722,7 @@ class Scenario:
         if total > MAX_PARTICLES:
             raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
         try:
-            eos = mat.make_eos()
+            eos = self._limited(mat.make_eos(), num, self._largest_speed(resolved, mat)[0])
             grid = TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n)
             grid.check(eos)
         except EOSError as exc:
@@ -829,7 +846,22 @@ class Scenario:
 
     # ------------------------------------------------------------------ derived
     def eos(self) -> EOS:
-        return self.material.make_eos()
+        """The material's EOS, tension-limited with numerics.pressure_floor_kpa."""
+        return self._limited(self.material.make_eos(), self.numerics, self.largest_expected_speed_mps())
+
+    def pressure_floor_kpa(self) -> float | None:
+        """The tension limit P_f (kPa) of the EOS, numerics.pressure_floor_kpa resolved; None: none."""
+        eos = self.eos()
+        return eos.floor_kpa if isinstance(eos, TensionLimitedEOS) else None
+
+    @staticmethod
+    def _limited(eos: EOS, num: "Numerics", speed_mps: float) -> EOS:
+        floor = num.pressure_floor_kpa
+        if floor is None:
+            return eos
+        if floor == "auto":  # the dynamic pressure rho0 U^2: pg/um^3 (um/us)^2 = kPa
+            floor = -eos.rho0 * speed_mps * speed_mps
+        return TensionLimitedEOS(base=eos, floor_kpa=floor)
 
     def timestep(self) -> TimeStep:
         """The time step and its reasons (see _compute_timestep)."""

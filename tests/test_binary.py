@@ -99,3 +99,35 @@ def test_outcome_rule_on_constructed_cases():
     # the smaller drop's side is read along the impact direction, whichever way it points
     assert _outcome([1000.0, 1000.0], [950, 50], [[40, 0, 0], [-40, 0, 0]], impact=(-3.0, 0.0, 0.0)) == \
         "reflexive separation"
+
+
+def test_pressure_floor_auto_is_the_impacts_dynamic_pressure_and_round_trips():
+    """numerics.pressure_floor_kpa = 'auto': the EOS's tension limit is -rho0 U^2, U the largest
+    expected speed (here the impact's relative speed), following a changed We; TOML keeps 'auto';
+    without the field the scenario's dict (and so its hash) has no trace of it."""
+    from lammps_drops.eos import TensionLimitedEOS
+
+    sc = preset("binary").with_overrides({"collision.we": 40.0, "collision.b": 0.59})
+    assert "pressure_floor_kpa" not in sc.to_dict_for_hash()["numerics"] and sc.pressure_floor_kpa() is None
+    t = sc.with_overrides({"numerics.pressure_floor_kpa": "auto"})
+    U = math.sqrt(40.0 * 72.0 / 300.0)  # We = rho U^2 d / sigma, micro units: 3.098 m/s
+    assert t.largest_expected_speed_mps() == pytest.approx(U, rel=1e-12)
+    assert t.pressure_floor_kpa() == pytest.approx(-1.0 * U * U, rel=1e-12)   # -9.6 kPa
+    assert isinstance(t.eos(), TensionLimitedEOS) and t.eos().c0 == sc.eos().c0
+    back = Scenario.from_toml(t.to_toml())
+    assert 'pressure_floor_kpa = "auto"' in t.to_toml() and back.content_hash() == t.content_hash() != sc.content_hash()
+    faster = t.with_overrides({"collision.we": 80.0})
+    assert faster.pressure_floor_kpa() == pytest.approx(2 * t.pressure_floor_kpa(), rel=1e-12)
+    assert t.with_overrides({"numerics.pressure_floor_kpa": -3.5}).pressure_floor_kpa() == -3.5
+
+
+@pytest.mark.parametrize("change, match", [({"numerics.pressure_floor_kpa": 5.0}, "negative pressure"),
+                                           ({"numerics.pressure_floor_kpa": 0}, "negative pressure"),
+                                           ({"numerics.pressure_floor_kpa": "on"}, "negative pressure"),
+                                           ({"numerics.pressure_floor_kpa": True}, "must be a number")])
+def test_bad_pressure_floors_are_refused_naming_the_field(change, match):
+    with pytest.raises(ScenarioError, match=r"numerics\.pressure_floor_kpa.*" + match):
+        preset("binary").with_overrides(change)
+    with pytest.raises(ScenarioError, match=r"numerics\.pressure_floor_kpa.*needs pair_style tabeos"):
+        preset("coalescence").with_overrides({"numerics.pressure_floor_kpa": "auto", "numerics.pair_style": "sph/taitwater",
+                                              "numerics.kernel": "lucy", "material.eos": "tait"})

@@ -108,3 +108,104 @@ run 0
     finally:
         lmp.close()
     np.testing.assert_allclose(got, eos.pressure(rho, e), rtol=0, atol=1e-10 * A1)
+
+
+# ---------------------------------------------------------------- the tension limit (pressure floor)
+
+def _limited(c0=40.0, floor=-9.6):
+    from lammps_drops.eos import TaitEOS, TensionLimitedEOS
+
+    return TensionLimitedEOS(base=TaitEOS(c0_ref=c0), floor_kpa=floor)
+
+
+def test_tension_limit_is_the_base_eos_down_to_half_the_floor_and_levels_off_below():
+    eos = _limited()
+    rho = np.linspace(0.5, 1.5, 100_001)
+    pb = eos.base.pressure(rho)
+    p = eos.pressure(rho)
+    above = pb >= 0.5 * eos.floor_kpa
+    assert above.sum() > 50_000 and (~above).sum() > 40_000
+    np.testing.assert_array_equal(p[above], pb[above])  # the same expression: bit for bit
+    # below: between the floor (less the residual slope's share) and the knee, falling with rho
+    pk = 0.5 * eos.floor_kpa
+    lower = eos.floor_kpa + 1e-3 * (pb[~above] - eos.floor_kpa)
+    assert np.all(p[~above] >= lower - 1e-12) and np.all(p[~above] < pk)
+    assert np.all(np.diff(p) > 0)
+    # at 0.5 rho0 the base pulls at -227 kPa, the limited EOS at the floor less 1e-3 of that
+    assert p[0] == pytest.approx(eos.floor_kpa + 1e-3 * (pb[0] - eos.floor_kpa), rel=1e-9)
+    assert np.all(eos.sound_speed_sq(rho) > 0)
+    assert eos.c0 == 40.0
+
+
+def test_tension_limit_continuous_with_its_slope_at_the_knee():
+    from scipy.optimize import brentq
+
+    eos = _limited()
+    pk = 0.5 * eos.floor_kpa
+    knee = brentq(lambda r: float(eos.base.pressure(np.array([r]))[0]) - pk, 0.9, 1.0, xtol=1e-15)
+    eps = 1e-7
+    lo, hi = eos.pressure(np.array([knee - eps, knee + eps]))
+    slo, shi = eos.dp_ref(np.array([knee - eps, knee + eps]))
+    # value: the common slope c^2 times 2 eps; slope: the bent branch's curvature c^4 / (P_f/2) times eps
+    c2 = float(eos.base.dp_ref(np.array([knee]))[0])
+    assert hi - lo == pytest.approx(2 * eps * c2, rel=1e-4)
+    assert abs(shi - slo) < 4 * eps * c2 * c2 / abs(pk)
+
+
+def test_tension_limited_table_within_its_interpolation_bound(tmp_path):
+    """The table interpolates a curve that is C1 but not C2 at the knee: in the interval holding it
+    the cubic misses by about h^2 |P''| / 8, P'' = -c^4 / (P_f/2) on the bent side (c the base's
+    sound speed there); everywhere else by far less."""
+    eos = _limited()
+    table = write_table(eos, tmp_path / "t.table", TableGrid.around(1.0))
+    h = table.grid.spacing
+    rho = np.linspace(0.5, 1.5, 400_001)
+    p, c2 = table.evaluate(rho)
+    c2_knee = float(np.max(eos.base.dp_ref(np.array([0.99, 1.0]))))
+    bound = h * h * c2_knee * c2_knee / abs(0.5 * eos.floor_kpa) / 8
+    err = np.abs(p - eos.pressure(rho))
+    assert err.max() < bound
+    assert err[np.abs(rho - 1.0) > 0.05].max() < 1e-9 * abs(eos.floor_kpa)  # away from the knee
+    assert np.all(c2 > 0)
+
+
+def test_tension_limit_refuses_what_it_cannot_limit():
+    from lammps_drops.eos import TaitEOS, TensionLimitedEOS
+
+    with pytest.raises(EOSError, match="negative pressure"):
+        TensionLimitedEOS(base=TaitEOS(), floor_kpa=5.0)
+    with pytest.raises(EOSError, match="barotropic"):
+        TensionLimitedEOS(base=make_eos("shock-mg"), floor_kpa=-5.0)
+
+
+def test_plugin_pressure_matches_the_tension_limited_eos(tmp_path):
+    """The plugin reads the limited EOS's table like any other: per-atom pressures against the
+    analytic curve, within the table's interpolation bound (the test above)."""
+    from lammps_drops.engine.datafile import write_data_file
+    from lammps_drops.engine.session import open_lammps, run_commands
+    from lammps_drops.geometry import ParticleSet
+
+    from conftest import system_commands
+
+    eos = _limited()
+    write_table(eos, tmp_path / "t.table", TableGrid.around(1.0))
+    rho = np.linspace(0.55, 1.2, 60)
+    n = len(rho)
+    x = np.column_stack([np.arange(n) * 10.0, np.zeros(n), np.zeros(n)])  # far apart: no pairs
+    p = ParticleSet(x, np.zeros((n, 3)), np.zeros(n, dtype=np.int64), 1.0, rho, np.zeros(n), 1.0)
+    write_data_file(tmp_path / "p.data", p, margin_um=3.0)
+    lmp = open_lammps()
+    try:
+        run_commands(lmp, system_commands(str(tmp_path / "p.data")) + f"""
+pair_style sph/tabeos {tmp_path}/t.table
+pair_coeff * * 2.0
+fix integrate all sph
+fix press all pair 1 sph/tabeos pressure 0
+run 0
+""")
+        ids = np.array(lmp.numpy.extract_atom("id"))
+        got = np.array(lmp.numpy.extract_fix("press", 1, 1))[np.argsort(ids)]
+    finally:
+        lmp.close()
+    np.testing.assert_allclose(got, eos.pressure(rho), rtol=0, atol=0.02)
+    assert got.min() > eos.floor_kpa + 1e-3 * float(eos.base.pressure(np.array([0.55]))[0])

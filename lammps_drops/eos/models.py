@@ -173,6 +173,57 @@ class ShockMieGruneisenEOS(EOS):
         return (self.rho0,)
 
 
+#: below the floor the limited EOS keeps this fraction of its base EOS's dP/drho, so that c^2 > 0
+#: everywhere (a flat pressure would make it 0, and the table's cubic interpolation slightly negative)
+FLOOR_RESIDUAL_SLOPE = 1e-3
+
+
+@dataclass(frozen=True)
+class TensionLimitedEOS(EOS):
+    """A barotropic EOS (Gamma = 0) whose tension is limited: P_ref is the base EOS's down to
+    half the floor, P_ref >= floor_kpa / 2, and below that bends over smoothly to the floor,
+
+        P = P_k + (1 - s) (P_f - P_k) (1 - exp(-(P_b - P_k) / (P_f - P_k))) + s (P_b - P_k),   P_b < P_k
+
+    with P_b the base pressure, P_f = floor_kpa < 0, P_k = P_f / 2 and s = FLOOR_RESIDUAL_SLOPE:
+    continuous with its first derivative at P_k, approaching P_f (less s (P_f - P_k)) and then
+    falling at s times the base's slope.  The pressure is still a function of rho alone, so the SPH energy equation
+    integrates its work exactly as for the base EOS.  Why (docs/equations.md, "Tension limit"):
+    a ligament one or two particles thick cannot thin any further, so when it is stretched its
+    particles move apart, the continuity density falls, and the weakly compressible liquid pulls
+    back with a tension hundreds of times the flow's dynamic pressure, stores it as elastic energy,
+    and releases it as it snaps (validation/collisions/REPORT.md)."""
+
+    base: EOS | None = None
+    floor_kpa: float = -1.0
+    name: ClassVar[str] = "tension-limited"
+
+    def __post_init__(self):
+        if not isinstance(self.base, (TaitEOS, PolynomialEOS)):
+            raise EOSError(f"a tension limit needs a barotropic base EOS (tait or the paper's polynomial), "
+                           f"not {type(self.base).__name__}")
+        if not (np.isfinite(self.floor_kpa) and self.floor_kpa < 0):
+            raise EOSError(f"floor_kpa = {self.floor_kpa!r}: must be a negative pressure (kPa)")
+        object.__setattr__(self, "rho0", self.base.rho0)
+
+    def p_ref(self, rho):
+        pb = self.base.p_ref(rho)
+        pf = self.floor_kpa
+        pk = 0.5 * pf
+        below = np.real(pb) < pk
+        depth = np.where(below, (pb - pk) / (pf - pk), 0.0)  # >= 0; 0 above the knee (no overflow there)
+        sl = FLOOR_RESIDUAL_SLOPE
+        bent = pk + (1.0 - sl) * (pf - pk) * (1.0 - np.exp(-depth)) + sl * (pb - pk)
+        return np.where(below, bent, pb)
+
+    @property
+    def nodes(self):
+        return self.base.nodes
+
+    def params(self) -> dict:
+        return {"name": self.name, "floor_kpa": self.floor_kpa, "base": self.base.params()}
+
+
 _REGISTRY = {"polynomial": PolynomialEOS, "paper": PolynomialEOS, "tait": TaitEOS,
              "shock-mg": ShockMieGruneisenEOS}
 #: names accepted by :func:`make_eos` ("paper" is the polynomial EOS with the paper's constants)
