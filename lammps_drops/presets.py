@@ -98,13 +98,18 @@ BINARY_DIAMETER_UM = 300.0
 BINARY_PARTICLES_ACROSS = 32
 BINARY_CAPILLARY_TIMES = 3.0
 BINARY_ALPHA = 0.02
+#: the liquid's tension limited to the impact's dynamic pressure rho0 U^2 (numerics.pressure_floor_kpa,
+#: eos.TensionLimitedEOS): without it a grazing collision's ligament, stretched thinner than the
+#: particles resolve, pulled back at 20 rho0 U^2 and snapped (validation/collisions/REPORT.md)
+BINARY_PRESSURE_FLOOR = "auto"
 
 
 def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_um: float = BINARY_DIAMETER_UM,
            particles_across: float = BINARY_PARTICLES_ACROSS, name: str = "binary") -> Scenario:
     """Two water drops colliding (``collision``: We, B, ratio; centre of mass at rest), the reduced
     sound speed 'auto' (follows We), the water numerics (WATER_NUMERICS: particle shifting 2 and relaxed
-    packings among them), artificial viscosity 0.02 (see BINARY_ALPHA); the spacing is d_s / ``particles_across``,
+    packings among them), artificial viscosity 0.02 (see BINARY_ALPHA), the tension limited to the impact's dynamic
+    pressure (BINARY_PRESSURE_FLOOR); the spacing is d_s / ``particles_across``,
     fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it."""
     ds = ratio * diameter_large_um
     t_cap = capillary_time_us(WATER_SURFACE_TENSION_NPM, make_eos("tait").rho0, ds)
@@ -117,7 +122,8 @@ def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_
                           sound_speed_mps="auto"),
         # at 300 um Monaghan's viscosity at alpha 0.1 would be 5.6 mPa s (32 across), 5.6 x water's: alpha 0.02
         # (1.1 mPa s) with particle shifting against the tearing (validation/capillary, issue 17)
-        numerics=Numerics(spacing_um=ds / particles_across, alpha=BINARY_ALPHA, **WATER_NUMERICS),
+        numerics=Numerics(spacing_um=ds / particles_across, alpha=BINARY_ALPHA, pressure_floor_kpa=BINARY_PRESSURE_FLOOR,
+                          **WATER_NUMERICS),
         run=RunControl(end_time_us=BINARY_CAPILLARY_TIMES * t_cap))
 
 

@@ -107,9 +107,9 @@ def test_pressure_floor_auto_is_the_impacts_dynamic_pressure_and_round_trips():
     without the field the scenario's dict (and so its hash) has no trace of it."""
     from lammps_drops.eos import TensionLimitedEOS
 
-    sc = preset("binary").with_overrides({"collision.we": 40.0, "collision.b": 0.59})
+    t = preset("binary").with_overrides({"collision.we": 40.0, "collision.b": 0.59})   # the preset's: 'auto'
+    sc = Scenario.from_toml(t.to_toml().replace('pressure_floor_kpa = "auto"\n', ""))
     assert "pressure_floor_kpa" not in sc.to_dict_for_hash()["numerics"] and sc.pressure_floor_kpa() is None
-    t = sc.with_overrides({"numerics.pressure_floor_kpa": "auto"})
     U = math.sqrt(40.0 * 72.0 / 300.0)  # We = rho U^2 d / sigma, micro units: 3.098 m/s
     assert t.largest_expected_speed_mps() == pytest.approx(U, rel=1e-12)
     assert t.pressure_floor_kpa() == pytest.approx(-1.0 * U * U, rel=1e-12)   # -9.6 kPa

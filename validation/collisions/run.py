@@ -13,7 +13,8 @@ at which a head-on collision of two water drops stops coalescing and separates, 
 (geometric, in We) from a bracket around Ashgriz & Poo's (1990) criterion, and sets the bracket
 beside that criterion.  The drops are the `binary` preset's: 300 um (the experiments' sizes),
 water's viscosity and surface tension, artificial viscosity 0.02, particle shifting and relaxed
-packings (presets.WATER_NUMERICS); every
+packings (presets.WATER_NUMERICS), the liquid's tension limited to the impact's dynamic pressure
+(numerics.pressure_floor_kpa 'auto'); every
 run's effective Ohnesorge number (the artificial viscosity included) is in the tables, beside
 water's.  The outcome of a run is issue 18's rule (lammps_drops.analysis.regime.classify_binary)
 at its end, three capillary times sqrt(rho d_s^3 / sigma) after the start.
@@ -352,7 +353,9 @@ def report(res: dict) -> str:
          + " (finished runs are reused).", "",
          "Collisions of two water drops, head on (B = 0) and off centre, the larger 300 um across: Tait water "
          "with a reduced sound speed (10 x the relative speed, `auto`), " + _viscosity_words(res) + ", 0.072 N/m (CSF, its net force and "
-         "torque removed), particle shifting A = 2, relaxed drop packings (the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
+         "torque removed), particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
+         "the impact's dynamic pressure rho U^2 (numerics.pressure_floor_kpa `auto`, docs/equations.md \"Tension limit\"; "
+         "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
          "sqrt(rho d_s^3 / sigma) after the start, by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation (reflexive: the smaller drop's main drop still "
          "on the side it came from).  Oh = mu / sqrt(rho sigma d_s): water's, and the run's effective one with "
