@@ -74,6 +74,30 @@ def test_one_evaluation_matches_lammps(tmp_path, drops_state, case):
     assert err["rms_f"] > 0 and 0.2 < err["tension_fraction"] < 0.8  # forces are not zero; both branches
 
 
+def test_one_evaluation_with_the_tension_limit_matches_lammps(tmp_path):
+    """The tension-limited EOS (numerics.pressure_floor_kpa): the plugin reads its table, the reference
+    the formula; with every option on and the densities in tension deep below the knee (0.80-0.95
+    rho0, where the table is exact to 1e-9 of the floor, tests/test_eos.py) or in compression, they
+    agree as any other EOS does: table interpolation and summation order only."""
+    from dataclasses import replace as dc_replace
+
+    from lammps_drops.eos import TensionLimitedEOS
+
+    eos = TensionLimitedEOS(base=make_eos("tait", c0_ref=40.0), floor_kpa=-9.6)
+    p = cv.perturbed_drops(600, seed=12)
+    rng = np.random.default_rng(5)
+    tension = rng.uniform(size=len(p.rho)) < 0.5
+    rho = np.where(tension, rng.uniform(0.80, 0.95, len(p.rho)), rng.uniform(1.0, 1.02, len(p.rho)))
+    p = dc_replace(p, rho=rho)
+    opt = cv.EvalCase("wendland", "newtonian", "tait").options(p.spacing_um)
+    lam = cv.lammps_state(p, opt, eos, tmp_path)
+    ref = cv.reference_evaluation(p, opt, eos)
+    for key in ("f", "drho", "desph"):
+        assert cv.rel_error(lam[key], ref[key]) < 1e-9, key
+    pressure = eos.pressure(rho)
+    assert np.all(pressure[tension] < 0.99 * eos.floor_kpa)  # at the floor, not the base EOS's -70 to -180 kPa
+
+
 def test_reference_matches_builtin_sph_taitwater(tmp_path, drops_state):
     """Against LAMMPS's own style, not ours: Lucy kernel, Tait EOS, constant c0, alpha only."""
     from lammps_drops.engine.datafile import system_commands, write_data_file

@@ -341,7 +341,25 @@ TRIED = [
     "sqrt(sigma / (rho dx)) of one spacing: most likely the surface force on a thread of one to a few particles, "
     "not the flow.  The same kind of failure as the thin disc of the 10 um head-on collisions at We 60 "
     "(validation/capillary/REPORT.md): a liquid thinner than the kernel support.  Until a ligament can pinch "
-    "off without it, no off-centre boundary can be bracketed at these resolutions.", ""]
+    "off without it, no off-centre boundary can be bracketed at these resolutions.", "",
+    "Later on 2026-12-18, the water's-Oh run at B = 0.591 rerun from its restart at 367 us with a dump every 10 "
+    "steps (the stop reproduced to the step: atom 3936, 523.0 us): the first particles to speed up sat where the "
+    "ligament meets the drops (50-60 neighbours within the support against about 180 in the bulk); their density "
+    "swung between 0.92 and 1.13 rho0 with a period of 30 steps and a growing amplitude, the pressure between "
+    "-110 and +310 kPa, against the flow's dynamic pressure rho U^2 = 9.6 kPa, and by the stop the lowest density "
+    "was 0.77 rho0 (-190 kPa).  The specific internal energy of the fastest particles fell from +0.1 to -39 um^2/us^2 "
+    "as their kinetic energy rose (|v| 10 m/s is 50 um^2/us^2): the liquid, stretched along a ligament "
+    "that cannot thin below a particle, pulled back with the tension of its reduced sound speed and released it "
+    "as it snapped.  The same rerun with one term left out at a time stopped all the same: without density "
+    "re-initialisation at 503.5 us, without artificial stress at 516.8 us, without particle shifting at 529.3 us, "
+    "without surface tension at 520.4 us; with the EOS's tension limited to about -rho U^2 it ran on (two forms of the "
+    "limit, each stopped by hand, at 793 and 575 us, with |v| at most 4.7 and 3.5 m/s).  So the earlier guess above (the surface force on a thread) was wrong: it is the "
+    "liquid's tensile strength, and the `binary` preset now limits it (numerics.pressure_floor_kpa `auto`, "
+    "docs/equations.md \"Tension limit\"); every run in the tables above has it.  What the rerun also showed "
+    "and was left alone: KE + IE + sigma A rose by 8 % from 367 to 523 us (by 7 % to 575 us with the floor), "
+    "and the surface force's power sum f . v, most of it on the particles with fewer than 70 neighbours, "
+    "was about twice the rate at which sigma A fell: on a thread thinner than the support "
+    "the CSF does more work than the surface energy it releases.", ""]
 
 
 def report(res: dict) -> str:
