@@ -722,7 +722,7 @@ class Scenario:
         if total > MAX_PARTICLES:
             raise ScenarioError(f"numerics: about {total:.3g} particles; must be <= {MAX_PARTICLES} (memory)")
         try:
-            eos = self._limited(mat.make_eos(), num, self._largest_speed(resolved, mat)[0])
+            eos = self._limited(mat.make_eos(), num, lambda: self._largest_speed(resolved, mat)[0])
             grid = TableGrid(num.table_rho_min * eos.rho0, num.table_rho_max * eos.rho0, num.table_n)
             grid.check(eos)
         except EOSError as exc:
@@ -847,7 +847,7 @@ class Scenario:
     # ------------------------------------------------------------------ derived
     def eos(self) -> EOS:
         """The material's EOS, tension-limited with numerics.pressure_floor_kpa."""
-        return self._limited(self.material.make_eos(), self.numerics, self.largest_expected_speed_mps())
+        return self._limited(self.material.make_eos(), self.numerics, self.largest_expected_speed_mps)
 
     def pressure_floor_kpa(self) -> float | None:
         """The tension limit P_f (kPa) of the EOS, numerics.pressure_floor_kpa resolved; None: none."""
@@ -855,12 +855,14 @@ class Scenario:
         return eos.floor_kpa if isinstance(eos, TensionLimitedEOS) else None
 
     @staticmethod
-    def _limited(eos: EOS, num: "Numerics", speed_mps: float) -> EOS:
+    def _limited(eos: EOS, num: "Numerics", speed_mps) -> EOS:
+        """``eos`` with the tension limit of ``num``; ``speed_mps()`` the largest expected speed (m/s)."""
         floor = num.pressure_floor_kpa
         if floor is None:
             return eos
         if floor == "auto":  # the dynamic pressure rho0 U^2: pg/um^3 (um/us)^2 = kPa
-            floor = -eos.rho0 * speed_mps * speed_mps
+            u = speed_mps()
+            floor = -eos.rho0 * u * u
         return TensionLimitedEOS(base=eos, floor_kpa=floor)
 
     def timestep(self) -> TimeStep:
