@@ -421,9 +421,10 @@ class Numerics:
     ``pressure_floor_kpa``: None (default) or the tension the liquid can carry, a negative
     pressure P_f (kPa) or "auto", -rho0 U^2 with U the largest expected speed (the flow's dynamic
     pressure): the EOS is the base EOS down to P_f / 2 and bends over smoothly to P_f below it
-    (eos.TensionLimitedEOS; docs/equations.md, "Tension limit"), so that a ligament stretched
-    thinner than the particles can resolve breaks instead of pulling back and snapping; tait or
-    the paper's EOS, sph/tabeos only.
+    (eos.TensionLimitedEOS; docs/equations.md, "Tension limit"), and the integrator keeps the
+    continuity equation from lowering a density below the cavitation density, where the base
+    pressure is twice the floor: a ligament stretched thinner than the particles can resolve
+    breaks instead of pulling back and snapping; tait or the paper's EOS, sph/tabeos only.
     ``astress_eps``, ``astress_n``: Monaghan (2000) artificial stress (eps 0 = off).
     ``delta``: delta-SPH density diffusion coefficient (0 = off).  The defaults (delta 0.1,
     artificial stress eps 0.2, n 4) keep a resting drop with the paper's EOS smooth; without
@@ -854,6 +855,12 @@ class Scenario:
         eos = self.eos()
         return eos.floor_kpa if isinstance(eos, TensionLimitedEOS) else None
 
+    def cavitation_density(self) -> float | None:
+        """With a tension limit, the density (pg/um^3) below which the continuity equation does not
+        lower a particle's (TensionLimitedEOS.cavitation_density); None without one."""
+        eos = self.eos()
+        return eos.cavitation_density() if isinstance(eos, TensionLimitedEOS) else None
+
     @staticmethod
     def _limited(eos: EOS, num: "Numerics", speed_mps) -> EOS:
         """``eos`` with the tension limit of ``num``; ``speed_mps()`` the largest expected speed (m/s)."""
@@ -1041,6 +1048,9 @@ class Scenario:
         if not d["numerics"].get("shifting"):
             d["numerics"].pop("shifting", None)
             d["numerics"].pop("surface_threshold", None)
+        if d["numerics"].get("pressure_floor_kpa") is not None:
+            # the integrator's cavitation density came with it a commit later: runs made before had none
+            d["numerics"]["cavitation"] = True
         if d["numerics"].get("viscosity_form") == "morris":
             d["numerics"].pop("viscosity_form", None)  # absent before it existed
         if not d["material"].get("surface_tension_npm"):

@@ -11,7 +11,7 @@ import pytest
 
 from lammps_drops import crossval as cv
 from lammps_drops.errors import ReferenceRunError
-from lammps_drops.eos import make_eos
+from lammps_drops.eos import make_eos, read_table
 from lammps_drops.reference import KERNELS, PairList, PairOptions, Solver, State, make_kernel
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -96,6 +96,50 @@ def test_one_evaluation_with_the_tension_limit_matches_lammps(tmp_path):
         assert cv.rel_error(lam[key], ref[key]) < 1e-9, key
     pressure = eos.pressure(rho)
     assert np.all(pressure[tension] < 0.99 * eos.floor_kpa)  # at the floor, not the base EOS's -70 to -180 kPa
+
+
+def test_cavitation_keeps_a_stretched_liquids_density_and_both_engines_agree(tmp_path):
+    """A ball of liquid expanding (v = k x) at the tension limit: the continuity equation lowers every
+    density, and with the cavitation density (the tension limit's) fix sph/drops and the reference
+    stop it there, step for step alike (round-off); without it the densities fall below."""
+    from dataclasses import replace as dc_replace
+
+    from lammps_drops.eos import TensionLimitedEOS
+    from lammps_drops.geometry import ParticleSet, lattice_points
+
+    eos = TensionLimitedEOS(base=make_eos("tait", c0_ref=40.0), floor_kpa=-9.6)
+    rcav = eos.cavitation_density()
+    assert 0.98 < rcav < 0.99   # Tait at c0 40 m/s: P_b = -19.2 kPa at 0.9875 rho0
+    x = lattice_points("sc", 1.0, 4.0)
+    x = x[np.linalg.norm(x, axis=1) <= 4.0]
+    n = len(x)
+    p = ParticleSet(x_um=x, v_mps=0.2 * x, drop=np.zeros(n, dtype=np.int64), mass_pg=1.0,
+                    rho=np.full(n, 0.99), e=np.zeros(n), spacing_um=1.0)   # div v = 0.6 per us
+    opt = PairOptions(support_um=2.6, kernel="wendland", alpha=0.02, delta=0.1, rho_min=0.5, rho_max=1.5,
+                      cavitation_rho=rcav)
+    steps, dt = 40, 1e-3   # continuity alone would take the interior to 0.99 exp(-0.6 x 0.04) = 0.9665
+    lam = cv.lammps_state(p, opt, eos, tmp_path / "lammps", steps=steps, dt_us=dt)
+    # these densities lie at the limit's knee, where the plugin's table and the formula differ by up
+    # to 1e-4 of the floor (tests/test_eos.py): the reference evaluates the same table here
+    table = read_table(tmp_path / "lammps" / "eos.table")
+
+    class TableEOS:
+        rho0, c0 = eos.rho0, eos.c0
+
+        @staticmethod
+        def pressure(rho, e=None):
+            return table.evaluate(rho, e)[0]
+
+        @staticmethod
+        def sound_speed_sq(rho, e=None):
+            return table.evaluate(rho, e)[1]
+
+    ref = cv.reference_steps(p, opt, TableEOS, steps, dt_us=dt)
+    for key in ("x", "v", "rho", "esph"):
+        assert cv.rel_error(lam[key], ref[key]) < 1e-12, key   # summation order only
+    assert lam["rho"].min() >= rcav and np.count_nonzero(lam["rho"] == rcav) > n // 2
+    free = cv.reference_steps(p, dc_replace(opt, cavitation_rho=0.0), TableEOS, steps, dt_us=dt)
+    assert free["rho"].min() < rcav - 0.01
 
 
 def test_reference_matches_builtin_sph_taitwater(tmp_path, drops_state):

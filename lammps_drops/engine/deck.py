@@ -85,6 +85,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "dump_digits": scenario.run.dump_digits,
         "courant_limit": repr(num.courant_limit),
         "mach_limit": repr(num.mach_limit),
+        "cavitation": repr(scenario.cavitation_density()) if scenario.cavitation_density() else 0,
         "skin_um": repr(num.skin_spacings * num.spacing_um),
     }
 

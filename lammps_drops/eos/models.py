@@ -220,6 +220,21 @@ class TensionLimitedEOS(EOS):
     def nodes(self):
         return self.base.nodes
 
+    def cavitation_density(self) -> float | None:
+        """The density (pg/um^3) where the base pressure is twice the floor, the limited one within
+        3 % of it (1 - exp(-3)): below it the liquid breaks rather than stretches, and the integrator
+        keeps the continuity equation from lowering a density further (pair style keyword
+        cavitation); None where the base EOS never pulls that hard (its tension at 0.01 rho0)."""
+        from scipy.optimize import brentq
+
+        def gap(r):
+            return float(np.real(self.base.p_ref(np.array([r])))[0]) - 2.0 * self.floor_kpa
+
+        lo = 0.01 * self.rho0
+        if gap(lo) > 0:
+            return None
+        return brentq(gap, lo, self.rho0, xtol=1e-14 * self.rho0)
+
     def params(self) -> dict:
         return {"name": self.name, "floor_kpa": self.floor_kpa, "base": self.base.params()}
 

@@ -31,6 +31,8 @@ class PairOptions:
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
+    cavitation_rho   the continuity equation does not lower a density below this (``cavitation``,
+                     pg/um^3; 0 = off): the tension limit's (eos.TensionLimitedEOS.cavitation_density)
     rho_min, rho_max the EOS table range (pg/um^3); a density outside stops the run, as in LAMMPS
     """
 
@@ -58,6 +60,7 @@ class PairOptions:
     shift_uref_mps: float = 1.0
     shift_threshold: float = 0.95
     shift_dp_um: float = 1.0
+    cavitation_rho: float = 0.0
     rho_min: float = 0.0
     rho_max: float = float("inf")
 
@@ -86,6 +89,8 @@ class PairOptions:
             bad("tension_model", self.tension_model, f"allowed: {', '.join(TENSION_MODELS)}")
         if self.tension_surface and self.tension_model != "layer":
             bad("tension_surface", self.tension_surface, "the surface-referred curvature needs tension_model 'layer'")
+        if not self.cavitation_rho >= 0:
+            bad("cavitation_rho", self.cavitation_rho, "must be >= 0 (0 = off)")
         if self.reinit_every < 0:
             bad("reinit_every", self.reinit_every, "must be >= 0 steps")
         if self.reinit_mode not in REINIT_MODES:
@@ -108,7 +113,7 @@ class PairOptions:
                        tension_sheet_faces=num.tension_sheet_faces, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
                        shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,
-                       shift_dp_um=num.spacing_um, **table)
+                       shift_dp_um=num.spacing_um, cavitation_rho=scenario.cavitation_density() or 0.0, **table)
         if num.pair_style == "sph/taitwater":
             # LAMMPS's style: Lucy kernel, Tait EOS, artificial viscosity with the constant c0, nothing else
             return cls(support_um=num.support_um, kernel="lucy", alpha=num.alpha,

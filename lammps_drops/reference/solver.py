@@ -105,7 +105,7 @@ class Solver:
         dt, dtf = self.dt, 0.5 * self.dt
         acc = s.f / s.mass[:, None]
         s.esph += dtf * s.desph
-        s.rho += dtf * s.drho
+        s.rho = self._continuity(s.rho, dtf * s.drho)
         s.vest = s.v + dt * acc
         s.v += dtf * acc
         s.x += dt * (s.v + s.xsph) if s.xsph is not None else dt * s.v
@@ -117,8 +117,17 @@ class Solver:
         self._compute(reinit=bool(n) and s.step % n == 0)
         s.v += dtf * (s.f / s.mass[:, None])
         s.esph += dtf * s.desph
-        s.rho += dtf * s.drho
+        s.rho = self._continuity(s.rho, dtf * s.drho)
         self._check()
+
+    def _continuity(self, rho, step):
+        """rho + step (fix sph/drops): with options.cavitation_rho, not below it where the step lowers rho
+        (a density already below it is kept)."""
+        nxt = rho + step
+        c = self.options.cavitation_rho
+        if not c:
+            return nxt
+        return np.where((step < 0) & (nxt < c), np.minimum(rho, c), nxt)
 
     def _check(self) -> None:
         s = self.state

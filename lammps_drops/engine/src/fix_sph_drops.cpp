@@ -70,13 +70,14 @@ void FixSPHDrops::initial_integrate(int)
   // the XSPH correction of the last evaluation (this atom order: no exchange since then)
   const double *const *dvx = tabeos ? tabeos->xsph_correction() : nullptr;
   const double *const *dr = tabeos ? tabeos->shift_displacement() : nullptr;    // positions only
+  const double rcav = tabeos ? tabeos->cavitation_density() : 0.0;
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     // the same arithmetic as fix sph, so that without XSPH the two agree to the last bit
     const double dtfm = dtf / (rmass_flag ? rmass[i] : mass[type[i]]);
     esph[i] += dtf * desph[i];
-    rho[i] += dtf * drho[i];
+    rho[i] = continuity(rho[i], drho[i], rcav);
     for (int k = 0; k < 3; k++) {
       vest[i][k] = v[i][k] + 2.0 * dtfm * f[i][k];
       v[i][k] += dtfm * f[i][k];
@@ -104,11 +105,12 @@ void FixSPHDrops::final_integrate()
   const int *type = atom->type;
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const double rcav = tabeos ? tabeos->cavitation_density() : 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf / (rmass_flag ? rmass[i] : mass[type[i]]);
     for (int k = 0; k < 3; k++) v[i][k] += dtfm * f[i][k];
     esph[i] += dtf * desph[i];
-    rho[i] += dtf * drho[i];
+    rho[i] = continuity(rho[i], drho[i], rcav);
   }
 }

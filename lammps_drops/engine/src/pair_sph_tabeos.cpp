@@ -63,6 +63,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   store_state = 0;
   resume_pending = 0;
   courant_max = courant_dx = mach_max = 0.0;
+  rho_cav = 0.0;
   for (int &k : state_index) k = -1;
 
   cut = hsmooth = inv_wdp = inv_cut = delta_pre = nullptr;
@@ -480,6 +481,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
       mach_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (mach_max <= 0.0) error->all(FLERR, "pair_style sph/tabeos: mach LIMIT must be > 0");
       iarg += 2;
+    } else if (kw == "cavitation") {
+      need(1, "cavitation");
+      rho_cav = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (rho_cav <= 0.0) error->all(FLERR, "pair_style sph/tabeos: cavitation RHO must be > 0 (pg/um^3)");
+      iarg += 2;
     } else if (kw == "store") {
       store_state = 1;
       iarg += 1;
@@ -490,7 +496,7 @@ void PairSPHTabEOS::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style sph/tabeos: unknown keyword {}; allowed: kernel, artificial, morris, newtonian, "
-                 "csound, astress, delta, tension, reinit, xsph, shift, courant, mach, store, resume",
+                 "csound, astress, delta, tension, reinit, xsph, shift, courant, mach, cavitation, store, resume",
                  kw);
     }
   }

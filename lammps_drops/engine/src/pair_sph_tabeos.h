@@ -43,6 +43,8 @@ class PairSPHTabEOS : public Pair {
   const double *const *xsph_correction() const { return (xsph_eps > 0.0) ? xsph_dv : nullptr; }
   // the particle shift of the last evaluation (owned atoms, um), or nullptr without shifting
   const double *const *shift_displacement() const { return (shift_coeff > 0.0) ? shift_dr : nullptr; }
+  // the continuity equation does not lower a density below this (keyword cavitation; 0 = off)
+  double cavitation_density() const { return rho_cav; }
 
  protected:
   // --- settings -----------------------------------------------------------
@@ -73,6 +75,7 @@ class PairSPHTabEOS : public Pair {
   double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
   double courant_dx;       // particle spacing for that check (um)
   double mach_max;         // stop when |v| / c_ref exceeds this (0 = off)
+  double rho_cav;          // fix sph/drops keeps the continuity equation from lowering rho below this (0 = off)
   int store_state;         // keep each evaluation's vest, rho, esph in the per-atom properties below
   int resume_pending;      // the first setup evaluates the stored state, not the current one
 
