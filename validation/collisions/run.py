@@ -359,7 +359,13 @@ TRIED = [
     "and was left alone: KE + IE + sigma A rose by 8 % from 367 to 523 us (by 7 % to 575 us with the floor), "
     "and the surface force's power sum f . v, most of it on the particles with fewer than 70 neighbours, "
     "was about twice the rate at which sigma A fell: on a thread thinner than the support "
-    "the CSF does more work than the surface energy it releases.", ""]
+    "the CSF does more work than the surface energy it releases.  "
+    "With the floor alone the study's run at B = 0.591 went on to 911 us and stopped with a density below the "
+    "table's 0.5 rho0: nothing pulls a stretched particle's continuity density back up; with the table widened to "
+    "0.1 rho0 it fell to 0.27 rho0, the swollen volumes m/rho upset their neighbours' colour and curvature, "
+    "and the run stopped at the Mach limit at 1295 us (|v| 12.2 m/s).  Hence the cavitation density that comes "
+    "with the floor (docs/equations.md, \"Tension limit\"): the continuity equation does not lower a density "
+    "below the one where the EOS reaches twice the floor.", ""]
 
 
 def report(res: dict) -> str:
