@@ -76,37 +76,43 @@ def test_unknown_eos_lists_names():
         make_eos("ideal")
 
 
-def test_plugin_pressure_matches_analytic_eos(tmp_path):
-    """Per-atom pressure from the plugin (fix pair) against the formula, both branches."""
+def _plugin_pressures(tmp_path, table, rho, e):
+    """Per-atom pressures (kPa) the plugin reports (fix pair) for particles far apart (no pairs) at
+    densities ``rho`` and specific energies ``e``, reading the EOS table file ``table``."""
     from lammps_drops.engine.datafile import write_data_file
     from lammps_drops.engine.session import open_lammps, run_commands
     from lammps_drops.geometry import ParticleSet
 
     from conftest import system_commands
 
-    eos = make_eos("shock-mg")
-    write_table(eos, tmp_path / "t.table")
-    n = 50
-    rng = np.random.default_rng(1)
-    rho = rng.uniform(0.6, 1.4, n)
-    e = rng.uniform(0, 500, n)
-    x = np.column_stack([np.arange(n) * 10.0, np.zeros(n), np.zeros(n)])  # far apart: no pairs
+    n = len(rho)
+    x = np.column_stack([np.arange(n) * 10.0, np.zeros(n), np.zeros(n)])
     p = ParticleSet(x, np.zeros((n, 3)), np.zeros(n, dtype=np.int64), 1.0, rho, e, 1.0)
     write_data_file(tmp_path / "p.data", p, margin_um=3.0)
     lmp = open_lammps()
     try:
         run_commands(lmp, system_commands(str(tmp_path / "p.data")) + f"""
-pair_style sph/tabeos {tmp_path}/t.table
+pair_style sph/tabeos {table}
 pair_coeff * * 2.0
 fix integrate all sph
 fix press all pair 1 sph/tabeos pressure 0
 run 0
 """)
         ids = np.array(lmp.numpy.extract_atom("id"))
-        vals = np.array(lmp.numpy.extract_fix("press", 1, 1))
-        got = vals[np.argsort(ids)]
+        return np.array(lmp.numpy.extract_fix("press", 1, 1))[np.argsort(ids)]
     finally:
         lmp.close()
+
+
+def test_plugin_pressure_matches_analytic_eos(tmp_path):
+    """Per-atom pressure from the plugin (fix pair) against the formula, both branches."""
+    eos = make_eos("shock-mg")
+    write_table(eos, tmp_path / "t.table")
+    n = 50
+    rng = np.random.default_rng(1)
+    rho = rng.uniform(0.6, 1.4, n)
+    e = rng.uniform(0, 500, n)
+    got = _plugin_pressures(tmp_path, tmp_path / "t.table", rho, e)
     np.testing.assert_allclose(got, eos.pressure(rho, e), rtol=0, atol=1e-10 * A1)
 
 
@@ -181,31 +187,9 @@ def test_tension_limit_refuses_what_it_cannot_limit():
 def test_plugin_pressure_matches_the_tension_limited_eos(tmp_path):
     """The plugin reads the limited EOS's table like any other: per-atom pressures against the
     analytic curve, within the table's interpolation bound (the test above)."""
-    from lammps_drops.engine.datafile import write_data_file
-    from lammps_drops.engine.session import open_lammps, run_commands
-    from lammps_drops.geometry import ParticleSet
-
-    from conftest import system_commands
-
     eos = _limited()
     write_table(eos, tmp_path / "t.table", TableGrid.around(1.0))
     rho = np.linspace(0.55, 1.2, 60)
-    n = len(rho)
-    x = np.column_stack([np.arange(n) * 10.0, np.zeros(n), np.zeros(n)])  # far apart: no pairs
-    p = ParticleSet(x, np.zeros((n, 3)), np.zeros(n, dtype=np.int64), 1.0, rho, np.zeros(n), 1.0)
-    write_data_file(tmp_path / "p.data", p, margin_um=3.0)
-    lmp = open_lammps()
-    try:
-        run_commands(lmp, system_commands(str(tmp_path / "p.data")) + f"""
-pair_style sph/tabeos {tmp_path}/t.table
-pair_coeff * * 2.0
-fix integrate all sph
-fix press all pair 1 sph/tabeos pressure 0
-run 0
-""")
-        ids = np.array(lmp.numpy.extract_atom("id"))
-        got = np.array(lmp.numpy.extract_fix("press", 1, 1))[np.argsort(ids)]
-    finally:
-        lmp.close()
+    got = _plugin_pressures(tmp_path, tmp_path / "t.table", rho, np.zeros(len(rho)))
     np.testing.assert_allclose(got, eos.pressure(rho), rtol=0, atol=0.02)
     assert got.min() > eos.floor_kpa + 1e-3 * float(eos.base.pressure(np.array([0.55]))[0])
