@@ -41,6 +41,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
     ts = scenario.timestep()
     steps = scenario.steps()
     eos = scenario.eos()
+    rho_cav = scenario.cavitation_density()
     return {
         "name": scenario.name,
         "hash": scenario.content_hash(),
@@ -85,7 +86,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "dump_digits": scenario.run.dump_digits,
         "courant_limit": repr(num.courant_limit),
         "mach_limit": repr(num.mach_limit),
-        "cavitation": repr(scenario.cavitation_density()) if scenario.cavitation_density() else 0,
+        "cavitation": repr(rho_cav) if rho_cav else 0,
         "skin_um": repr(num.skin_spacings * num.spacing_um),
     }
 
