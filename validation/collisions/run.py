@@ -417,8 +417,10 @@ def report(res: dict) -> str:
             lo, hi = t["bracket"]
             L += ["", f"- Stretching boundary between B = {lo:.3g} (no stretching separation) and {hi:.3g} "
                       f"(stretching separation): {t['threshold_b']:.3g} (middle), {t['threshold_b'] - t['ashgriz_poo_b']:+.2f} "
-                      f"from Ashgriz & Poo's {t['ashgriz_poo_b']:.3g}; the issue asks for 0.1 at the finer of two "
-                      "resolutions of at least 32 and 48 across."]
+                      f"from Ashgriz & Poo's {t['ashgriz_poo_b']:.3g}, known to +-{0.5 * (hi - lo):.2f} (half the bracket"
+                      + ("; the first bracket is centred on Ashgriz & Poo's value, so its middle says only that the "
+                         "boundary lies within it" if len(t["runs"]) <= 2 else "") +
+                      "); the issue asks for 0.1 at the finer of two resolutions of at least 32 and 48 across."]
         else:
             L += ["", f"- No boundary: {t['note']}.  Ashgriz & Poo: B = {t['ashgriz_poo_b']:.3g}."]
         L.append("")
