@@ -6,6 +6,7 @@ import pytest
 
 from lammps_drops.errors import EOSError
 from lammps_drops.eos import PolynomialEOS, TableGrid, make_eos, read_table, write_table
+from lammps_drops.eos.models import FLOOR_RESIDUAL_SLOPE
 
 A1 = 2.20e6
 
@@ -124,6 +125,13 @@ def _limited(c0=40.0, floor=-9.6):
     return TensionLimitedEOS(base=TaitEOS(c0_ref=c0), floor_kpa=floor)
 
 
+def _knee_bound(eos, h):
+    """The cubic's miss in the table interval holding the knee, where the curve is C1 but not C2:
+    h^2 |P''| / 8 with P'' = c^4 / (P_f/2) on the bent side, c the base's sound speed near rho0."""
+    c2 = float(np.max(eos.base.dp_ref(np.array([0.99, 1.0]))))
+    return h * h * c2 * c2 / abs(0.5 * eos.floor_kpa) / 8
+
+
 def test_tension_limit_is_the_base_eos_down_to_half_the_floor_and_levels_off_below():
     eos = _limited()
     rho = np.linspace(0.5, 1.5, 100_001)
@@ -134,11 +142,11 @@ def test_tension_limit_is_the_base_eos_down_to_half_the_floor_and_levels_off_bel
     np.testing.assert_array_equal(p[above], pb[above])  # the same expression: bit for bit
     # below: between the floor (less the residual slope's share) and the knee, falling with rho
     pk = 0.5 * eos.floor_kpa
-    lower = eos.floor_kpa + 1e-3 * (pb[~above] - eos.floor_kpa)
+    lower = eos.floor_kpa + FLOOR_RESIDUAL_SLOPE * (pb[~above] - eos.floor_kpa)
     assert np.all(p[~above] >= lower - 1e-12) and np.all(p[~above] < pk)
     assert np.all(np.diff(p) > 0)
     # at 0.5 rho0 the base pulls at -227 kPa, the limited EOS at the floor less 1e-3 of that
-    assert p[0] == pytest.approx(eos.floor_kpa + 1e-3 * (pb[0] - eos.floor_kpa), rel=1e-9)
+    assert p[0] == pytest.approx(eos.floor_kpa + FLOOR_RESIDUAL_SLOPE * (pb[0] - eos.floor_kpa), rel=1e-9)
     assert np.all(eos.sound_speed_sq(rho) > 0)
     assert eos.c0 == 40.0
 
@@ -152,25 +160,22 @@ def test_tension_limit_continuous_with_its_slope_at_the_knee():
     eps = 1e-7
     lo, hi = eos.pressure(np.array([knee - eps, knee + eps]))
     slo, shi = eos.dp_ref(np.array([knee - eps, knee + eps]))
-    # value: the common slope c^2 times 2 eps; slope: the bent branch's curvature c^4 / (P_f/2) times eps
+    # value: the common slope c^2 times 2 eps, to within eps P'' / c^2 = eps c^2 / |P_f/2| = 3e-5
+    # (rel 1e-4); slope: it changes by the bent branch's curvature c^4 / (P_f/2) times eps (4x margin)
     c2 = float(eos.base.dp_ref(np.array([knee]))[0])
+    assert eps * c2 / abs(pk) < 0.5e-4
     assert hi - lo == pytest.approx(2 * eps * c2, rel=1e-4)
     assert abs(shi - slo) < 4 * eps * c2 * c2 / abs(pk)
 
 
 def test_tension_limited_table_within_its_interpolation_bound(tmp_path):
-    """The table interpolates a curve that is C1 but not C2 at the knee: in the interval holding it
-    the cubic misses by about h^2 |P''| / 8, P'' = -c^4 / (P_f/2) on the bent side (c the base's
-    sound speed there); everywhere else by far less."""
+    """The table misses the curve by at most the knee's bound (_knee_bound); everywhere else by far less."""
     eos = _limited()
     table = write_table(eos, tmp_path / "t.table", TableGrid.around(1.0))
-    h = table.grid.spacing
     rho = np.linspace(0.5, 1.5, 400_001)
     p, c2 = table.evaluate(rho)
-    c2_knee = float(np.max(eos.base.dp_ref(np.array([0.99, 1.0]))))
-    bound = h * h * c2_knee * c2_knee / abs(0.5 * eos.floor_kpa) / 8
     err = np.abs(p - eos.pressure(rho))
-    assert err.max() < bound
+    assert err.max() < _knee_bound(eos, table.grid.spacing)
     assert err[np.abs(rho - 1.0) > 0.05].max() < 1e-9 * abs(eos.floor_kpa)  # away from the knee
     assert np.all(c2 > 0)
 
@@ -188,8 +193,9 @@ def test_plugin_pressure_matches_the_tension_limited_eos(tmp_path):
     """The plugin reads the limited EOS's table like any other: per-atom pressures against the
     analytic curve, within the table's interpolation bound (the test above)."""
     eos = _limited()
-    write_table(eos, tmp_path / "t.table", TableGrid.around(1.0))
+    table = write_table(eos, tmp_path / "t.table", TableGrid.around(1.0))
     rho = np.linspace(0.55, 1.2, 60)
     got = _plugin_pressures(tmp_path, tmp_path / "t.table", rho, np.zeros(len(rho)))
-    np.testing.assert_allclose(got, eos.pressure(rho), rtol=0, atol=0.02)
-    assert got.min() > eos.floor_kpa + 1e-3 * float(eos.base.pressure(np.array([0.55]))[0])
+    np.testing.assert_allclose(got, eos.pressure(rho), rtol=0, atol=_knee_bound(eos, table.grid.spacing))
+    pb = float(eos.base.pressure(np.array([0.55]))[0])
+    assert got.min() > eos.floor_kpa + FLOOR_RESIDUAL_SLOPE * (pb - eos.floor_kpa) - 1e-9
