@@ -1,6 +1,8 @@
 """The collisions study's tiny mode runs end to end (its physics is in validation/collisions/REPORT.md)."""
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from conftest import load_study, run_study_tiny
@@ -70,3 +72,26 @@ def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():
     assert mod.scenario(40.0, 1.0, 16).name == "headon-r1-we40-ppd16"
     assert mod.first_bracket_b(1.0, 20.0) == pytest.approx((0.5203 - 0.2, 0.5203 + 0.2), abs=1e-4)
     assert mod.first_bracket_b(1.0, 1e4)[0] == mod.B_MIN   # kept within [B_MIN, B_MAX]
+
+
+def test_heat_budget_reads_the_heat_at_the_first_real_dip_of_the_kinetic_energy(tmp_path):
+    """On a constructed thermo.csv: a small wobble at the start (KE above KE_DIP of its largest) is
+    not the widest deformation; the first minimum below it is, and the heat there is IE over
+    KE0 + sigma A0 (1 - the merged sphere's area over the drops'), 1 - 2^(-1/3) for equal drops;
+    Lamb's yardstick follows 1 - exp(-10 nu t / R^2).  A kinetic energy that never dips gives None."""
+    mod = load_study("collisions")
+    from lammps_drops.io import write_thermo_csv
+
+    ke = [10.0, 9.5, 9.7, 6.0, 3.0, 2.0, 2.5, 4.0]   # 9.5 is a wobble (above 0.8 x 10), 2.0 the dip
+    ie = [0.0, 0.1, 0.2, 1.0, 2.0, 3.0, 3.5, 4.0]
+    rows = [{"Step": i, "Time": 10.0 * i, "KinEng": k, "c_ie": e, "PotEng": 20.0, "v_etot": 0.0,
+             "c_rhomin": 1.0, "c_rhomax": 1.0} for i, (k, e) in enumerate(zip(ke, ie))]
+    write_thermo_csv(tmp_path / "thermo.csv", rows)
+    summary = {"collision": {"diameter_large_um": 300.0, "ratio": 1.0}, "viscosity_mpas": {"effective": 1.0}}
+    h = mod.heat_budget(tmp_path, summary)
+    available = 10.0 + 20.0 * (1.0 - 2.0 ** (-1.0 / 3.0))
+    assert h["t_widest_us"] == 50.0 and h["heat_frac"] == pytest.approx(3.0 / available, rel=1e-12)
+    r_merged = 150.0 * 2.0 ** (1.0 / 3.0)
+    assert h["lamb_frac"] == pytest.approx(1.0 - math.exp(-10.0 * 1.0 * 50.0 / r_merged**2), rel=1e-12)
+    write_thermo_csv(tmp_path / "thermo.csv", [dict(r, KinEng=10.0 + i) for i, r in enumerate(rows)])
+    assert mod.heat_budget(tmp_path, summary)["heat_frac"] is None

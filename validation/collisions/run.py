@@ -41,7 +41,7 @@ import time
 from pathlib import Path
 
 from lammps_drops.experiments import ashgriz_poo_reflexive_we, ashgriz_poo_stretching_b, ashgriz_poo_stretching_we
-from lammps_drops.io import atomic_write_text
+from lammps_drops.io import atomic_write_text, read_thermo_csv
 from lammps_drops.eos import make_eos
 from lammps_drops.errors import ScenarioError
 from lammps_drops.presets import BINARY_ALPHA, BINARY_DIAMETER_UM, WATER_SURFACE_TENSION_NPM, WATER_VISCOSITY_MPAS, binary
@@ -97,6 +97,43 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     return sc
 
 
+#: the widest deformation: the first minimum of the kinetic energy below this fraction of its largest so far
+KE_DIP = 0.8
+
+
+def heat_budget(folder: Path, summary: dict) -> dict:
+    """How much of the energy a collision can spend the run has turned into heat by the drops'
+    widest deformation, from thermo.csv: ``heat_frac`` is the internal energy then over the energy
+    available, the kinetic energy at the start (the centre of mass at rest) plus the surface
+    energy sigma A the drops give up when they merge into one sphere of their volume (sigma A at the
+    start, thermo PotEng, times that sphere's area over the drops'); the widest deformation is the
+    first minimum of the kinetic energy below KE_DIP of its largest value so far (thermo every 18 us
+    at 16 across).  ``lamb_frac``: a yardstick, the share of an oscillation's energy that the
+    merged drop's l = 2 mode loses over the same time at Lamb's rate 5 nu / R^2 with the run's
+    effective viscosity (physical and artificial), 1 - exp(-10 nu t / R^2): what a viscosity of
+    that size makes of an oscillation of the merged drop; a collision shears harder than that mode.
+    None where the kinetic energy never dips."""
+    rows = read_thermo_csv(folder / "thermo.csv")
+    ke = [r["KinEng"] for r in rows]
+    widest = None
+    for i in range(1, len(rows) - 1):
+        if ke[i] < KE_DIP * max(ke[:i]) and ke[i] <= ke[i + 1] and ke[i] < ke[i - 1]:
+            widest = rows[i]
+            break
+    if widest is None:
+        return {"heat_frac": None, "lamb_frac": None, "t_widest_us": None}
+    col = summary["collision"]
+    d_l = col["diameter_large_um"]
+    d_s = col["ratio"] * d_l
+    merged = (d_l**3 + d_s**3) ** (2.0 / 3.0) / (d_l**2 + d_s**2)    # the merged sphere's area over the drops'
+    available = rows[0]["KinEng"] + rows[0]["PotEng"] * (1.0 - merged)
+    nu_um2_per_us = summary["viscosity_mpas"]["effective"] / make_eos("tait").rho0    # mPa s / (pg/um^3)
+    r_merged = 0.5 * (d_l**3 + d_s**3) ** (1.0 / 3.0)
+    t = widest["Time"]
+    return {"heat_frac": widest["c_ie"] / available, "t_widest_us": t,
+            "lamb_frac": 1.0 - math.exp(-10.0 * nu_um2_per_us * t / r_merged**2)}
+
+
 def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_only: bool,
             end_capillary_times: float | None, oh=None, alpha=None, b: float = 0.0) -> dict | None:
     sc = scenario(we, ratio, ppd, end_capillary_times, oh, alpha, b)
@@ -114,6 +151,7 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
             "fragments": s["fragments"], "satellites": s["satellites"], "mach_max": s["mach_max"],
             "oh_physical": (s.get("ohnesorge") or {}).get("physical"),
             "oh_effective": (s.get("ohnesorge") or {}).get("effective"),
+            **heat_budget(folder, s),
             "particles": s["particles"], "t_end_us": s["t_end_us"], "wall_s": m.get("lammps_wall_s"),
             "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "folder": str(folder)}
 
@@ -305,13 +343,22 @@ def _f(v, digits=3):
 
 
 #: the table columns every run has, after its We or B (:func:`_row`)
-ROW_HEAD = "outcome | fragments (satellites) | Mach max in the dumps | Oh water | Oh effective | particles | wall |"
+ROW_HEAD = "outcome | fragments (satellites) | Mach max in the dumps | heat at the widest (Lamb) | Oh of the physical mu | Oh effective | particles | wall |"
+
+
+def _heat(r: dict) -> str:
+    """The heat column: the fraction of the available energy turned into heat by the widest
+    deformation, its time, and Lamb's yardstick (heat_budget)."""
+    if r.get("heat_frac") is None:
+        return "-"
+    return f"{r['heat_frac']:.2f} at {r['t_widest_us']:.0f} us ({r['lamb_frac']:.2f})"
 
 
 def _row(r: dict) -> str:
     """A run's outcome (a stop's reason in brackets) and the columns of ROW_HEAD."""
     out = r["outcome"] + (f" ({r['failed'][:90]})" if r["failed"] else "")
-    return (f"{out} | {r['fragments']} ({r['satellites']}) | {r['mach_max']:.2f} | {_f(r['oh_physical'])} | "
+    return (f"{out} | {r['fragments']} ({r['satellites']}) | {r['mach_max']:.2f} | "
+            f"{_heat(r)} | {_f(r['oh_physical'])} | "
             f"{_f(r['oh_effective'])} | {r['particles']} | {_f(r['wall_s'])} s |")
 
 
@@ -365,7 +412,29 @@ TRIED = [
     "0.1 rho0 it fell to 0.27 rho0, the swollen volumes m/rho upset their neighbours' colour and curvature, "
     "and the run stopped at the Mach limit at 1295 us (|v| 12.2 m/s).  Hence the cavitation density that comes "
     "with the floor (docs/equations.md, \"Tension limit\"): the continuity equation does not lower a density "
-    "below the one where the EOS reaches twice the floor.", ""]
+    "below the one where the EOS reaches twice the floor.", "",
+    "Later on 2026-12-18, why head on at We 46.7 still coalesces: the first 184 us of the study's run (to the "
+    "widest disc) made again with one term after another left out, the heat (the internal energy, KE + IE "
+    "conserved to round-off without surface tension) at 165 us as a share of the energy available (the impact's "
+    "kinetic energy and the surface energy the merging gives up, 47.0 M pg um^2/us^2): the study's run 0.30; "
+    "without any viscosity, physical or artificial, 0.30 all the same; without surface tension 0.46 of the "
+    "kinetic energy (0.44 without viscosity too, 0.43 without artificial stress as well); with the tension "
+    "limited to -3 kPa 0.26, to -1 kPa 0.19 (0.14 without viscosity, and 0.11-0.16 leaving out in turn "
+    "re-initialisation, delta-SPH, artificial stress or shifting).  Water's viscosity, at Lamb's rate for "
+    "the merged drop, would have made 0.05 by then.  The heat sits in the surface: particles with fewer than "
+    "90 neighbours in the support, an eighth of them, held 79 % of it at 92 us, with 2.4 um^2/us^2 each against "
+    "their 1.4 of kinetic energy at the start.  A reading consistent with all of this: where the spreading disc "
+    "stretches its surface, the surface particles' continuity density falls (their kernels miss the liquid "
+    "that the sheet's thinning would bring), the EOS pulls back with up to the tension limit, and the work "
+    "against it becomes heat that re-initialisation, density diffusion and the cavitation density never give "
+    "back, so the heat grows with the tension allowed.  Limiting the tension to -1 kPa (about the Laplace "
+    "pressure 2 sigma / R, a ninth of `auto`'s -11.2 kPa) is no cure: the whole run still coalesces, and single "
+    "surface particles fly off all through it (5 mm from the centre by the end, Mach 0.11).  Also seen: the "
+    "drops' particles mix across the symmetry plane, which the flow never crosses (20 % of each drop's "
+    "particles on the other side of the centre of mass at 92 us, all at the disc's rim, 43 % at the end).  "
+    "So the effective Oh of the tables counts only the artificial viscosity; the scheme's own dissipation "
+    "in a collision is several times water's, the tables' heat column measures it for every run, and it is "
+    "the likeliest reason that no head-on run separates at 16 across.", ""]
 
 
 def report(res: dict) -> str:
@@ -382,10 +451,16 @@ def report(res: dict) -> str:
          "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
          "sqrt(rho d_s^3 / sigma) after the start, by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation (reflexive: the smaller drop's main drop still "
-         "on the side it came from).  Oh = mu / sqrt(rho sigma d_s): water's, and the run's effective one with "
-         "the artificial viscosity alpha h c0 / 10 added (`summary.json`); the oscillating drop of "
-         "validation/capillary/REPORT.md (section 2c) is damped by about half that estimate, so the effective Oh "
-         "counted this way is an upper bound.", "",
+         "on the side it came from).  Oh = mu / sqrt(rho sigma d_s), of the physical viscosity mu the run has "
+         "(water's 1 mPa s, or, with --oh, what the artificial viscosity leaves of the effective mu) and the "
+         "effective one with the artificial viscosity alpha h c0 / 10 added (`summary.json`); the oscillating drop of "
+         "validation/capillary/REPORT.md (section 2c) is damped by about half that estimate, so for a resting drop "
+         "the effective Oh counted this way is an upper bound.  In a collision it is not: the column 'heat at the "
+         "widest' is the internal energy at the drops' widest deformation (the first dip of the kinetic energy) as "
+         "a share of the energy available (the impact's kinetic energy and the surface energy merging gives up), "
+         "and in brackets Lamb's yardstick, what the run's effective viscosity takes from an oscillation of the "
+         "merged drop over the same time (heat_budget); most of the heat appears with no viscosity at all (What "
+         "was tried).", "",
          "Ashgriz & Poo's threshold is for water drops in air with Oh about 0.003; viscosity raises it, so "
          "a run whose effective Oh is several times water's should separate only above it.  A run that stops "
          "(Mach above 0.3) stopped between two dumps: its table row shows its last dumped frame.", "",
@@ -396,7 +471,7 @@ def report(res: dict) -> str:
          "balance of the stretching kinetic energy against the surface energy of the overlap region's ligament).", ""]
     for t in res["thresholds"]:
         L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", "",
-              "| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * 7]
+              "| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * ROW_HEAD.count("|")]
         L += [f"| {r['we']:.3g} | {_f(r['u_rel_mps'])} | " + _row(r) for r in t["runs"]]
         if t["bracket"]:
             lo, hi = t["bracket"]
@@ -411,7 +486,7 @@ def report(res: dict) -> str:
         L += ["![outcomes](figures/headon.png)", ""]
     for t in res.get("offcentre", []):
         L += [f"## Off centre, Delta = {t['ratio']:g}, We = {t['we']:.3g}, {t['ppd']:g} particles across", "",
-              "| B | " + ROW_HEAD, "|---|" + "---|" * 7]
+              "| B | " + ROW_HEAD, "|---|" + "---|" * ROW_HEAD.count("|")]
         L += [f"| {r['b']:.3g} | " + _row(r) for r in t["runs"]]
         if t["bracket"]:
             lo, hi = t["bracket"]
