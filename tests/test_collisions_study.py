@@ -63,6 +63,20 @@ def test_search_brackets_a_boundary_and_says_why_it_stopped():
     assert note.startswith("the first bracket does not hold: B = 0.19 -> coalescence, B = 0.59 -> coalescence")
     lo, hi, note = mod.search(at_boundary(0.37, stop_at=0.39), 0.19, 0.59, 3, above, mid, "B")
     assert note.startswith("the run at B = 0.39 stopped: Mach 0.4") and (lo, hi) == (0.19, 0.59)  # the last that held
+    # a first bracket that both ends separate moves down by half its width, once; then the bisection goes on
+    seen = []
+
+    def recording(at):
+        def rec(x):
+            seen.append(x)
+            return at(x)
+        return rec
+    lo, hi, note = mod.search(recording(at_boundary(0.25)), 0.32, 0.72, 2, above, mid, "B", 1, mod.move_b)
+    assert note is None and seen[:3] == pytest.approx([0.32, 0.72, 0.12]) and (lo, hi) == pytest.approx((0.22, 0.27))
+    # a boundary below B_MIN: the second move reaches B_MIN, there is no room for a third, and the note says so
+    lo, hi, note = mod.search(at_boundary(0.01), 0.32, 0.72, 2, above, mid, "B", 3, mod.move_b)
+    assert note.startswith("the bracket does not hold (moved 2 time(s)): B = 0.05 -> stretching separation")
+    assert mod.move_b(0.3, 0.8, True) == mod.B_MAX and mod.move_b(0.5, mod.B_MAX, True) is None
 
 
 def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():

@@ -21,7 +21,8 @@ at its end, three capillary times sqrt(rho d_s^3 / sigma) after the start.
 
 Off centre, for equal drops at We 20, 40 and 80 (--offcentre-we), it brackets the impact parameter
 B above which the drops separate by stretching, by bisection in B around Ashgriz & Poo's
-stretching boundary, and draws every equal-drop run on a regime map over (We, B) with that
+stretching boundary (a first bracket whose ends both separate, or neither, moved past that end,
+--moves), and draws every equal-drop run on a regime map over (We, B) with that
 boundary.  --parts picks head-on, off-centre or both (default).
 
 Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).  Runs live in
@@ -169,19 +170,37 @@ def first_bracket_b(ratio: float, we: float) -> tuple[float, float]:
     return max(B_MIN, target - B_BRACKET), min(B_MAX, target + B_BRACKET)
 
 
-def search(at, lo: float, hi: float, steps: int, above, middle, what: str) -> tuple[float, float, str | None]:
+def search(at, lo: float, hi: float, steps: int, above, middle, what: str, moves: int = 0,
+           move=None) -> tuple[float, float, str | None]:
     """Bracket a regime boundary in one parameter: ``at(x)`` runs the point x (a row, or None where
     --reuse-only found no run), ``above(row)`` says whether it lies beyond the boundary; [lo, hi]
-    must hold lo below and hi above, and is halved at ``middle(lo, hi)`` ``steps`` times.  A failed
-    run (a numerical stop) or a bracket that does not hold ends the search; the note (None when it
-    succeeded) says which.  ``what``: the parameter's name in the note."""
+    must hold lo below and hi above, and is halved at ``middle(lo, hi)`` ``steps`` times.  Where
+    both ends lie on one side, the bracket moves past that end up to ``moves`` times:
+    ``move(lo, hi, up)`` gives the point beyond hi (up) or below lo (None: no room), and the end it
+    passed becomes the other end.  A failed run (a numerical stop) or a bracket that does not hold
+    ends the search; the note (None when it succeeded) says which.  ``what``: the parameter's name
+    in the note."""
     a, b = at(lo), at(hi)
     if a is None or b is None:
         return lo, hi, "not run (--reuse-only)"
     if a["failed"] or b["failed"]:
         return lo, hi, "a run of the first bracket stopped: " + (a["failed"] or b["failed"])[:160]
+    moved = 0
+    while moved < moves and above(a) == above(b):
+        up = not above(b)
+        x = move(lo, hi, up)
+        if x is None:
+            break
+        r = at(x)
+        if r is None:
+            return lo, hi, "not run (--reuse-only)"
+        if r["failed"]:
+            return lo, hi, f"the run at {what} = {x:.3g} stopped: {r['failed'][:160]}"
+        (lo, a, hi, b) = (hi, b, x, r) if up else (x, r, lo, a)
+        moved += 1
     if above(a) or not above(b):
-        return lo, hi, (f"the first bracket does not hold: {what} = {lo:.3g} -> {a['outcome']}, "
+        return lo, hi, (f"the {'first ' if not moved else ''}bracket does not hold"
+                        f"{f' (moved {moved} time(s))' if moved else ''}: {what} = {lo:.3g} -> {a['outcome']}, "
                         f"{what} = {hi:.3g} -> {b['outcome']}")
     for _ in range(steps):
         mid = middle(lo, hi)
@@ -192,6 +211,15 @@ def search(at, lo: float, hi: float, steps: int, above, middle, what: str) -> tu
             return lo, hi, f"the run at {what} = {mid:.3g} stopped: {r['failed'][:160]}"
         lo, hi = (lo, mid) if above(r) else (mid, hi)
     return lo, hi, None
+
+
+def move_b(lo: float, hi: float, up: bool) -> float | None:
+    """Off centre, the point past a bracket in B that does not hold: B_BRACKET (the first bracket's
+    half-width) beyond hi (up) or below lo, kept within [B_MIN, B_MAX]; None where that end is
+    already at the limit.  ``lo`` and ``hi`` both given so that any bracket's ends can be moved."""
+    if up:
+        return None if hi >= B_MAX else min(B_MAX, hi + B_BRACKET)
+    return None if lo <= B_MIN else max(B_MIN, lo - B_BRACKET)
 
 
 def _recorded(runs: list, run_at):
@@ -220,14 +248,16 @@ def bisect(ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_o
 
 
 def bisect_b(we: float, ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_only: bool,
-             end_capillary_times: float | None, oh=None, alpha=None) -> dict:
+             end_capillary_times: float | None, oh=None, alpha=None, moves: int = 0) -> dict:
     """Off centre at ``we``: bracket the stretching-separation boundary in B, [lo, hi] with lo not
     separating by stretching (coalescing, or separating reflexively) and hi separating by
-    stretching, halved (arithmetically) ``steps`` times (:func:`search`)."""
+    stretching, moved (move_b) up to ``moves`` times where the first bracket does not hold, and
+    halved (arithmetically) ``steps`` times (:func:`search`)."""
     runs = []
     at = _recorded(runs, lambda b: one_run(we, ratio, ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha, b))
     lo, hi, note = search(at, *first_bracket_b(ratio, we), steps,
-                          lambda r: r["outcome"] == "stretching separation", lambda a, b: 0.5 * (a + b), "B")
+                          lambda r: r["outcome"] == "stretching separation", lambda a, b: 0.5 * (a + b), "B",
+                          moves, move_b)
     ok = note is None
     return {"ratio": ratio, "ppd": ppd, "we": we, "ashgriz_poo_b": ashgriz_poo_stretching_b(ratio, we),
             "runs": sorted(runs, key=lambda r: r["b"]),
@@ -468,7 +498,8 @@ def report(res: dict) -> str:
          f"Ashgriz & Poo's threshold divided and multiplied by {BRACKET_FACTOR:g}).  Off centre (equal drops), it brackets the impact "
          "parameter above which they separate by stretching, at fixed We (bisection in B from Ashgriz & Poo's "
          f"stretching boundary B_c -/+ {B_BRACKET:g}, lammps_drops.experiments.ashgriz_poo_stretching_b: their energy "
-         "balance of the stretching kinetic energy against the surface energy of the overlap region's ligament).", ""]
+         "balance of the stretching kinetic energy against the surface energy of the overlap region's ligament; "
+         f"where both ends of that bracket fall on one side, it moves {B_BRACKET:g} past that end, --moves times).", ""]
     for t in res["thresholds"]:
         L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", "",
               "| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * ROW_HEAD.count("|")]
@@ -511,6 +542,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ppd", type=float, nargs="+", default=[16.0], help="particles across the smaller drop")
     p.add_argument("--steps", type=int, default=3, help="bisection steps after the first bracket")
+    p.add_argument("--moves", type=int, default=1, help="off centre: how often a first bracket in B whose ends "
+                   "both separate by stretching (or neither) moves past that end, by half its width, before the "
+                   "search gives up (default 1)")
     p.add_argument("--ranks", type=int, default=2)
     p.add_argument("--ratios", type=float, nargs="+", default=list(RATIOS), help="size ratios d_s/d_l (default 1 0.5)")
     p.add_argument("--tiny", action="store_true", help="8 across, half a capillary time, first brackets only: head on "
@@ -532,6 +566,8 @@ def main(argv=None) -> int:
             args.oh = float(args.oh)
         except ValueError:
             p.error(f"--oh {args.oh!r}: 'water' or a number")
+    if args.steps < 0 or args.moves < 0:
+        p.error(f"--steps {args.steps} / --moves {args.moves}: a count, 0 or more")
     for we in args.offcentre_we:
         if not 0 < we <= 1e4:
             p.error(f"--offcentre-we {we:g}: a Weber number in (0, 1e4]")
@@ -567,7 +603,7 @@ def main(argv=None) -> int:
         for we in off_we:
             log.info("off centre, We %g, %g across: bisection in B", we, ppd)
             res["offcentre"].append(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                             args.oh, args.alpha))
+                                             args.oh, args.alpha, 0 if args.tiny else args.moves))
     res["wall_s"] = time.perf_counter() - t0
     fig_dir = args.out / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
