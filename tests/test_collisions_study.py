@@ -77,6 +77,11 @@ def test_search_brackets_a_boundary_and_says_why_it_stopped():
     lo, hi, note = mod.search(at_boundary(0.01), 0.32, 0.72, 2, above, mid, "B", 3, mod.move_b)
     assert note.startswith("the bracket does not hold (moved 2 time(s)): B = 0.05 -> stretching separation")
     assert mod.move_b(0.3, 0.8, True) == mod.B_MAX and mod.move_b(0.5, mod.B_MAX, True) is None
+    # --reuse-only (at(x) None) past the first bracket: the bracket the finished runs give, no note
+    found = at_boundary(0.37)
+    lo, hi, note = mod.search(lambda x: found(x) if round(x, 9) in (0.19, 0.59, 0.39) else None, 0.19, 0.59, 3,
+                              above, mid, "B")
+    assert note is None and (lo, hi) == pytest.approx((0.19, 0.39))
 
 
 def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():

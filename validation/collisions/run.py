@@ -178,8 +178,9 @@ def search(at, lo: float, hi: float, steps: int, above, middle, what: str, moves
     both ends lie on one side, the bracket moves past that end up to ``moves`` times:
     ``move(lo, hi, up)`` gives the point beyond hi (up) or below lo (None: no room), and the end it
     passed becomes the other end.  A failed run (a numerical stop) or a bracket that does not hold
-    ends the search; the note (None when it succeeded) says which.  ``what``: the parameter's name
-    in the note."""
+    ends the search; the note (None when it succeeded) says which.  A bisection step that
+    --reuse-only finds not run ends it too, with the bracket the finished runs give.  ``what``:
+    the parameter's name in the note."""
     a, b = at(lo), at(hi)
     if a is None or b is None:
         return lo, hi, "not run (--reuse-only)"
@@ -205,8 +206,8 @@ def search(at, lo: float, hi: float, steps: int, above, middle, what: str, moves
     for _ in range(steps):
         mid = middle(lo, hi)
         r = at(mid)
-        if r is None:
-            return lo, hi, "not run (--reuse-only)"
+        if r is None:    # --reuse-only: the bracket the finished runs give
+            return lo, hi, None
         if r["failed"]:
             return lo, hi, f"the run at {what} = {mid:.3g} stopped: {r['failed'][:160]}"
         lo, hi = (lo, mid) if above(r) else (mid, hi)
@@ -464,7 +465,21 @@ TRIED = [
     "particles on the other side of the centre of mass at 92 us, all at the disc's rim, 43 % at the end).  "
     "So the effective Oh of the tables counts only the artificial viscosity; the scheme's own dissipation "
     "in a collision is several times water's, the tables' heat column measures it for every run, and it is "
-    "the likeliest reason that no head-on run separates at 16 across.", ""]
+    "the likeliest reason that no head-on run separates at 16 across.  The same collision's first 320 us at 24 "
+    "across (14,306 particles, the effective Oh the same, less of it artificial): heat 0.23 of the available "
+    "energy at 165 us (0.30 at 16 across) and 0.32 at 294 us (0.37): it falls with resolution, but more slowly than "
+    "the surface layer's share of the particles (1/ppd would give 0.20 and 0.25), so 32 and 48 across alone are "
+    "unlikely to bring it near water's 0.05.  Which term makes it, at 16 across without surface tension "
+    "(KE + IE conserved to round-off, the heat a share of the kinetic energy): the pressure and delta-SPH alone "
+    "(no viscosity, artificial stress, tension limit, re-initialisation or shifting) 0.45 at 165 us, and adding "
+    "any one of re-initialisation, shifting or the tension limit back 0.42-0.45; delta 0.05 or 0.2 instead of "
+    "0.1: 0.45 and 0.41; c0 80 m/s instead of 40 (alpha 0.001 to keep the Oh): 0.45; the artificial viscosity "
+    "without the physical one: 0.47; without delta-SPH the pressure alone is unstable (the kinetic energy grew "
+    "32 % by 74 us).  So the heat is neither acoustic (it does not fall with the Mach number) nor any one "
+    "term's: the flow drives the particles' own arrangement, at the particle scale, at a rate the "
+    "damping does not set (with less delta the density fluctuations grew until they carried the same heat, "
+    "0.90-1.08 rho0 against 0.98-1.01).  What would bring it down (a consistent, higher-order pressure "
+    "gradient, a Riemann-type dissipation that vanishes in smooth flow, or resolution) was not tried.", ""]
 
 
 def report(res: dict) -> str:
