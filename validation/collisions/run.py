@@ -479,7 +479,12 @@ TRIED = [
     "term's: the flow drives the particles' own arrangement, at the particle scale, at a rate the "
     "damping does not set (with less delta the density fluctuations grew until they carried the same heat, "
     "0.90-1.08 rho0 against 0.98-1.01).  What would bring it down (a consistent, higher-order pressure "
-    "gradient, a Riemann-type dissipation that vanishes in smooth flow, or resolution) was not tried.", ""]
+    "gradient, a Riemann-type dissipation that vanishes in smooth flow, or resolution) was not tried.", "",
+    "Later on 2026-12-18, off centre the drops separate by stretching at lower B than Ashgriz & Poo: at We 20 "
+    "and 40 the whole bracket lies below their boundary, at We 80 it ends at it.  Whether the tension limit breaks the ligament too early: the study's We 40, "
+    "B 0.291 run made again without it (no floor, no cavitation density) also separated by stretching (two main "
+    "drops and a satellite in its last dump, 918 us) before it stopped at the Mach limit at 975 us (|v| 12.1 m/s, "
+    "the ligament's runaway of the first paragraph).  So the limit is not what makes these drops separate.", ""]
 
 
 def report(res: dict) -> str:
@@ -627,7 +632,10 @@ def main(argv=None) -> int:
     res["map"] = bool(res["offcentre"]) or any(t["ratio"] == 1.0 for t in res["thresholds"])
     if res["map"]:
         figure_map(res, fig_dir / "regime-map.png")
-    # one snapshot sequence per outcome seen (the finest resolution's), and of a run that stopped, up to its stop
+    # one snapshot sequence per outcome seen (the finest resolution's), and of a run that stopped, up to its stop;
+    # those an earlier report showed go, so that figures/ holds only what this report names
+    for old in fig_dir.glob("*-snapshots.png"):
+        old.unlink()
     res["snapshots"] = []
     for outcome in ("coalescence", "reflexive separation", "stretching separation", "disintegration", "failed"):
         for t in reversed(res["thresholds"] + res["offcentre"]):
