@@ -374,7 +374,8 @@ def _f(v, digits=3):
 
 
 #: the table columns every run has, after its We or B (:func:`_row`)
-ROW_HEAD = "outcome | fragments (satellites) | Mach max in the dumps | heat at the widest (Lamb) | Oh of the physical mu | Oh effective | particles | wall |"
+ROW_HEAD = ("outcome | fragments (satellites) | Mach max in the dumps | heat at the widest (Lamb) | "
+            "Oh of the physical mu | Oh effective | particles | wall |")
 
 
 def _heat(r: dict) -> str:
@@ -454,15 +455,15 @@ TRIED = [
     "re-initialisation, delta-SPH, artificial stress or shifting).  Water's viscosity, at Lamb's rate for "
     "the merged drop, would have made 0.05 by then.  The heat sits in the surface: particles with fewer than "
     "90 neighbours in the support, an eighth of them, held 79 % of it at 92 us, with 2.4 um^2/us^2 each against "
-    "their 1.4 of kinetic energy at the start.  A reading consistent with all of this: where the spreading disc "
-    "stretches its surface, the surface particles' continuity density falls (their kernels miss the liquid "
-    "that the sheet's thinning would bring), the EOS pulls back with up to the tension limit, and the work "
-    "against it becomes heat that re-initialisation, density diffusion and the cavitation density never give "
-    "back, so the heat grows with the tension allowed.  Limiting the tension to -1 kPa (about the Laplace "
+    "their 1.4 of kinetic energy at the start.  It grows with the tension the EOS allows, but it is there "
+    "without any surface tension or limit too (below); a first guess, that a stretching surface's particles "
+    "see their continuity density fall and pull back, does not hold for a linear velocity field (a half "
+    "kernel's moments give -rho div v / 2, zero in an incompressible flow).  Limiting the tension to -1 kPa (about the Laplace "
     "pressure 2 sigma / R, a ninth of `auto`'s -11.2 kPa) is no cure: the whole run still coalesces, and single "
     "surface particles fly off all through it (5 mm from the centre by the end, Mach 0.11).  Also seen: the "
     "drops' particles mix across the symmetry plane, which the flow never crosses (20 % of each drop's "
-    "particles on the other side of the centre of mass at 92 us, all at the disc's rim, 43 % at the end).  "
+    "particles on the other side of the centre of mass at 92 us, most in the disc's outer half, 136-246 um "
+    "from the axis of its 258, 43 % at the end).  "
     "So the effective Oh of the tables counts only the artificial viscosity; the scheme's own dissipation "
     "in a collision is several times water's, the tables' heat column measures it for every run, and it is "
     "the likeliest reason that no head-on run separates at 16 across.  The same collision's first 320 us at 24 "
@@ -481,7 +482,8 @@ TRIED = [
     "0.90-1.08 rho0 against 0.98-1.01).  What would bring it down (a consistent, higher-order pressure "
     "gradient, a Riemann-type dissipation that vanishes in smooth flow, or resolution) was not tried.", "",
     "Later on 2026-12-18, off centre the drops separate by stretching at lower B than Ashgriz & Poo: at We 20 "
-    "and 40 the whole bracket lies below their boundary, at We 80 it ends at it.  Whether the tension limit breaks the ligament too early: the study's We 40, "
+    "and 40 the whole bracket lies below their boundary, at We 80 it ends at it.  Whether the tension limit "
+    "breaks the ligament too early: the study's We 40, "
     "B 0.291 run made again without it (no floor, no cavitation density) also separated by stretching (two main "
     "drops and a satellite in its last dump, 918 us) before it stopped at the Mach limit at 975 us (|v| 12.1 m/s, "
     "the ligament's runaway of the first paragraph).  So the limit is not what makes these drops separate.", ""]
