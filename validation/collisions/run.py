@@ -479,7 +479,12 @@ TRIED = [
     "32 % by 74 us).  So the heat is neither acoustic (it does not fall with the Mach number) nor any one "
     "term's: the flow drives the particles' own arrangement, at the particle scale, at a rate the "
     "damping does not set (with less delta the density fluctuations grew until they carried the same heat, "
-    "0.90-1.08 rho0 against 0.98-1.01).  What would bring it down (a consistent, higher-order pressure "
+    "0.90-1.08 rho0 against 0.98-1.01).  The same two drops moving together at 1.67 m/s make no heat (0.000 of "
+    "the KE at 165 us); at half the impact speed the heat is 0.26 of the KE at 165 us and 0.44 at 349 us, "
+    "at the same deformation (U t) as the full speed's 0.45 at 165 us: the heat is a fixed share of the "
+    "kinetic energy at a given deformation, whatever the speed, where a viscosity's share would double at half "
+    "the speed; the scheme dissipates like a granular or plastic medium, not like a viscous liquid.  "
+    "What would bring it down (a consistent, higher-order pressure "
     "gradient, a Riemann-type dissipation that vanishes in smooth flow, or resolution) was not tried.", "",
     "Later on 2026-12-18, off centre the drops separate by stretching at lower B than Ashgriz & Poo: at We 20 "
     "and 40 the whole bracket lies below their boundary, at We 80 it ends at it.  Whether the tension limit "
