@@ -116,11 +116,12 @@ def heat_budget(folder: Path, summary: dict) -> dict:
     None where the kinetic energy never dips."""
     rows = read_thermo_csv(folder / "thermo.csv")
     ke = [r["KinEng"] for r in rows]
-    widest = None
+    widest, largest = None, ke[0]
     for i in range(1, len(rows) - 1):
-        if ke[i] < KE_DIP * max(ke[:i]) and ke[i] <= ke[i + 1] and ke[i] < ke[i - 1]:
+        if ke[i] < KE_DIP * largest and ke[i] <= ke[i + 1] and ke[i] < ke[i - 1]:
             widest = rows[i]
             break
+        largest = max(largest, ke[i])
     if widest is None:
         return {"heat_frac": None, "lamb_frac": None, "t_widest_us": None}
     col = summary["collision"]
