@@ -114,3 +114,45 @@ def test_heat_budget_reads_the_heat_at_the_first_real_dip_of_the_kinetic_energy(
     assert h["lamb_frac"] == pytest.approx(1.0 - math.exp(-10.0 * 1.0 * 50.0 / r_merged**2), rel=1e-12)
     write_thermo_csv(tmp_path / "thermo.csv", [dict(r, KinEng=10.0 + i) for i, r in enumerate(rows)])
     assert mod.heat_budget(tmp_path, summary)["heat_frac"] is None
+
+
+def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_went(tmp_path):
+    """The check on constructed outcomes: a 16-across bracket [0.19, 0.29] in B rerun at 24 across
+    where the boundary has moved to 0.33 says 'above' (both ends coalesce), at 0.24 'within',
+    at 0.1 'below'; an end that stopped or was not run leaves it unknown unless the other end alone
+    says where it went (an upper end that no longer separates); head on, the ends are
+    Weber numbers and the test is any separation."""
+    mod = load_study("collisions")
+    t = {"ratio": 1.0, "we": 40.0, "ppd": 16.0, "bracket": [0.19, 0.29], "threshold_b": 0.24,
+         "runs": [{"b": 0.19, "outcome": "coalescence"}, {"b": 0.29, "outcome": "stretching separation"}]}
+    calls = []
+
+    def fake(boundary, failed_at=None):
+        def run(we, ratio, ppd, work, ranks, reuse_only, end, oh, alpha, b=0.0):
+            calls.append((we, ppd, b))
+            x = b if b else we
+            if failed_at is not None and x == failed_at:
+                return {"failed": "Mach 0.31", "outcome": "failed", "separated": None}
+            sep = x > boundary
+            out = ("stretching separation" if b else "reflexive separation") if sep else "coalescence"
+            return {"failed": None, "outcome": out, "separated": sep}
+        return run
+
+    args = (24.0, tmp_path, 1, True, None, "water", 0.005)
+    for boundary, verdict in ((0.33, "above"), (0.24, "within"), (0.1, "below")):
+        c = mod.check_resolution(t, *args, run=fake(boundary))
+        assert c["verdict"] == verdict and c["ppd"] == 24.0 and c["coarse_ppd"] == 16.0
+    assert calls[:2] == [(40.0, 24.0, 0.19), (40.0, 24.0, 0.29)]
+    assert [e["coarse"]["outcome"] for e in c["ends"]] == ["coalescence", "stretching separation"]
+    assert mod.check_resolution(t, *args, run=fake(0.24, failed_at=0.29))["verdict"] == "not all run"
+    assert mod.check_resolution(t, *args, run=lambda *a, **k: None)["verdict"] == "not all run"
+    assert mod.resolution_verdict(True, False) == "inverted"
+    assert mod.resolution_verdict(None, False) == "above, upper end only"   # one end alone, where it says something
+    assert mod.resolution_verdict(True, None) == "below, lower end only"
+    assert mod.resolution_verdict(None, True) == mod.resolution_verdict(False, None) == "not all run"
+    assert mod.check_resolution(dict(t, bracket=None), *args, run=fake(0.24)) is None
+    head = {"ratio": 1.0, "ppd": 16.0, "bracket": [18.7, 29.6], "threshold_we": 23.5,
+            "runs": [{"we": 18.7, "outcome": "coalescence"}, {"we": 29.6, "outcome": "reflexive separation"}]}
+    assert mod.check_resolution(head, *args, run=fake(35.0))["verdict"] == "above"
+    assert set(mod.VERDICT_WORDS) == {"within", "above", "below", "inverted", "above, upper end only",
+                                      "below, lower end only", "not all run"}

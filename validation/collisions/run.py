@@ -7,6 +7,7 @@ and the off-centre stretching-separation boundary.
     python validation/collisions/run.py --tiny           # minutes: checks the study runs, not its physics
     python validation/collisions/run.py --ppd 32 --oh water --alpha 0.01   # at water's Oh, numerical viscosity counted
     python validation/collisions/run.py --parts offcentre --offcentre-we 40   # one stretching boundary
+    python validation/collisions/run.py --ppd 16 --check-ppd 24   # each bracket's ends again at 24 across
 
 For each size ratio Delta = d_s/d_l the study brackets the Weber number We = rho U^2 d_s / sigma
 at which a head-on collision of two water drops stops coalescing and separates, by bisection
@@ -264,6 +265,57 @@ def bisect_b(we: float, ratio: float, ppd: float, steps: int, work: Path, ranks:
     return {"ratio": ratio, "ppd": ppd, "we": we, "ashgriz_poo_b": ashgriz_poo_stretching_b(ratio, we),
             "runs": sorted(runs, key=lambda r: r["b"]),
             "bracket": [lo, hi] if ok else None, "threshold_b": 0.5 * (lo + hi) if ok else None, "note": note}
+
+
+#: where a threshold lies at a finer resolution, given its coarser bracket's ends run there
+#: (resolution_verdict), in the report's words
+VERDICT_WORDS = {"within": "still between the two ends", "above": "above the upper end: it moved up",
+                 "below": "below the lower end: it moved down",
+                 "inverted": "the ends swapped outcomes, so no one boundary lies between them",
+                 "above, upper end only": "above the upper end, which no longer separates (the lower end not run: "
+                                          "it would not separate either where the outcome is monotonic in the parameter)",
+                 "below, lower end only": "below the lower end, which now separates (the upper end not run: it "
+                                          "would separate too where the outcome is monotonic in the parameter)",
+                 "not all run": "not known: an end was not run (or stopped)"}
+
+
+def resolution_verdict(lo_separates: bool | None, hi_separates: bool | None) -> str:
+    """Where a threshold lies at a finer resolution, from the outcomes there of the two ends of its
+    bracket at the coarser one (lower end: did not separate, upper end: separated): True where
+    that end separates at the finer resolution, False where not, None where it was not run or
+    stopped.  One of VERDICT_WORDS's keys; with one end known, what that end alone says."""
+    if lo_separates is None and hi_separates is False:
+        return "above, upper end only"
+    if hi_separates is None and lo_separates is True:
+        return "below, lower end only"
+    if lo_separates is None or hi_separates is None:
+        return "not all run"
+    if hi_separates:
+        return "below" if lo_separates else "within"
+    return "inverted" if lo_separates else "above"
+
+
+def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bool,
+                     end_capillary_times: float | None, oh=None, alpha=None, run=None) -> dict | None:
+    """The bracket of one threshold (a :func:`bisect` or :func:`bisect_b` result) checked at ``ppd``:
+    its two ends run again at that resolution, and where the threshold lies there
+    (:func:`resolution_verdict`).  None where ``t`` has no bracket.  ``run`` stands in for one_run
+    (tests)."""
+    if not t["bracket"]:
+        return None
+    run = run or one_run
+    offcentre = "threshold_b" in t
+    coarse = {(r["b"] if offcentre else r["we"]): r for r in t["runs"]}
+    ends = []
+    for x in t["bracket"]:
+        r = (run(t["we"], t["ratio"], ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha, x) if offcentre
+             else run(x, t["ratio"], ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha))
+        seps = None
+        if r is not None and not r["failed"]:
+            seps = r["outcome"] == "stretching separation" if offcentre else bool(r["separated"])
+        ends.append({"x": x, "coarse": coarse.get(x), "fine": r, "separates": seps})
+    return {"ratio": t["ratio"], "we": t.get("we"), "offcentre": offcentre, "ppd": ppd, "coarse_ppd": t["ppd"],
+            "ends": ends, "verdict": resolution_verdict(ends[0]["separates"], ends[1]["separates"])}
 
 
 # ----------------------------------------------------------------------------- report
@@ -558,6 +610,16 @@ def report(res: dict) -> str:
         else:
             L += ["", f"- No boundary: {t['note']}.  Ashgriz & Poo: B = {t['ashgriz_poo_b']:.3g}."]
         L.append("")
+    for c in res.get("checks", []):
+        what = (f"off centre, We = {c['we']:.3g}, B" if c["offcentre"] else f"head on, Delta = {c['ratio']:g}, We")
+        L += [f"## Resolution check: {what} at the ends of the {c['coarse_ppd']:g}-across bracket, {c['ppd']:g} across", "",
+              f"| {'B' if c['offcentre'] else 'We'} | outcome at {c['coarse_ppd']:g} across | at {c['ppd']:g}: " + ROW_HEAD,
+              "|---|---|" + "---|" * ROW_HEAD.count("|")]
+        for e in c["ends"]:
+            coarse = e["coarse"]["outcome"] if e["coarse"] else "-"
+            fine = _row(e["fine"]) if e["fine"] else "not run |" + " |" * (ROW_HEAD.count("|") - 1)
+            L.append(f"| {e['x']:.3g} | {coarse} | {fine}")
+        L += ["", f"- At {c['ppd']:g} across the threshold is {VERDICT_WORDS[c['verdict']]}.", ""]
     if res.get("map"):
         L += ["![regime map](figures/regime-map.png)", ""]
     for name in res.get("snapshots", []):
@@ -581,6 +643,9 @@ def main(argv=None) -> int:
                    "boundaries, or both (default)")
     p.add_argument("--offcentre-we", type=float, nargs="+", default=list(OFFCENTRE_WE),
                    help="Weber numbers of the off-centre boundaries (equal drops; default 20 40 80)")
+    p.add_argument("--check-ppd", type=float, nargs="+", default=[], help="resolution check: the two ends of every "
+                   "bracket found run again at each of these resolutions (particles across), and where the "
+                   "threshold lies there (default none)")
     p.add_argument("--reuse-only", action="store_true", help="run nothing; report the finished runs")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-study")
     p.add_argument("--out", type=Path, default=HERE)
@@ -603,9 +668,10 @@ def main(argv=None) -> int:
     logging.getLogger("MDAnalysis").setLevel(logging.ERROR)
     t0 = time.perf_counter()
     if args.tiny:
-        ppds, steps, end, ratios, off_we = [8.0], 0, 0.5, (1.0,), (OFFCENTRE_WE[1],)
+        ppds, steps, end, ratios, off_we, check_ppds = [8.0], 0, 0.5, (1.0,), (OFFCENTRE_WE[1],), []
     else:
         ppds, steps, end, ratios, off_we = args.ppd, args.steps, None, tuple(args.ratios), tuple(args.offcentre_we)
+        check_ppds = args.check_ppd
     ratios = ratios if "headon" in args.parts else ()
     off_we = off_we if "offcentre" in args.parts else ()
     res = {"args": " ".join(argv if argv is not None else sys.argv[1:]), "date": time.strftime("%Y-%m-%d"),
@@ -615,7 +681,7 @@ def main(argv=None) -> int:
     # so the top of each first bracket (head on) and each off-centre We is where a too small --oh is refused
     checks = [(ratio, first_bracket(ratio)[1], 0.0) for ratio in ratios] + [(1.0, we, first_bracket_b(1.0, we)[1])
                                                                           for we in off_we]
-    for ppd in ppds:
+    for ppd in ppds + check_ppds:
         for ratio, we, b in checks:
             try:
                 scenario(we, ratio, ppd, end, args.oh, args.alpha, b)
@@ -632,6 +698,13 @@ def main(argv=None) -> int:
             log.info("off centre, We %g, %g across: bisection in B", we, ppd)
             res["offcentre"].append(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, end,
                                              args.oh, args.alpha, 0 if args.tiny else args.moves))
+    res["checks"] = []
+    for ppd in check_ppds:
+        for t in res["thresholds"] + res["offcentre"]:
+            if t["ppd"] != ppd and t["bracket"]:
+                log.info("resolution check at %g across of the %g-across bracket %s", ppd, t["ppd"], t["bracket"])
+                res["checks"].append(check_resolution(t, ppd, args.work, args.ranks, args.reuse_only, end,
+                                                      args.oh, args.alpha))
     res["wall_s"] = time.perf_counter() - t0
     fig_dir = args.out / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
