@@ -120,7 +120,8 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     """The check on constructed outcomes: a 16-across bracket [0.19, 0.29] in B rerun at 24 across
     where the boundary has moved to 0.33 says 'above' (both ends coalesce), at 0.24 'within',
     at 0.1 'below'; an end that stopped or was not run leaves it unknown unless the other end alone
-    says where it went (an upper end that no longer separates); head on, the ends are
+    says where it went (an upper end that no longer separates); an end that changed sides walks
+    on through the coarse runs' parameters to a bracket at the finer resolution; head on, the ends are
     Weber numbers and the test is any separation."""
     mod = load_study("collisions")
     t = {"ratio": 1.0, "we": 40.0, "ppd": 16.0, "bracket": [0.19, 0.29], "threshold_b": 0.24,
@@ -151,6 +152,26 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     assert mod.resolution_verdict(True, None) == "below, lower end only"
     assert mod.resolution_verdict(None, True) == mod.resolution_verdict(False, None) == "not all run"
     assert mod.check_resolution(dict(t, bracket=None), *args, run=fake(0.24)) is None
+    # where an end changed sides, the coarse runs' parameters beyond it, nearest first, until one is across
+    walk = dict(t, runs=t["runs"] + [{"b": 0.39, "outcome": "stretching separation"},
+                                     {"b": 0.59, "outcome": "stretching separation"}])
+    calls.clear()
+    c = mod.check_resolution(walk, *args, run=fake(0.45))
+    assert c["verdict"] == "above" and c["fine_bracket"] == [0.39, 0.59]
+    assert [b for _, _, b in calls] == [0.19, 0.29, 0.39, 0.59]
+    assert [e["x"] for e in c["ends"]] == [0.19, 0.29, 0.39, 0.59]
+    assert mod.check_resolution(walk, *args, run=fake(0.33))["fine_bracket"] == [0.29, 0.39]
+    assert mod.check_resolution(walk, *args, run=fake(0.24))["fine_bracket"] == [0.19, 0.29]
+    assert mod.check_resolution(walk, *args, run=fake(0.7))["fine_bracket"] is None   # nothing above 0.59
+    assert mod.check_resolution(walk, *args, run=fake(0.1))["fine_bracket"] is None   # nothing below 0.19
+    below = dict(walk, runs=walk["runs"] + [{"b": 0.09, "outcome": "coalescence"}])
+    assert mod.check_resolution(below, *args, run=fake(0.1))["fine_bracket"] == [0.09, 0.19]
+
+    def inverted(we, ratio, ppd, work, ranks, reuse_only, end, oh, alpha, b=0.0):
+        sep = b in (0.19, 0.59)   # no one boundary: the lower end separates, the upper does not
+        return {"failed": None, "outcome": "stretching separation" if sep else "coalescence", "separated": sep}
+    c = mod.check_resolution(walk, *args, run=inverted)
+    assert c["verdict"] == "inverted" and c["fine_bracket"] is None and len(c["ends"]) == 2   # and no walk
     head = {"ratio": 1.0, "ppd": 16.0, "bracket": [18.7, 29.6], "threshold_we": 23.5,
             "runs": [{"we": 18.7, "outcome": "coalescence"}, {"we": 29.6, "outcome": "reflexive separation"}]}
     assert mod.check_resolution(head, *args, run=fake(35.0))["verdict"] == "above"

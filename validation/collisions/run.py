@@ -299,23 +299,38 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
                      end_capillary_times: float | None, oh=None, alpha=None, run=None) -> dict | None:
     """The bracket of one threshold (a :func:`bisect` or :func:`bisect_b` result) checked at ``ppd``:
     its two ends run again at that resolution, and where the threshold lies there
-    (:func:`resolution_verdict`).  None where ``t`` has no bracket.  ``run`` stands in for one_run
-    (tests)."""
+    (:func:`resolution_verdict`).  Where an end has changed sides, the coarse runs' other
+    parameters beyond it are run at ``ppd`` in turn (nearest first) until one lies on the other
+    side, which gives a bracket at ``ppd`` (``fine_bracket``; None where none is found, or a run
+    is missing or stopped).  None where ``t`` has no bracket.  ``run`` stands in for one_run (tests)."""
     if not t["bracket"]:
         return None
     run = run or one_run
     offcentre = "threshold_b" in t
     coarse = {(r["b"] if offcentre else r["we"]): r for r in t["runs"]}
-    ends = []
-    for x in t["bracket"]:
-        r = (run(t["we"], t["ratio"], ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha, x) if offcentre
-             else run(x, t["ratio"], ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha))
-        seps = None
-        if r is not None and not r["failed"]:
-            seps = r["outcome"] == "stretching separation" if offcentre else bool(r["separated"])
-        ends.append({"x": x, "coarse": coarse.get(x), "fine": r, "separates": seps})
+    made = {}
+
+    def separates(x):
+        if x not in made:
+            r = (run(t["we"], t["ratio"], ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha, x) if offcentre
+                 else run(x, t["ratio"], ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha))
+            seps = None
+            if r is not None and not r["failed"]:
+                seps = r["outcome"] == "stretching separation" if offcentre else bool(r["separated"])
+            made[x] = {"x": x, "coarse": coarse.get(x), "fine": r, "separates": seps}
+        return made[x]["separates"]
+
+    lo, hi = t["bracket"]
+    verdict = resolution_verdict(separates(lo), separates(hi))
+    if verdict.startswith("above"):    # moved up: the next coarse point above, until one separates
+        while separates(hi) is False and any(x > hi for x in coarse):
+            lo, hi = hi, min(x for x in coarse if x > hi)
+    elif verdict.startswith("below"):    # moved down: the next one below, until one does not
+        while separates(lo) is True and any(x < lo for x in coarse):
+            lo, hi = max(x for x in coarse if x < lo), lo
+    fine = [lo, hi] if verdict != "inverted" and separates(lo) is False and separates(hi) is True else None
     return {"ratio": t["ratio"], "we": t.get("we"), "offcentre": offcentre, "ppd": ppd, "coarse_ppd": t["ppd"],
-            "ends": ends, "verdict": resolution_verdict(ends[0]["separates"], ends[1]["separates"])}
+            "ends": [made[x] for x in sorted(made)], "verdict": verdict, "fine_bracket": fine}
 
 
 # ----------------------------------------------------------------------------- report
@@ -406,6 +421,21 @@ def figure_map(res: dict, path: Path) -> None:
             ax.plot(xs, ys, "-", color="0.3", lw=3, alpha=0.5,
                     label=f"our bracket ({t['ppd']:g} across)" if key not in seen else None)
             seen.add(key)
+    # the resolution check's runs, hollow, a little to the right of the bracket's end they repeat
+    for c in (c for c in res.get("checks", []) if c["ratio"] == 1.0):
+        for e in c["ends"]:
+            r = e["fine"]
+            if r is None:
+                continue
+            m, col = MARKER[r["outcome"]]
+            if r["outcome"] not in seen:  # an outcome only the check has: its legend entry, filled
+                ax.plot([], [], m, color=col, ms=8, label=LABEL.get(r["outcome"], r["outcome"]))
+                seen.add(r["outcome"])
+            key = f"check{c['ppd']}"
+            ax.plot((c["we"] if c["offcentre"] else e["x"]) * 1.06, e["x"] if c["offcentre"] else 0.0, m, ms=9,
+                    mfc="none", mec=col, mew=1.5,
+                    label=f"hollow: a bracket's end again at {c['ppd']:g} across" if key not in seen else None)
+            seen.add(key)
     bs = [0.08 + 0.9 * k / 200 for k in range(201)]
     ax.plot([ashgriz_poo_stretching_we(1.0, b) for b in bs], bs, "k--", lw=1.5,
             label="Ashgriz & Poo (1990): stretching separation above")
@@ -413,7 +443,9 @@ def figure_map(res: dict, path: Path) -> None:
             label="Ashgriz & Poo: head-on reflexive threshold")
     ax.set(xlabel="We = rho U^2 d_s / sigma", ylabel="impact parameter B", ylim=(-0.05, 1.0),
            title="Equal 300 um water drops: outcome over (We, B)\n"
-                 f"({', '.join(f'{p:g}' for p in ppds)} particles across; Ashgriz & Poo at Oh ~ 0.003)")
+                 f"({', '.join(f'{p:g}' for p in ppds)} particles across"
+                 + "".join(sorted({f", hollow {c['ppd']:g}" for c in res.get("checks", [])}))
+                 + "; Ashgriz & Poo at Oh ~ 0.003)")
     wes = [r["we"] for t in groups for r in t["runs"]]
     _we_axis(ax, min([5.0] + [0.8 * w for w in wes]), max([200.0] + [1.25 * w for w in wes]))
     ax.legend(fontsize=7, loc="upper right")
@@ -619,7 +651,13 @@ def report(res: dict) -> str:
             coarse = e["coarse"]["outcome"] if e["coarse"] else "-"
             fine = _row(e["fine"]) if e["fine"] else "not run |" + " |" * (ROW_HEAD.count("|") - 1)
             L.append(f"| {e['x']:.3g} | {coarse} | {fine}")
-        L += ["", f"- At {c['ppd']:g} across the threshold is {VERDICT_WORDS[c['verdict']]}.", ""]
+        L += ["", f"- At {c['ppd']:g} across the threshold is {VERDICT_WORDS[c['verdict']]}."]
+        if c.get("fine_bracket") and c["verdict"] != "within":
+            flo, fhi = c["fine_bracket"]
+            name = "B" if c["offcentre"] else "We"
+            L.append(f"- The {c['coarse_ppd']:g}-across runs' parameters rerun at {c['ppd']:g} across bracket it between "
+                     f"{name} = {flo:.3g} and {fhi:.3g} there.")
+        L.append("")
     if res.get("map"):
         L += ["![regime map](figures/regime-map.png)", ""]
     for name in res.get("snapshots", []):
