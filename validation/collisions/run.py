@@ -576,7 +576,35 @@ TRIED = [
     "breaks the ligament too early: the study's We 40, "
     "B 0.291 run made again without it (no floor, no cavitation density) also separated by stretching (two main "
     "drops and a satellite in its last dump, 918 us) before it stopped at the Mach limit at 975 us (|v| 12.1 m/s, "
-    "the ligament's runaway of the first paragraph).  So the limit is not what makes these drops separate.", ""]
+    "the ligament's runaway of the first paragraph).  So the limit is not what makes these drops separate.", "",
+    "Later on 2026-12-18 (a second session), the head-on heat's source, on the same 184-us window at 16 across "
+    "(heat as a share of the kinetic energy at the start, 38.9 M pg um^2/us^2, where the runs have no surface "
+    "tension; the density fluctuations' elastic energy, c0^2 (rho - rho0)^2 / 2 per unit mass, is 0.002 of it, "
+    "so the internal energy is heat).  A corrected divergence (a plugin prototype, not kept): the continuity "
+    "equation's kernel gradient multiplied by L_i = B_i^-1, B_i = -(1/rho_i) sum_j m_j F_ij r_ij r_ij^T (the "
+    "identity in a full ordered support, I/2 at a flat free surface; in these drops half the particles start "
+    "with its smallest eigenvalue below 0.75), with the pressure force that conserves energy with it, -sum_j m_i "
+    "m_j (P_i/rho_i^2 L_i + P_j/rho_j^2 L_j) grad_i W_ij (linear momentum pair by pair, and angular momentum, "
+    "since L_i is a function of B_i), B_i's eigenvalues raised to a floor before inverting.  With the pressure "
+    "and delta-SPH alone it cut the heat at 18 and 74 us from 0.034 and 0.222 to 0.016 and 0.083; with the "
+    "floor at 0.5, 0.6, 0.7 and 0.8, to 0.131, 0.150, 0.180 and 0.188 at 74 us; at 0.9 (the surface "
+    "particles left uncorrected) not at all (0.034 at 18 us), nor when L_i is one over B_i's mean eigenvalue, "
+    "which keeps the force central (0.035).  So the heat is made where the support is anisotropic, at and near "
+    "the surface, where the discrete divergence of a divergence-free flow is not zero.  But every corrected "
+    "run of that kind stopped at the Mach limit, between 75 us (no floor) and 144 us (floor 0.8), with half "
+    "the time step too (110 us): the first fast particles sat at the rim of the spreading disc with 40-50 "
+    "neighbours, their density rising to 1.19 rho0.  With the rest of the scheme (artificial stress, "
+    "shifting, re-initialisation, tension limit, viscosity; no surface tension) the floor-0.5 correction ran "
+    "through the window: 0.37 at 165 us against 0.455, but KE + IE rose by 1.5 % by then (with no floor by 7 %, "
+    "and 10 % by 184 us) "
+    "where the uncorrected scheme keeps it to round-off, since the shift and the re-initialisation change "
+    "positions and densities outside the corrected pairing; with surface tension as well, 0.359 of the "
+    "kinetic energy against 0.365.  The particles' pairing is not the source: with the pressure and "
+    "delta-SPH alone 2,311 of the 4,218 particles had a neighbour within half a spacing at 184 us (813 within "
+    "5 um), with shifting 330 (18), and the heat was the same (0.45 and 0.42).  XSPH (the scheme's "
+    "numerics.xsph, in both engines) lowers it: the study's run with eps 0.5 and 1.0 made 0.265 and 0.234 of "
+    "the available energy at 165 us against 0.30, about what 24 across does (0.23); without surface tension "
+    "eps 0.5 gives 0.425 against 0.455.  None of it is in the tables' runs.", ""]
 
 
 def report(res: dict) -> str:
@@ -611,7 +639,10 @@ def report(res: dict) -> str:
          "parameter above which they separate by stretching, at fixed We (bisection in B from Ashgriz & Poo's "
          f"stretching boundary B_c -/+ {B_BRACKET:g}, lammps_drops.experiments.ashgriz_poo_stretching_b: their energy "
          "balance of the stretching kinetic energy against the surface energy of the overlap region's ligament; "
-         f"where both ends of that bracket fall on one side, it moves {B_BRACKET:g} past that end, --moves times).", ""]
+         f"where both ends of that bracket fall on one side, it moves {B_BRACKET:g} past that end, --moves times).  "
+         "A resolution check (--check-ppd) runs a bracket's two ends again at a finer resolution and, where an end "
+         "has changed sides there, the coarser runs' parameters beyond it in turn, nearest first, until one lies "
+         "on the other side.", ""]
     for t in res["thresholds"]:
         L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", "",
               "| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * ROW_HEAD.count("|")]
@@ -683,7 +714,8 @@ def main(argv=None) -> int:
                    help="Weber numbers of the off-centre boundaries (equal drops; default 20 40 80)")
     p.add_argument("--check-ppd", type=float, nargs="+", default=[], help="resolution check: the two ends of every "
                    "bracket found run again at each of these resolutions (particles across), and where the "
-                   "threshold lies there (default none)")
+                   "threshold lies there; where an end changed sides, the coarser runs' parameters beyond it "
+                   "too, nearest first, until one is on the other side (default none)")
     p.add_argument("--reuse-only", action="store_true", help="run nothing; report the finished runs")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-study")
     p.add_argument("--out", type=Path, default=HERE)
