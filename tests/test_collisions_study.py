@@ -124,7 +124,7 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     on through the coarse runs' parameters to a bracket at the finer resolution; head on, the ends are
     Weber numbers and the test is any separation."""
     mod = load_study("collisions")
-    t = {"ratio": 1.0, "we": 40.0, "ppd": 16.0, "bracket": [0.19, 0.29], "threshold_b": 0.24,
+    t = {"ratio": 1.0, "we": 40.0, "ppd": 16.0, "bracket": [0.19, 0.29], "threshold_b": 0.24, "ashgriz_poo_b": 0.39,
          "runs": [{"b": 0.19, "outcome": "coalescence"}, {"b": 0.29, "outcome": "stretching separation"}]}
     calls = []
 
@@ -157,7 +157,7 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
                                      {"b": 0.59, "outcome": "stretching separation"}])
     calls.clear()
     c = mod.check_resolution(walk, *args, run=fake(0.45))
-    assert c["verdict"] == "above" and c["fine_bracket"] == [0.39, 0.59]
+    assert c["verdict"] == "above" and c["fine_bracket"] == [0.39, 0.59] and c["ashgriz_poo"] == 0.39
     assert [b for _, _, b in calls] == [0.19, 0.29, 0.39, 0.59]
     assert [e["x"] for e in c["ends"]] == [0.19, 0.29, 0.39, 0.59]
     assert mod.check_resolution(walk, *args, run=fake(0.33))["fine_bracket"] == [0.29, 0.39]
@@ -172,7 +172,7 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
         return {"failed": None, "outcome": "stretching separation" if sep else "coalescence", "separated": sep}
     c = mod.check_resolution(walk, *args, run=inverted)
     assert c["verdict"] == "inverted" and c["fine_bracket"] is None and len(c["ends"]) == 2   # and no walk
-    head = {"ratio": 1.0, "ppd": 16.0, "bracket": [18.7, 29.6], "threshold_we": 23.5,
+    head = {"ratio": 1.0, "ppd": 16.0, "bracket": [18.7, 29.6], "threshold_we": 23.5, "ashgriz_poo_we": 18.7,
             "runs": [{"we": 18.7, "outcome": "coalescence"}, {"we": 29.6, "outcome": "reflexive separation"}]}
     assert mod.check_resolution(head, *args, run=fake(35.0))["verdict"] == "above"
     assert set(mod.VERDICT_WORDS) == {"within", "above", "below", "inverted", "above, upper end only",
