@@ -175,5 +175,6 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     head = {"ratio": 1.0, "ppd": 16.0, "bracket": [18.7, 29.6], "threshold_we": 23.5, "ashgriz_poo_we": 18.7,
             "runs": [{"we": 18.7, "outcome": "coalescence"}, {"we": 29.6, "outcome": "reflexive separation"}]}
     assert mod.check_resolution(head, *args, run=fake(35.0))["verdict"] == "above"
-    assert set(mod.VERDICT_WORDS) == {"within", "above", "below", "inverted", "above, upper end only",
-                                      "below, lower end only", "not all run"}
+    # every verdict the rule can give has the report's words
+    states = (True, False, None)
+    assert {mod.resolution_verdict(a, b) for a in states for b in states} == set(mod.VERDICT_WORDS)

@@ -322,10 +322,10 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
 
     lo, hi = t["bracket"]
     verdict = resolution_verdict(separates(lo), separates(hi))
-    if verdict.startswith("above"):    # moved up: the next coarse point above, until one separates
+    if verdict in ("above", "above, upper end only"):    # moved up: the next coarse point above, until one separates
         while separates(hi) is False and any(x > hi for x in coarse):
             lo, hi = hi, min(x for x in coarse if x > hi)
-    elif verdict.startswith("below"):    # moved down: the next one below, until one does not
+    elif verdict in ("below", "below, lower end only"):    # moved down: the next one below, until one does not
         while separates(lo) is True and any(x < lo for x in coarse):
             lo, hi = max(x for x in coarse if x < lo), lo
     fine = [lo, hi] if verdict != "inverted" and separates(lo) is False and separates(hi) is True else None
@@ -470,6 +470,17 @@ def _heat(r: dict) -> str:
     if r.get("heat_frac") is None:
         return "-"
     return f"{r['heat_frac']:.2f} at {r['t_widest_us']:.0f} us ({r['lamb_frac']:.2f})"
+
+
+def _against_experiment(lo: float, hi: float, experiment: float, offcentre: bool) -> str:
+    """A bracket's middle beside Ashgriz & Poo's value: off centre (B) the arithmetic middle and the
+    difference, head on (We) the geometric middle and the relative difference (the bisections'
+    own middles)."""
+    if offcentre:
+        mid = 0.5 * (lo + hi)
+        return f"{mid:.3g} (middle), {mid - experiment:+.2f} from Ashgriz & Poo's {experiment:.3g}"
+    mid = math.sqrt(lo * hi)
+    return f"{mid:.3g} (geometric middle), {mid / experiment - 1:+.0%} from Ashgriz & Poo's {experiment:.3g}"
 
 
 def _row(r: dict) -> str:
@@ -652,9 +663,8 @@ def report(res: dict) -> str:
         L += [f"| {r['we']:.3g} | {_f(r['u_rel_mps'])} | " + _row(r) for r in t["runs"]]
         if t["bracket"]:
             lo, hi = t["bracket"]
-            rel = t["threshold_we"] / t["ashgriz_poo_we"] - 1
-            L += ["", f"- Threshold between We = {lo:.3g} (coalescence) and {hi:.3g} (separation): {t['threshold_we']:.3g} "
-                      f"(geometric middle), {rel:+.0%} from Ashgriz & Poo's {t['ashgriz_poo_we']:.3g}; the issue asks for "
+            L += ["", f"- Threshold between We = {lo:.3g} (coalescence) and {hi:.3g} (separation): "
+                      f"{_against_experiment(lo, hi, t['ashgriz_poo_we'], False)}; the issue asks for "
                       "25 % at the finer of two resolutions of at least 32 and 48 across."]
         else:
             L += ["", f"- No threshold: {t['note']}.  Ashgriz & Poo: {t['ashgriz_poo_we']:.3g}."]
@@ -668,8 +678,8 @@ def report(res: dict) -> str:
         if t["bracket"]:
             lo, hi = t["bracket"]
             L += ["", f"- Stretching boundary between B = {lo:.3g} (no stretching separation) and {hi:.3g} "
-                      f"(stretching separation): {t['threshold_b']:.3g} (middle), {t['threshold_b'] - t['ashgriz_poo_b']:+.2f} "
-                      f"from Ashgriz & Poo's {t['ashgriz_poo_b']:.3g}, known to +-{0.5 * (hi - lo):.2f} (half the bracket"
+                      f"(stretching separation): {_against_experiment(lo, hi, t['ashgriz_poo_b'], True)}, "
+                      f"known to +-{0.5 * (hi - lo):.2f} (half the bracket"
                       + ("; the first bracket is centred on Ashgriz & Poo's value, so its middle says only that the "
                          "boundary lies within it" if len(t["runs"]) <= 2 else "") +
                       "); the issue asks for 0.1 at the finer of two resolutions of at least 32 and 48 across."]
@@ -689,11 +699,9 @@ def report(res: dict) -> str:
         if c.get("fine_bracket") and c["verdict"] != "within":
             flo, fhi = c["fine_bracket"]
             name = "B" if c["offcentre"] else "We"
-            ap = c["ashgriz_poo"]
-            mid = f"{0.5 * (flo + fhi):.3g} (middle), {0.5 * (flo + fhi) - ap:+.2f}" if c["offcentre"] else \
-                f"{math.sqrt(flo * fhi):.3g} (geometric middle), {math.sqrt(flo * fhi) / ap - 1:+.0%}"
             L.append(f"- The {c['coarse_ppd']:g}-across runs' parameters rerun at {c['ppd']:g} across bracket it between "
-                     f"{name} = {flo:.3g} and {fhi:.3g} there: {mid} from Ashgriz & Poo's {ap:.3g}.")
+                     f"{name} = {flo:.3g} and {fhi:.3g} there: "
+                     f"{_against_experiment(flo, fhi, c['ashgriz_poo'], c['offcentre'])}.")
         L.append("")
     if res.get("map"):
         L += ["![regime map](figures/regime-map.png)", ""]
