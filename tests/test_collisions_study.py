@@ -121,7 +121,7 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     where the boundary has moved to 0.33 says 'above' (both ends coalesce), at 0.24 'within',
     at 0.1 'below'; an end that stopped or was not run leaves it unknown unless the other end alone
     says where it went (an upper end that no longer separates); an end that changed sides walks
-    on through the coarse runs' parameters to a bracket at the finer resolution; head on, the ends are
+    on in steps of the coarse bracket's width to a bracket at the finer resolution; head on, the ends are
     Weber numbers and the test is any separation."""
     mod = load_study("collisions")
     t = {"ratio": 1.0, "we": 40.0, "ppd": 16.0, "bracket": [0.19, 0.29], "threshold_b": 0.24, "ashgriz_poo_b": 0.39,
@@ -144,7 +144,9 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
         c = mod.check_resolution(t, *args, run=fake(boundary))
         assert c["verdict"] == verdict and c["ppd"] == 24.0 and c["coarse_ppd"] == 16.0
     assert calls[:2] == [(40.0, 24.0, 0.19), (40.0, 24.0, 0.29)]
-    assert [e["coarse"]["outcome"] for e in c["ends"]] == ["coalescence", "stretching separation"]
+    # boundary 0.1: both ends separate, so the check stepped down to 0.09 (no coarse run there)
+    assert c["fine_bracket"] == pytest.approx([0.09, 0.19])
+    assert [(e["coarse"] or {}).get("outcome") for e in c["ends"]] == [None, "coalescence", "stretching separation"]
     assert mod.check_resolution(t, *args, run=fake(0.24, failed_at=0.29))["verdict"] == "not all run"
     assert mod.check_resolution(t, *args, run=lambda *a, **k: None)["verdict"] == "not all run"
     assert mod.resolution_verdict(True, False) == "inverted"
@@ -152,20 +154,26 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     assert mod.resolution_verdict(True, None) == "below, lower end only"
     assert mod.resolution_verdict(None, True) == mod.resolution_verdict(False, None) == "not all run"
     assert mod.check_resolution(dict(t, bracket=None), *args, run=fake(0.24)) is None
-    # where an end changed sides, the coarse runs' parameters beyond it, nearest first, until one is across
+    # where an end changed sides, steps of the coarse bracket's width (0.1) beyond it until one is
+    # across, taking a coarse run's parameter where a step lands on it (0.39: reused, so not rerun
+    # at 16 across) and stopping at MAX_WALK steps or at B_MIN
     walk = dict(t, runs=t["runs"] + [{"b": 0.39, "outcome": "stretching separation"},
                                      {"b": 0.59, "outcome": "stretching separation"}])
     calls.clear()
     c = mod.check_resolution(walk, *args, run=fake(0.45))
-    assert c["verdict"] == "above" and c["fine_bracket"] == [0.39, 0.59] and c["ashgriz_poo"] == 0.39
-    assert [b for _, _, b in calls] == [0.19, 0.29, 0.39, 0.59]
-    assert [e["x"] for e in c["ends"]] == [0.19, 0.29, 0.39, 0.59]
+    assert c["verdict"] == "above" and c["fine_bracket"] == [0.39, pytest.approx(0.49)] and c["ashgriz_poo"] == 0.39
+    assert [b for _, _, b in calls] == pytest.approx([0.19, 0.29, 0.39, 0.49])
+    assert [b for _, _, b in calls][2] == 0.39                                  # the coarse point itself
+    assert [e["x"] for e in c["ends"]] == pytest.approx([0.19, 0.29, 0.39, 0.49])
     assert mod.check_resolution(walk, *args, run=fake(0.33))["fine_bracket"] == [0.29, 0.39]
     assert mod.check_resolution(walk, *args, run=fake(0.24))["fine_bracket"] == [0.19, 0.29]
-    assert mod.check_resolution(walk, *args, run=fake(0.7))["fine_bracket"] is None   # nothing above 0.59
-    assert mod.check_resolution(walk, *args, run=fake(0.1))["fine_bracket"] is None   # nothing below 0.19
-    below = dict(walk, runs=walk["runs"] + [{"b": 0.09, "outcome": "coalescence"}])
-    assert mod.check_resolution(below, *args, run=fake(0.1))["fine_bracket"] == [0.09, 0.19]
+    calls.clear()
+    assert mod.check_resolution(walk, *args, run=fake(0.75))["fine_bracket"] is None   # past MAX_WALK steps
+    assert len(calls) == 2 + mod.MAX_WALK
+    assert mod.check_resolution(walk, *args, run=fake(0.07))["fine_bracket"] == pytest.approx([0.05, 0.09])  # to B_MIN
+    assert mod.check_resolution(walk, *args, run=fake(0.01))["fine_bracket"] is None   # nothing below B_MIN
+    step = mod.walk_step(0.2, 0.3, True, {0.8})
+    assert step(0.85, +1) == mod.B_MAX and step(mod.B_MAX, +1) is None and step(0.7 + 1e-12, +1) == 0.8
 
     def inverted(we, ratio, ppd, work, ranks, reuse_only, end, oh, alpha, b=0.0):
         sep = b in (0.19, 0.59)   # no one boundary: the lower end separates, the upper does not
@@ -174,7 +182,8 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     assert c["verdict"] == "inverted" and c["fine_bracket"] is None and len(c["ends"]) == 2   # and no walk
     head = {"ratio": 1.0, "ppd": 16.0, "bracket": [18.7, 29.6], "threshold_we": 23.5, "ashgriz_poo_we": 18.7,
             "runs": [{"we": 18.7, "outcome": "coalescence"}, {"we": 29.6, "outcome": "reflexive separation"}]}
-    assert mod.check_resolution(head, *args, run=fake(35.0))["verdict"] == "above"
+    c = mod.check_resolution(head, *args, run=fake(35.0))
+    assert c["verdict"] == "above" and c["fine_bracket"] == pytest.approx([29.6, 29.6 ** 2 / 18.7])   # geometric
     # every verdict the rule can give has the report's words
     states = (True, False, None)
     assert {mod.resolution_verdict(a, b) for a in states for b in states} == set(mod.VERDICT_WORDS)

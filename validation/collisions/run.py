@@ -40,6 +40,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from lammps_drops.experiments import ashgriz_poo_reflexive_we, ashgriz_poo_stretching_b, ashgriz_poo_stretching_we
@@ -64,6 +65,8 @@ SEPARATED = ("reflexive separation", "stretching separation", "disintegration")
 OFFCENTRE_WE = (20.0, 40.0, 80.0)
 #: the first bracket in B: Ashgriz & Poo's B_c -/+ this, within [B_MIN, B_MAX]
 B_BRACKET, B_MIN, B_MAX = 0.2, 0.05, 0.9
+#: the most steps a resolution check (check_resolution) walks beyond a bracket end that changed sides
+MAX_WALK = 4
 PARTS = ("headon", "offcentre")
 
 
@@ -299,10 +302,11 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
                      end_capillary_times: float | None, oh=None, alpha=None, run=None) -> dict | None:
     """The bracket of one threshold (a :func:`bisect` or :func:`bisect_b` result) checked at ``ppd``:
     its two ends run again at that resolution, and where the threshold lies there
-    (:func:`resolution_verdict`).  Where an end has changed sides, the coarse runs' other
-    parameters beyond it are run at ``ppd`` in turn (nearest first) until one lies on the other
-    side, which gives a bracket at ``ppd`` (``fine_bracket``; None where none is found, or a run
-    is missing or stopped).  None where ``t`` has no bracket.  ``run`` stands in for one_run (tests)."""
+    (:func:`resolution_verdict`).  Where an end has changed sides, the check steps on beyond it by
+    the coarse bracket's width (:func:`walk_step`: B + (hi - lo), or We x hi / lo head on), at most
+    MAX_WALK steps, until a point lies on the other side, which gives a bracket at ``ppd`` as
+    narrow as the coarse one (``fine_bracket``; None where none is found, or a run is missing or
+    stopped).  None where ``t`` has no bracket.  ``run`` stands in for one_run (tests)."""
     if not t["bracket"]:
         return None
     run = run or one_run
@@ -321,17 +325,40 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
         return made[x]["separates"]
 
     lo, hi = t["bracket"]
+    step = walk_step(lo, hi, offcentre, coarse)
     verdict = resolution_verdict(separates(lo), separates(hi))
-    if verdict in ("above", "above, upper end only"):    # moved up: the next coarse point above, until one separates
-        while separates(hi) is False and any(x > hi for x in coarse):
-            lo, hi = hi, min(x for x in coarse if x > hi)
-    elif verdict in ("below", "below, lower end only"):    # moved down: the next one below, until one does not
-        while separates(lo) is True and any(x < lo for x in coarse):
-            lo, hi = max(x for x in coarse if x < lo), lo
+    for _ in range(MAX_WALK):
+        if verdict in ("above", "above, upper end only") and separates(hi) is False:   # moved up
+            nxt = step(hi, +1)
+            if nxt is None:
+                break
+            lo, hi = hi, nxt
+        elif verdict in ("below", "below, lower end only") and separates(lo) is True:   # moved down
+            nxt = step(lo, -1)
+            if nxt is None:
+                break
+            lo, hi = nxt, lo
+        else:
+            break
     fine = [lo, hi] if verdict != "inverted" and separates(lo) is False and separates(hi) is True else None
     return {"ratio": t["ratio"], "we": t.get("we"), "offcentre": offcentre, "ppd": ppd, "coarse_ppd": t["ppd"],
             "ends": [made[x] for x in sorted(made)], "verdict": verdict, "fine_bracket": fine,
             "ashgriz_poo": t["ashgriz_poo_b"] if offcentre else t["ashgriz_poo_we"]}
+
+
+def walk_step(lo: float, hi: float, offcentre: bool, coarse) -> Callable[[float, int], float | None]:
+    """The resolution check's step from an end x, up (+1) or down (-1), by the coarse bracket
+    [lo, hi]'s width: x +/- (hi - lo) in B, kept within [B_MIN, B_MAX], or x times / divided by
+    hi / lo in We (head on).  A step that lands on a coarse run's parameter (to 1e-9 relative,
+    the round-off of the bracket's arithmetic) takes that parameter, so the two resolutions share
+    their points and a finished run is reused.  None where the step cannot leave x (at a bound)."""
+    def step(x: float, sign: int):
+        y = (min(B_MAX, max(B_MIN, x + sign * (hi - lo))) if offcentre
+             else x * (hi / lo) ** sign)
+        if abs(y - x) <= 1e-9 * abs(x):
+            return None
+        return next((c for c in coarse if abs(c - y) <= 1e-9 * abs(y)), y)
+    return step
 
 
 # ----------------------------------------------------------------------------- report
@@ -655,8 +682,8 @@ def report(res: dict) -> str:
          "balance of the stretching kinetic energy against the surface energy of the overlap region's ligament; "
          f"where both ends of that bracket fall on one side, it moves {B_BRACKET:g} past that end, --moves times).  "
          "A resolution check (--check-ppd) runs a bracket's two ends again at a finer resolution and, where an end "
-         "has changed sides there, the coarser runs' parameters beyond it in turn, nearest first, until one lies "
-         "on the other side.", ""]
+         "has changed sides there, steps on beyond it by the coarser bracket's width (at most "
+         f"{MAX_WALK} steps; in B arithmetically, in We geometrically) until a point lies on the other side.", ""]
     for t in res["thresholds"]:
         L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", "",
               "| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * ROW_HEAD.count("|")]
@@ -728,8 +755,8 @@ def main(argv=None) -> int:
                    help="Weber numbers of the off-centre boundaries (equal drops; default 20 40 80)")
     p.add_argument("--check-ppd", type=float, nargs="+", default=[], help="resolution check: the two ends of every "
                    "bracket found run again at each of these resolutions (particles across), and where the "
-                   "threshold lies there; where an end changed sides, the coarser runs' parameters beyond it "
-                   "too, nearest first, until one is on the other side (default none)")
+                   "threshold lies there; where an end changed sides, points beyond it in steps of the "
+                   "coarser bracket's width until one is on the other side (default none)")
     p.add_argument("--reuse-only", action="store_true", help="run nothing; report the finished runs")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-study")
     p.add_argument("--out", type=Path, default=HERE)
