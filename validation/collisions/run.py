@@ -306,7 +306,8 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
     the coarse bracket's width (:func:`walk_step`: B + (hi - lo), or We x hi / lo head on), at most
     MAX_WALK steps, until a point lies on the other side, which gives a bracket at ``ppd`` as
     narrow as the coarse one (``fine_bracket``; None where none is found, or a run is missing or
-    stopped).  None where ``t`` has no bracket.  ``run`` stands in for one_run (tests)."""
+    stopped, and ``walk_stop`` says why: 'not run', 'bound' or 'limit').  None where ``t`` has no
+    bracket.  ``run`` stands in for one_run (tests)."""
     if not t["bracket"]:
         return None
     run = run or one_run
@@ -327,22 +328,22 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
     lo, hi = t["bracket"]
     step = walk_step(lo, hi, offcentre, coarse)
     verdict = resolution_verdict(separates(lo), separates(hi))
-    for _ in range(MAX_WALK):
-        if verdict in ("above", "above, upper end only") and separates(hi) is False:   # moved up
-            nxt = step(hi, +1)
-            if nxt is None:
-                break
-            lo, hi = hi, nxt
-        elif verdict in ("below", "below, lower end only") and separates(lo) is True:   # moved down
-            nxt = step(lo, -1)
-            if nxt is None:
-                break
-            lo, hi = nxt, lo
-        else:
+    up, down = verdict in ("above", "above, upper end only"), verdict in ("below", "below, lower end only")
+    walk_stop = None          # why a walk ended without a bracket: a point not run (or stopped), a bound, MAX_WALK
+    for k in range(MAX_WALK + 1):
+        end = hi if up else lo
+        if not (up or down) or separates(end) is not (False if up else True):
+            walk_stop = "not run" if (up or down) and separates(end) is None else None
             break
+        nxt = step(end, +1 if up else -1)
+        if nxt is None or k == MAX_WALK:
+            walk_stop = "bound" if nxt is None else "limit"
+            break
+        lo, hi = (hi, nxt) if up else (nxt, lo)
     fine = [lo, hi] if verdict != "inverted" and separates(lo) is False and separates(hi) is True else None
     return {"ratio": t["ratio"], "we": t.get("we"), "offcentre": offcentre, "ppd": ppd, "coarse_ppd": t["ppd"],
             "ends": [made[x] for x in sorted(made)], "verdict": verdict, "fine_bracket": fine,
+            "walk_stop": None if fine else walk_stop,
             "ashgriz_poo": t["ashgriz_poo_b"] if offcentre else t["ashgriz_poo_we"]}
 
 
@@ -413,9 +414,10 @@ def figure(res: dict, path: Path) -> None:
         seen.add("ap")
     across = ", ".join(f"{p:g}" for p in res["ppds"])
     ax.set(xscale="log", xlabel="We = rho U^2 d_s / sigma", ylabel="size ratio d_s / d_l", ylim=(0.3, 1.2),
-           title=f"Head-on collisions of 300 um water drops: outcome against We\n({across} particles across the smaller drop)")
+           title=f"Head-on collisions of water drops, the larger {BINARY_DIAMETER_UM:g} um across: outcome against We\n"
+                 f"({across} particles across the smaller drop)")
     _we_axis(ax, min(ax.get_xlim()[0], 5.0), max(ax.get_xlim()[1], 100.0))  # the experiments' range at least
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="center right")   # clear of the markers at ratio 0.5 and 1
     ax.grid(alpha=0.3, which="both")
     save_png(fig, path)
     plt.close(fig)
@@ -726,9 +728,15 @@ def report(res: dict) -> str:
         if c.get("fine_bracket") and c["verdict"] != "within":
             flo, fhi = c["fine_bracket"]
             name = "B" if c["offcentre"] else "We"
-            L.append(f"- The {c['coarse_ppd']:g}-across runs' parameters rerun at {c['ppd']:g} across bracket it between "
-                     f"{name} = {flo:.3g} and {fhi:.3g} there: "
+            L.append(f"- Stepping on at {c['ppd']:g} across by the {c['coarse_ppd']:g}-across bracket's width brackets it "
+                     f"between {name} = {flo:.3g} and {fhi:.3g} there: "
                      f"{_against_experiment(flo, fhi, c['ashgriz_poo'], c['offcentre'])}.")
+        elif c.get("walk_stop"):
+            last = c["ends"][-1 if c["verdict"].startswith("above") else 0]
+            L.append(f"- Stepping on at {c['ppd']:g} across by the {c['coarse_ppd']:g}-across bracket's width found no "
+                     "bracket yet: " + {"not run": f"the next point, {last['x']:.3g}, was not run (or stopped)",
+                                        "bound": "the step reached the end of the parameter's range",
+                                        "limit": f"{MAX_WALK} steps did not reach the other side"}[c["walk_stop"]] + ".")
         L.append("")
     if res.get("map"):
         L += ["![regime map](figures/regime-map.png)", ""]
