@@ -645,7 +645,14 @@ TRIED = [
     "5 um), with shifting 330 (18), and the heat was the same (0.45 and 0.42).  XSPH (the scheme's "
     "numerics.xsph, in both engines) lowers it: the study's run with eps 0.5 and 1.0 made 0.265 and 0.234 of "
     "the available energy at 165 us against 0.30, about what 24 across does (0.23); without surface tension "
-    "eps 0.5 gives 0.425 against 0.455.  None of it is in the tables' runs.", ""]
+    "eps 0.5 gives 0.425 against 0.455.  None of it is in the tables' runs.", "",
+    "Later on 2026-12-18 (a third session), two more facts on that window, with the pressure and delta-SPH alone "
+    "(heat as a share of the kinetic energy at the start): half the time step (3,460 steps) gives 0.450 at 165 us "
+    "against 0.449, so the heat is the spatial discretisation's, not the time integration's; a wider Wendland "
+    "support, 4.5 spacings instead of 3.5 (the same particles, twice the neighbours), makes more, 0.473 and 0.532 "
+    "at 147 and 165 us against 0.404 and 0.449, and a narrower one, 3.0 spacings, less, 0.284 against 0.404 at "
+    "147 us, until it stopped at the Mach limit at 166 us.  The heat grows with the depth of the layer in which "
+    "the surface cuts the support, as the corrected divergence says, so a wider, smoother support is no cure.", ""]
 
 
 def report(res: dict) -> str:
