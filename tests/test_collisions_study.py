@@ -147,12 +147,14 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     # boundary 0.1: both ends separate, so the check stepped down to 0.09 (no coarse run there)
     assert c["fine_bracket"] == pytest.approx([0.09, 0.19])
     assert [(e["coarse"] or {}).get("outcome") for e in c["ends"]] == [None, "coalescence", "stretching separation"]
-    assert mod.check_resolution(t, *args, run=fake(0.24, failed_at=0.29))["verdict"] == "not all run"
+    assert mod.check_resolution(t, *args, run=fake(0.24, failed_at=0.29))["verdict"] == "lower end only, still does not"
     assert mod.check_resolution(t, *args, run=lambda *a, **k: None)["verdict"] == "not all run"
     assert mod.resolution_verdict(True, False) == "inverted"
     assert mod.resolution_verdict(None, False) == "above, upper end only"   # one end alone, where it says something
     assert mod.resolution_verdict(True, None) == "below, lower end only"
-    assert mod.resolution_verdict(None, True) == mod.resolution_verdict(False, None) == "not all run"
+    assert mod.resolution_verdict(None, True) == "upper end only, still separates"   # says less, but something
+    assert mod.resolution_verdict(False, None) == "lower end only, still does not"
+    assert mod.resolution_verdict(None, None) == "not all run"
     assert mod.check_resolution(dict(t, bracket=None), *args, run=fake(0.24)) is None
     # where an end changed sides, steps of the coarse bracket's width (0.1) beyond it until one is
     # across, taking a coarse run's parameter where a step lands on it (0.39: reused, so not rerun

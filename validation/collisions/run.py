@@ -279,6 +279,10 @@ VERDICT_WORDS = {"within": "still between the two ends", "above": "above the upp
                                           "it would not separate either where the outcome is monotonic in the parameter)",
                  "below, lower end only": "below the lower end, which now separates (the upper end not run: it "
                                           "would separate too where the outcome is monotonic in the parameter)",
+                 "upper end only, still separates": "below the upper end, which still separates (the lower end not "
+                                                    "run, so not whether it moved down past the lower end)",
+                 "lower end only, still does not": "above the lower end, which still does not separate (the upper "
+                                                   "end not run, so not whether it moved up past the upper end)",
                  "not all run": "not known: an end was not run (or stopped)"}
 
 
@@ -291,6 +295,10 @@ def resolution_verdict(lo_separates: bool | None, hi_separates: bool | None) -> 
         return "above, upper end only"
     if hi_separates is None and lo_separates is True:
         return "below, lower end only"
+    if lo_separates is None and hi_separates is True:
+        return "upper end only, still separates"
+    if hi_separates is None and lo_separates is False:
+        return "lower end only, still does not"
     if lo_separates is None or hi_separates is None:
         return "not all run"
     if hi_separates:
