@@ -472,7 +472,7 @@ def figure_map(res: dict, path: Path) -> None:
             key = f"check{c['ppd']}"
             ax.plot((c["we"] if c["offcentre"] else e["x"]) * 1.06, e["x"] if c["offcentre"] else 0.0, m, ms=9,
                     mfc="none", mec=col, mew=1.5,
-                    label=f"hollow: the same collision at {c['ppd']:g} across (check)" if key not in seen else None)
+                    label=f"hollow: run at {c['ppd']:g} across (resolution check)" if key not in seen else None)
             seen.add(key)
     bs = [0.08 + 0.9 * k / 200 for k in range(201)]
     ax.plot([ashgriz_poo_stretching_we(1.0, b) for b in bs], bs, "k--", lw=1.5,
