@@ -170,9 +170,9 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     assert mod.check_resolution(walk, *args, run=fake(0.33))["fine_bracket"] == [0.29, 0.39]
     assert mod.check_resolution(walk, *args, run=fake(0.24))["fine_bracket"] == [0.19, 0.29]
     calls.clear()
-    assert mod.check_resolution(walk, *args, run=fake(0.75))["fine_bracket"] is None   # past MAX_WALK steps
+    c = mod.check_resolution(walk, *args, run=fake(0.75))
+    assert c["fine_bracket"] is None and c["walk_stop"] == "limit" and c["walk"] == "up"   # past MAX_WALK steps
     assert len(calls) == 2 + mod.MAX_WALK
-    assert mod.check_resolution(walk, *args, run=fake(0.75))["walk_stop"] == "limit"
     assert mod.check_resolution(walk, *args, run=fake(0.45))["walk_stop"] is None       # bracketed
 
     def missing_above(boundary):   # the walk's second step not run yet (--reuse-only)
@@ -182,7 +182,7 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     assert c["fine_bracket"] is None and c["walk_stop"] == "not run" and c["ends"][-1]["x"] == pytest.approx(0.49)
     assert mod.check_resolution(walk, *args, run=fake(0.07))["fine_bracket"] == pytest.approx([0.05, 0.09])  # to B_MIN
     c = mod.check_resolution(walk, *args, run=fake(0.01))
-    assert c["fine_bracket"] is None and c["walk_stop"] == "bound"   # nothing below B_MIN
+    assert c["fine_bracket"] is None and c["walk_stop"] == "bound" and c["walk"] == "down"   # nothing below B_MIN
     step = mod.walk_step(0.2, 0.3, True, {0.8})
     assert step(0.85, +1) == mod.B_MAX and step(mod.B_MAX, +1) is None and step(0.7 + 1e-12, +1) == 0.8
 

@@ -314,8 +314,8 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
     the coarse bracket's width (:func:`walk_step`: B + (hi - lo), or We x hi / lo head on), at most
     MAX_WALK steps, until a point lies on the other side, which gives a bracket at ``ppd`` as
     narrow as the coarse one (``fine_bracket``; None where none is found, or a run is missing or
-    stopped, and ``walk_stop`` says why: 'not run', 'bound' or 'limit').  None where ``t`` has no
-    bracket.  ``run`` stands in for one_run (tests)."""
+    stopped, and ``walk_stop`` says why: 'not run', 'bound' or 'limit'; ``walk`` is 'up', 'down' or
+    None).  None where ``t`` has no bracket.  ``run`` stands in for one_run (tests)."""
     if not t["bracket"]:
         return None
     run = run or one_run
@@ -336,22 +336,26 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
     lo, hi = t["bracket"]
     step = walk_step(lo, hi, offcentre, coarse)
     verdict = resolution_verdict(separates(lo), separates(hi))
-    up, down = verdict in ("above", "above, upper end only"), verdict in ("below", "below, lower end only")
+    walk = "up" if verdict in ("above", "above, upper end only") else (
+        "down" if verdict in ("below", "below, lower end only") else None)
     walk_stop = None          # why a walk ended without a bracket: a point not run (or stopped), a bound, MAX_WALK
-    for k in range(MAX_WALK + 1):
-        end = hi if up else lo
-        if not (up or down) or separates(end) is not (False if up else True):
-            walk_stop = "not run" if (up or down) and separates(end) is None else None
-            break
-        nxt = step(end, +1 if up else -1)
-        if nxt is None or k == MAX_WALK:
-            walk_stop = "bound" if nxt is None else "limit"
-            break
-        lo, hi = (hi, nxt) if up else (nxt, lo)
+    if walk:
+        sign, same_side = (+1, False) if walk == "up" else (-1, True)   # an end still on the side it moved to
+        for k in range(MAX_WALK + 1):
+            end = hi if walk == "up" else lo
+            side = separates(end)
+            if side is not same_side:
+                walk_stop = "not run" if side is None else None
+                break
+            nxt = None if k == MAX_WALK else step(end, sign)
+            if nxt is None:
+                walk_stop = "limit" if k == MAX_WALK else "bound"
+                break
+            lo, hi = (end, nxt) if walk == "up" else (nxt, end)
     fine = [lo, hi] if verdict != "inverted" and separates(lo) is False and separates(hi) is True else None
     return {"ratio": t["ratio"], "we": t.get("we"), "offcentre": offcentre, "ppd": ppd, "coarse_ppd": t["ppd"],
             "ends": [made[x] for x in sorted(made)], "verdict": verdict, "fine_bracket": fine,
-            "walk_stop": None if fine else walk_stop,
+            "walk": walk, "walk_stop": walk_stop,
             "ashgriz_poo": t["ashgriz_poo_b"] if offcentre else t["ashgriz_poo_we"]}
 
 
@@ -747,7 +751,7 @@ def report(res: dict) -> str:
                      f"between {name} = {flo:.3g} and {fhi:.3g} there: "
                      f"{_against_experiment(flo, fhi, c['ashgriz_poo'], c['offcentre'])}.")
         elif c.get("walk_stop"):
-            last = c["ends"][-1 if c["verdict"].startswith("above") else 0]
+            last = c["ends"][-1 if c["walk"] == "up" else 0]
             L.append(f"- Stepping on at {c['ppd']:g} across by the {c['coarse_ppd']:g}-across bracket's width found no "
                      "bracket yet: " + {"not run": f"the next point, {last['x']:.3g}, was not run (or stopped)",
                                         "bound": "the step reached the end of the parameter's range",
