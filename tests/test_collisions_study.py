@@ -93,6 +93,37 @@ def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():
     assert mod.first_bracket_b(1.0, 1e4)[0] == mod.B_MIN   # kept within [B_MIN, B_MAX]
 
 
+def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
+    """--reuse-recorded: a point with no finished folder is the earlier results.json's row whose scenario
+    hash is this code's for that point (marked recorded, nothing run or written); a row of another
+    scenario (here another alpha, so another hash) is not taken for it, and a file that is not a
+    results.json is refused naming the option."""
+    import json
+
+    mod = load_study("collisions")
+    sc = mod.scenario(40.0, 1.0, 16, None, "water", 0.005, 0.3)
+    row = {"we": 40.0, "b": 0.3, "outcome": "coalescence", "commit": "abc1234", "hash": sc.content_hash()}
+    other = dict(row, hash=mod.scenario(40.0, 1.0, 16, None, "water", 0.004, 0.3).content_hash())
+    results = tmp_path / "results.json"
+    results.write_text(json.dumps({"thresholds": [], "offcentre": [{"runs": [row, other]}],
+                                   "checks": [{"ends": [{"fine": None}]}]}))
+    record = mod.read_record(results)
+    assert set(record) == {row["hash"], other["hash"]}
+    work = tmp_path / "work"
+    got = mod.one_run(40.0, 1.0, 16, work, 1, True, None, "water", 0.005, 0.3, recorded=record)
+    assert got == dict(row, recorded=True) and not work.exists()
+    assert mod.one_run(40.0, 1.0, 16, work, 1, True, None, "water", 0.005, 0.3,
+                       recorded={other["hash"]: other}) is None     # --reuse-only: not run
+    assert mod.one_run(40.0, 1.0, 16, work, 1, True, None, "water", 0.004, 0.3, recorded=record) == dict(
+        other, recorded=True)                                                   # each point its own row
+    assert mod.one_run(40.0, 1.0, 16, work, 1, True, None, "water", 0.003, 0.3, recorded=record) is None
+    (tmp_path / "bad.json").write_text("{}")
+    with pytest.raises(mod.ScenarioError, match="--reuse-recorded"):
+        mod.read_record(tmp_path / "bad.json")
+    assert "; 1 of the 2 runs are the earlier results.json's record" in mod._recorded_words([got, {"recorded": False}])
+    assert mod._recorded_words([{"recorded": False}]) == ""
+
+
 def test_heat_budget_reads_the_heat_at_the_first_real_dip_of_the_kinetic_energy(tmp_path):
     """On a constructed thermo.csv: a small wobble at the start (KE above KE_DIP of its largest) is
     not the widest deformation; the first minimum below it is, and the heat there is IE over

@@ -28,11 +28,14 @@ boundary.  --parts picks head-on, off-centre or both (default).
 
 Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).  Runs live in
 --work (default runs/collisions-study, not in git) and are reused, so an interrupted study
-continues where it stopped.
+continues where it stopped; with --reuse-recorded a run whose folder is missing is the row the
+results.json being replaced recorded for it, where the recorded scenario hash is the one this code
+gives that point (a fresh clone keeps the study's hours of runs).
 """
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import logging
 import math
@@ -50,7 +53,7 @@ from lammps_drops.errors import ScenarioError
 from lammps_drops.presets import BINARY_ALPHA, BINARY_DIAMETER_UM, WATER_SURFACE_TENSION_NPM, WATER_VISCOSITY_MPAS, binary
 from lammps_drops.rundir import read_manifest
 from lammps_drops.scenario import capillary_time_us
-from lammps_drops.study import NotRun, run_and_analyze
+from lammps_drops.study import NotRun, finished_run, run_and_analyze
 from lammps_drops.units import convert
 
 log = logging.getLogger("collisions")
@@ -141,9 +144,18 @@ def heat_budget(folder: Path, summary: dict) -> dict:
 
 
 def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_only: bool,
-            end_capillary_times: float | None, oh=None, alpha=None, b: float = 0.0) -> dict | None:
+            end_capillary_times: float | None, oh=None, alpha=None, b: float = 0.0,
+            recorded: dict | None = None) -> dict | None:
+    """The table row of one run (made, or reused from ``work``); None where --reuse-only finds it
+    not run.  ``recorded`` (:func:`read_record`): rows of an earlier report by scenario hash; a
+    run with no finished folder in ``work`` whose scenario hash is one of them is that row,
+    marked ``recorded``, instead of being run again."""
     sc = scenario(we, ratio, ppd, end_capillary_times, oh, alpha, b)
     folder = work / sc.name
+    row = (recorded or {}).get(sc.content_hash())
+    if row is not None and finished_run(sc, folder) is None:
+        log.info("%s: taken from the record (run at commit %s; its folder is not in %s)", sc.name, row["commit"], work)
+        return dict(row, recorded=True)
     try:
         s = run_and_analyze(sc, folder, ranks, reuse_only)
     except NotRun:
@@ -159,7 +171,22 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
             "oh_effective": (s.get("ohnesorge") or {}).get("effective"),
             **heat_budget(folder, s),
             "particles": s["particles"], "t_end_us": s["t_end_us"], "wall_s": m.get("lammps_wall_s"),
-            "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "folder": str(folder)}
+            "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "folder": str(folder),
+            "hash": m.get("scenario_hash"), "recorded": False}
+
+
+def read_record(path: Path) -> dict[str, dict]:
+    """The rows of an earlier results.json (``path``) by their scenario's content hash (``hash``):
+    every run of its head-on, off-centre and resolution-check tables that carries one.  A run's hash is what
+    the scenario it ran was (lammps_drops.scenario.Scenario.content_hash), so a row whose hash
+    this code's scenario for that point gives is that run's result, wherever it was run."""
+    try:
+        res = json.loads(Path(path).read_text())
+        rows = [r for t in res["thresholds"] + res.get("offcentre", []) for r in t["runs"]]
+        rows += [e["fine"] for c in res.get("checks", []) for e in c["ends"] if e["fine"]]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ScenarioError(f"--reuse-recorded: {path} is not a results.json of this study ({exc})") from exc
+    return {r["hash"]: r for r in rows if r.get("hash")}
 
 
 def first_bracket(ratio: float) -> tuple[float, float]:
@@ -228,7 +255,7 @@ def move_b(lo: float, hi: float, up: bool) -> float | None:
     return None if lo <= B_MIN else max(B_MIN, lo - B_BRACKET)
 
 
-def _recorded(runs: list, run_at):
+def _collecting(runs: list, run_at):
     """``run_at`` (a point -> its row, or None) that also appends each row it returns to ``runs``."""
     def at(x):
         r = run_at(x)
@@ -239,11 +266,13 @@ def _recorded(runs: list, run_at):
 
 
 def bisect(ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_only: bool,
-           end_capillary_times: float | None, oh=None, alpha=None) -> dict:
+           end_capillary_times: float | None, oh=None, alpha=None, run=None) -> dict:
     """Head on: bracket the reflexive-separation threshold in We, [lo, hi] with lo coalescing and
-    hi separating, halved geometrically ``steps`` times (:func:`search`)."""
+    hi separating, halved geometrically ``steps`` times (:func:`search`).  ``run``: one_run, or
+    one that also takes rows from a record (main)."""
+    run = run or one_run
     runs = []
-    at = _recorded(runs, lambda we: one_run(we, ratio, ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha))
+    at = _collecting(runs, lambda we: run(we, ratio, ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha))
     lo, hi, note = search(at, *first_bracket(ratio), steps, lambda r: r["separated"],
                           lambda a, b: math.sqrt(a * b), "We")
     ok = note is None
@@ -254,13 +283,14 @@ def bisect(ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_o
 
 
 def bisect_b(we: float, ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_only: bool,
-             end_capillary_times: float | None, oh=None, alpha=None, moves: int = 0) -> dict:
+             end_capillary_times: float | None, oh=None, alpha=None, moves: int = 0, run=None) -> dict:
     """Off centre at ``we``: bracket the stretching-separation boundary in B, [lo, hi] with lo not
     separating by stretching (coalescing, or separating reflexively) and hi separating by
     stretching, moved (move_b) up to ``moves`` times where the first bracket does not hold, and
-    halved (arithmetically) ``steps`` times (:func:`search`)."""
+    halved (arithmetically) ``steps`` times (:func:`search`).  ``run`` as for :func:`bisect`."""
+    run = run or one_run
     runs = []
-    at = _recorded(runs, lambda b: one_run(we, ratio, ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha, b))
+    at = _collecting(runs, lambda b: run(we, ratio, ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha, b))
     lo, hi, note = search(at, *first_bracket_b(ratio, we), steps,
                           lambda r: r["outcome"] == "stretching separation", lambda a, b: 0.5 * (a + b), "B",
                           moves, move_b)
@@ -529,7 +559,7 @@ def _row(r: dict) -> str:
     out = r["outcome"] + (f" ({r['failed'][:90]})" if r["failed"] else "")
     return (f"{out} | {r['fragments']} ({r['satellites']}) | {r['mach_max']:.2f} | "
             f"{_heat(r)} | {_f(r['oh_physical'])} | "
-            f"{_f(r['oh_effective'])} | {r['particles']} | {_f(r['wall_s'])} s |")
+            f"{_f(r['oh_effective'])} | {r['particles']} | {_f(r['wall_s'])} s{' (recorded)' * bool(r.get('recorded'))} |")
 
 
 def _viscosity_words(res: dict) -> str:
@@ -667,6 +697,16 @@ TRIED = [
     "the surface cuts the support, as the corrected divergence says, so a wider, smoother support is no cure.", ""]
 
 
+def _recorded_words(runs: list[dict]) -> str:
+    """The header's words on the runs taken from the earlier results.json (--reuse-recorded), if any."""
+    n = sum(1 for r in runs if r.get("recorded"))
+    if not n:
+        return ""
+    return (f"; {n} of the {len(runs)} runs are the earlier results.json's record of them (--reuse-recorded: "
+            "their folders are not on the machine that regenerated this report, and each one's recorded scenario "
+            "hash is the one this code gives that point), marked 'recorded' in the wall column")
+
+
 def report(res: dict) -> str:
     runs = [r for t in res["thresholds"] + res.get("offcentre", []) for r in t["runs"]]
     runs += [e["fine"] for c in res.get("checks", []) for e in c["ends"] if e["fine"]]
@@ -675,7 +715,7 @@ def report(res: dict) -> str:
          f"Generated by `python validation/collisions/run.py {res['args']}` at commit `{res['commit']}` on {res['date']}, "
          f"on this 2-core machine, in {res['wall_s'] / 60:.0f} min; runs made at commit(s) "
          + ", ".join(f"`{c}`" for c in commits)
-         + " (finished runs are reused).", "",
+         + " (finished runs are reused)" + _recorded_words(runs) + ".", "",
          "Collisions of two water drops, head on (B = 0) and off centre, the larger 300 um across: Tait water "
          "with a reduced sound speed (10 x the relative speed, `auto`), " + _viscosity_words(res) + ", 0.072 N/m (CSF, its net force and "
          "torque removed), particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
@@ -785,6 +825,10 @@ def main(argv=None) -> int:
                    "threshold lies there; where an end changed sides, points beyond it in steps of the "
                    "coarser bracket's width until one is on the other side (default none)")
     p.add_argument("--reuse-only", action="store_true", help="run nothing; report the finished runs")
+    p.add_argument("--reuse-recorded", action="store_true", help="where a run's folder is missing, take the row "
+                   "the results.json being replaced (in --out) recorded for the same scenario (hash), instead of "
+                   "running it again: a report regenerated on a machine without the earlier runs' folders keeps "
+                   "them (marked 'recorded' in the tables)")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-study")
     p.add_argument("--out", type=Path, default=HERE)
     p.add_argument("--oh", default=None, help="the runs' effective Ohnesorge number (collision.oh): 'water' (water's own at "
@@ -826,23 +870,31 @@ def main(argv=None) -> int:
             except ScenarioError as exc:
                 p.error(f"--oh / --alpha at Delta {ratio:g}, {ppd:g} across, We {we:.3g}: {exc}")
     res["oh"], res["alpha"] = args.oh, args.alpha
+    record = {}
+    if args.reuse_recorded and (args.out / "results.json").is_file():
+        try:
+            record = read_record(args.out / "results.json")
+        except ScenarioError as exc:
+            p.error(str(exc))
+        log.info("%d recorded runs in %s", len(record), args.out / "results.json")
+    run = functools.partial(one_run, recorded=record)
     args.work.mkdir(parents=True, exist_ok=True)
     for ppd in ppds:
         for ratio in ratios:
             log.info("head-on, Delta %g, %g across: bisection in We", ratio, ppd)
             res["thresholds"].append(bisect(ratio, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                            args.oh, args.alpha))
+                                            args.oh, args.alpha, run))
         for we in off_we:
             log.info("off centre, We %g, %g across: bisection in B", we, ppd)
             res["offcentre"].append(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                             args.oh, args.alpha, 0 if args.tiny else args.moves))
+                                             args.oh, args.alpha, 0 if args.tiny else args.moves, run))
     res["checks"] = []
     for ppd in check_ppds:
         for t in res["thresholds"] + res["offcentre"]:
             if t["ppd"] != ppd and t["bracket"]:
                 log.info("resolution check at %g across of the %g-across bracket %s", ppd, t["ppd"], t["bracket"])
                 res["checks"].append(check_resolution(t, ppd, args.work, args.ranks, args.reuse_only, end,
-                                                      args.oh, args.alpha))
+                                                      args.oh, args.alpha, run))
     res["wall_s"] = time.perf_counter() - t0
     fig_dir = args.out / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
@@ -851,19 +903,26 @@ def main(argv=None) -> int:
     res["map"] = bool(res["offcentre"]) or any(t["ratio"] == 1.0 for t in res["thresholds"])
     if res["map"]:
         figure_map(res, fig_dir / "regime-map.png")
-    # one snapshot sequence per outcome seen (the finest resolution's), and of a run that stopped, up to its stop;
-    # those an earlier report showed go, so that figures/ holds only what this report names
-    for old in fig_dir.glob("*-snapshots.png"):
-        old.unlink()
+    # one snapshot sequence per outcome seen (the finest resolution's), and of a run that stopped, up to its stop,
+    # from its folder, or for a recorded run the copy an earlier report left in figures/; the others an earlier
+    # report showed go, so that figures/ holds only what this report names
     res["snapshots"] = []
     for outcome in ("coalescence", "reflexive separation", "stretching separation", "disintegration", "failed"):
         for t in reversed(res["thresholds"] + res["offcentre"]):
             hit = next((r for r in t["runs"] if r["outcome"] == outcome), None)
-            if hit and (Path(hit["folder"]) / "figures" / "snapshots.png").is_file():
-                name = f"{Path(hit['folder']).name}-snapshots.png"
-                shutil.copy(Path(hit["folder"]) / "figures" / "snapshots.png", fig_dir / name)
+            if hit is None:
+                continue
+            made, name = Path(hit["folder"]) / "figures" / "snapshots.png", f"{Path(hit['folder']).name}-snapshots.png"
+            if made.is_file():
+                shutil.copy(made, fig_dir / name)
+            elif not hit.get("recorded"):
+                continue
+            if (fig_dir / name).is_file():
                 res["snapshots"].append(name)
                 break
+    for old in fig_dir.glob("*-snapshots.png"):
+        if old.name not in res["snapshots"]:
+            old.unlink()
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out / "REPORT.md", report(res))
     atomic_write_text(args.out / "results.json", json.dumps(res, indent=1, default=float) + "\n")
