@@ -124,6 +124,31 @@ def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
     assert mod._recorded_words([{"recorded": False}]) == ""
 
 
+def test_a_head_on_bracket_says_how_well_it_knows_the_threshold():
+    """A head-on bracket's report line gives its geometric half-width, and where only the first
+    bracket (centred on Ashgriz & Poo's threshold by construction) was run, that its middle is no
+    measurement of the distance to theirs; a bisected bracket drops that caveat."""
+    mod = load_study("collisions")
+
+    def row(we, outcome):
+        return {"we": we, "b": 0.0, "u_rel_mps": 1.0, "outcome": outcome, "failed": None, "fragments": 1,
+                "satellites": 0, "mach_max": 0.1, "oh_physical": 0.007, "oh_effective": 0.0096, "particles": 100,
+                "wall_s": 1.0, "commit": "abc1234", "heat_frac": None}
+
+    lo, hi = mod.first_bracket(0.5)
+    t = {"ratio": 0.5, "ppd": 16.0, "ashgriz_poo_we": mod.ashgriz_poo_reflexive_we(0.5), "bracket": [lo, hi],
+         "runs": [row(lo, "coalescence"), row(hi, "reflexive separation")], "note": None}
+    res = {"args": "", "commit": "abc1234", "date": "2026-12-21", "wall_s": 60.0, "thresholds": [t],
+           "offcentre": [], "checks": []}
+    text = mod.report(res)
+    assert f"known to a factor {mod.BRACKET_FACTOR:.2f} either way" in text
+    assert "so its middle says only that the threshold lies within it" in text
+    mid = math.sqrt(lo * hi)
+    t.update(bracket=[lo, mid], runs=t["runs"] + [row(mid, "reflexive separation")])
+    text = mod.report(res)
+    assert f"known to a factor {math.sqrt(mid / lo):.2f} either way" in text and "says only that" not in text
+
+
 def test_heat_budget_reads_the_heat_at_the_first_real_dip_of_the_kinetic_energy(tmp_path):
     """On a constructed thermo.csv: a small wobble at the start (KE above KE_DIP of its largest) is
     not the widest deformation; the first minimum below it is, and the heat there is IE over

@@ -752,8 +752,11 @@ def report(res: dict) -> str:
         if t["bracket"]:
             lo, hi = t["bracket"]
             L += ["", f"- Threshold between We = {lo:.3g} (coalescence) and {hi:.3g} (separation): "
-                      f"{_against_experiment(lo, hi, t['ashgriz_poo_we'], False)}; the issue asks for "
-                      "25 % at the finer of two resolutions of at least 32 and 48 across."]
+                      f"{_against_experiment(lo, hi, t['ashgriz_poo_we'], False)}, known to a factor "
+                      f"{math.sqrt(hi / lo):.2f} either way (half the bracket, geometrically"
+                      + ("; the first bracket is centred on Ashgriz & Poo's value, so its middle says only that the "
+                         "threshold lies within it" if len(t["runs"]) <= 2 else "") +
+                      "); the issue asks for 25 % at the finer of two resolutions of at least 32 and 48 across."]
         else:
             L += ["", f"- No threshold: {t['note']}.  Ashgriz & Poo: {t['ashgriz_poo_we']:.3g}."]
         L.append("")
