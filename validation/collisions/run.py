@@ -177,9 +177,9 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
 
 def read_record(path: Path) -> dict[str, dict]:
     """The rows of an earlier results.json (``path``) by their scenario's content hash (``hash``):
-    every run of its head-on, off-centre and resolution-check tables that carries one.  A run's hash is what
-    the scenario it ran was (lammps_drops.scenario.Scenario.content_hash), so a row whose hash
-    this code's scenario for that point gives is that run's result, wherever it was run."""
+    every run of its head-on, off-centre and resolution-check tables that carries one.  A run's
+    hash is what the scenario it ran was (lammps_drops.scenario.Scenario.content_hash), so a row
+    whose hash this code's scenario for that point gives is that run's result, wherever it ran."""
     try:
         res = json.loads(Path(path).read_text())
         rows = [r for t in res["thresholds"] + res.get("offcentre", []) for r in t["runs"]]
