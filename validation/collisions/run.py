@@ -694,7 +694,14 @@ TRIED = [
     "support, 4.5 spacings instead of 3.5 (the same particles, twice the neighbours), makes more, 0.473 and 0.532 "
     "at 147 and 165 us against 0.404 and 0.449, and a narrower one, 3.0 spacings, less, 0.284 against 0.404 at "
     "147 us, until it stopped at the Mach limit at 166 us.  The heat grows with the depth of the layer in which "
-    "the surface cuts the support, as the corrected divergence says, so a wider, smoother support is no cure.", ""]
+    "the surface cuts the support, as the corrected divergence says, so a wider, smoother support is no cure.", "",
+    "2026-12-21, whether the heat is the two drops' particles passing through each other (a fifth of each drop's "
+    "particles on the other side of the symmetry plane, which the flow never crosses): the same 184-us window at 16 "
+    "across with the whole scheme (surface tension, water's 1 mPa s, heat as a share of the energy available) and "
+    "Monaghan's alpha 0.005, 0.05 and 0.2: the share of particles across the plane at 184 us 0.24, 0.10 and 0.02, "
+    "the heat at 164 us 0.31, 0.34 and 0.55.  The artificial viscosity stops the interpenetration, as it was made "
+    "to, but the heat rises with it: the particles' crossing is not where the heat is made, or the viscosity "
+    "that stops it makes more heat than the crossing did.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
