@@ -1,6 +1,7 @@
 """The collisions study's tiny mode runs end to end (its physics is in validation/collisions/REPORT.md)."""
 from __future__ import annotations
 
+import json
 import math
 
 import pytest
@@ -24,6 +25,19 @@ def test_collisions_study_tiny(tmp_path):
     assert [r["b"] for r in o["runs"]] == pytest.approx([o["ashgriz_poo_b"] - 0.2, o["ashgriz_poo_b"] + 0.2])
     assert all(r["oh_effective"] > r["oh_physical"] > 0 for r in o["runs"])
     assert "## Off centre, Delta = 1, We = 40, 8 particles across" in text and "regime-map.png" in text
+    # regenerated where the runs' folders are gone (a fresh clone): --reuse-recorded takes every row from the
+    # results.json being replaced, by scenario hash, runs nothing, and keeps the outcomes and snapshots
+    mod = load_study("collisions")
+    fresh = tmp_path / "fresh-work"
+    assert mod.main(["--tiny", "--work", str(fresh), "--out", str(tmp_path / "out"), "--reuse-recorded",
+                     "--reuse-only"]) == 0
+    again = json.loads((tmp_path / "out" / "results.json").read_text())
+    rows = [r for t in again["thresholds"] + again["offcentre"] for r in t["runs"]]
+    assert rows and all(r["recorded"] for r in rows) and not any(fresh.iterdir())
+    assert [r["outcome"] for r in rows] == [r["outcome"] for t in res["thresholds"] + res["offcentre"] for r in t["runs"]]
+    assert again["snapshots"] == res["snapshots"]
+    assert all((tmp_path / "out" / "figures" / name).is_file() for name in again["snapshots"])
+    assert "(recorded) |" in (tmp_path / "out" / "REPORT.md").read_text()
 
 
 def test_oh_water_counts_the_artificial_viscosity_and_a_too_small_oh_is_refused_before_any_run(tmp_path, capsys):
@@ -98,8 +112,6 @@ def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
     hash is this code's for that point (marked recorded, nothing run or written); a row of another
     scenario (here another alpha, so another hash) is not taken for it, and a file that is not a
     results.json is refused naming the option."""
-    import json
-
     mod = load_study("collisions")
     sc = mod.scenario(40.0, 1.0, 16, None, "water", 0.005, 0.3)
     row = {"we": 40.0, "b": 0.3, "outcome": "coalescence", "commit": "abc1234", "hash": sc.content_hash()}
