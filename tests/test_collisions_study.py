@@ -98,6 +98,28 @@ def test_search_brackets_a_boundary_and_says_why_it_stopped():
     assert note is None and (lo, hi) == pytest.approx((0.19, 0.39))
 
 
+def test_a_head_on_first_bracket_that_does_not_hold_moves_a_bracket_factor_past_its_end():
+    """Head on, both ends of the first bracket coalescing: the search moves to hi x BRACKET_FACTOR (the
+    first bracket's geometric half-width), and from the bracket found there bisects geometrically;
+    with no moves it stops and says the bracket does not hold."""
+    mod = load_study("collisions")
+    made = []
+
+    def fake(we, *args):
+        made.append(we)
+        return {"we": we, "failed": None, "separated": we > 60.0,
+                "outcome": "reflexive separation" if we > 60.0 else "coalescence"}
+
+    lo, hi = mod.first_bracket(1.0)
+    t = mod.bisect(1.0, 16, 1, None, 1, True, None, run=fake, moves=1)
+    assert made == pytest.approx([lo, hi, hi * mod.BRACKET_FACTOR, math.sqrt(hi * hi * mod.BRACKET_FACTOR)])
+    assert t["bracket"] == pytest.approx([hi, math.sqrt(hi * hi * mod.BRACKET_FACTOR)]) and t["note"] is None
+    assert mod.move_we(lo, hi, False) == pytest.approx(lo / mod.BRACKET_FACTOR)
+    made.clear()
+    t = mod.bisect(1.0, 16, 1, None, 1, True, None, run=fake)
+    assert made == pytest.approx([lo, hi]) and t["bracket"] is None and "does not hold" in t["note"]
+
+
 def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():
     mod = load_study("collisions")
     sc = mod.scenario(40.0, 1.0, 16, None, None, None, 0.3)

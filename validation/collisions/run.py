@@ -255,6 +255,13 @@ def move_b(lo: float, hi: float, up: bool) -> float | None:
     return None if lo <= B_MIN else max(B_MIN, lo - B_BRACKET)
 
 
+def move_we(lo: float, hi: float, up: bool) -> float:
+    """Head on, the point past a bracket in We that does not hold: hi times BRACKET_FACTOR (up), or
+    lo over it; BRACKET_FACTOR is the first bracket's geometric half-width, as B_BRACKET is off
+    centre's (:func:`move_b`)."""
+    return hi * BRACKET_FACTOR if up else lo / BRACKET_FACTOR
+
+
 def _collecting(runs: list, run_at):
     """``run_at`` (a point -> its row, or None) that also appends each row it returns to ``runs``."""
     def at(x):
@@ -266,15 +273,16 @@ def _collecting(runs: list, run_at):
 
 
 def bisect(ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_only: bool,
-           end_capillary_times: float | None, oh=None, alpha=None, run=None) -> dict:
+           end_capillary_times: float | None, oh=None, alpha=None, run=None, moves: int = 0) -> dict:
     """Head on: bracket the reflexive-separation threshold in We, [lo, hi] with lo coalescing and
-    hi separating, halved geometrically ``steps`` times (:func:`search`).  ``run``: one_run, or
-    one that also takes rows from a record (main)."""
+    hi separating, moved (move_we) up to ``moves`` times where the first bracket does not hold, and
+    halved geometrically ``steps`` times (:func:`search`).  ``run``: one_run, or one that also
+    takes rows from a record (main)."""
     run = run or one_run
     runs = []
     at = _collecting(runs, lambda we: run(we, ratio, ppd, work, ranks, reuse_only, end_capillary_times, oh, alpha))
     lo, hi, note = search(at, *first_bracket(ratio), steps, lambda r: r["separated"],
-                          lambda a, b: math.sqrt(a * b), "We")
+                          lambda a, b: math.sqrt(a * b), "We", moves, move_we)
     ok = note is None
     return {"ratio": ratio, "ppd": ppd, "ashgriz_poo_we": ashgriz_poo_reflexive_we(ratio),
             "runs": sorted(runs, key=lambda r: r["we"]),
@@ -744,7 +752,8 @@ def report(res: dict) -> str:
          "a run whose effective Oh is several times water's should separate only above it.  A run that stops "
          "(Mach above 0.3) stopped between two dumps: its table row shows its last dumped frame.", "",
          "Head on, the study brackets the Weber number above which the drops separate (geometric bisection from "
-         f"Ashgriz & Poo's threshold divided and multiplied by {BRACKET_FACTOR:g}).  Off centre (equal drops), it brackets the impact "
+         f"Ashgriz & Poo's threshold divided and multiplied by {BRACKET_FACTOR:g}; where both ends fall on one side, it moves "
+         f"a factor {BRACKET_FACTOR:g} past that end, --moves times).  Off centre (equal drops), it brackets the impact "
          "parameter above which they separate by stretching, at fixed We (bisection in B from Ashgriz & Poo's "
          f"stretching boundary B_c -/+ {B_BRACKET:g}, lammps_drops.experiments.ashgriz_poo_stretching_b: their energy "
          "balance of the stretching kinetic energy against the surface energy of the overlap region's ligament; "
@@ -819,9 +828,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ppd", type=float, nargs="+", default=[16.0], help="particles across the smaller drop")
     p.add_argument("--steps", type=int, default=3, help="bisection steps after the first bracket")
-    p.add_argument("--moves", type=int, default=1, help="off centre: how often a first bracket in B whose ends "
-                   "both separate by stretching (or neither) moves past that end, by half its width, before the "
-                   "search gives up (default 1)")
+    p.add_argument("--moves", type=int, default=1, help="how often a first bracket whose ends both separate (or "
+                   "neither; off centre: by stretching) moves past that end, by half its width (head on: a factor "
+                   f"{BRACKET_FACTOR:g} in We), before the search gives up (default 1)")
     p.add_argument("--ranks", type=int, default=2)
     p.add_argument("--ratios", type=float, nargs="+", default=list(RATIOS), help="size ratios d_s/d_l (default 1 0.5)")
     p.add_argument("--tiny", action="store_true", help="8 across, half a capillary time, first brackets only: head on "
@@ -870,9 +879,11 @@ def main(argv=None) -> int:
            "commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                                     cwd=HERE).stdout.strip(), "ppds": ppds, "thresholds": [], "offcentre": []}
     # every run's scenario is valid before any runs: the artificial viscosity grows with We (c0 follows U),
-    # so the top of each first bracket (head on) and each off-centre We is where a too small --oh is refused
-    checks = [(ratio, first_bracket(ratio)[1], 0.0) for ratio in ratios] + [(1.0, we, first_bracket_b(1.0, we)[1])
-                                                                          for we in off_we]
+    # so the highest head-on point the search can reach (the first bracket's top moved up --moves times) and each
+    # off-centre We is where a too small --oh is refused
+    moves = 0 if args.tiny else args.moves
+    checks = [(ratio, first_bracket(ratio)[1] * BRACKET_FACTOR**moves, 0.0) for ratio in ratios] + [
+        (1.0, we, first_bracket_b(1.0, we)[1]) for we in off_we]
     for ppd in ppds + check_ppds:
         for ratio, we, b in checks:
             try:
@@ -893,11 +904,11 @@ def main(argv=None) -> int:
         for ratio in ratios:
             log.info("head-on, Delta %g, %g across: bisection in We", ratio, ppd)
             res["thresholds"].append(bisect(ratio, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                            args.oh, args.alpha, run))
+                                            args.oh, args.alpha, run, moves))
         for we in off_we:
             log.info("off centre, We %g, %g across: bisection in B", we, ppd)
             res["offcentre"].append(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                             args.oh, args.alpha, 0 if args.tiny else args.moves, run))
+                                             args.oh, args.alpha, moves, run))
     res["checks"] = []
     for ppd in check_ppds:
         for t in res["thresholds"] + res["offcentre"]:
