@@ -11,7 +11,8 @@ and the off-centre stretching-separation boundary.
 
 For each size ratio Delta = d_s/d_l the study brackets the Weber number We = rho U^2 d_s / sigma
 at which a head-on collision of two water drops stops coalescing and separates, by bisection
-(geometric, in We) from a bracket around Ashgriz & Poo's (1990) criterion, and sets the bracket
+(geometric, in We) from a bracket around Ashgriz & Poo's (1990) criterion (moved a factor
+BRACKET_FACTOR past an end where both ends fall on one side, --moves), and sets the bracket
 beside that criterion.  The drops are the `binary` preset's: 300 um (the experiments' sizes),
 water's viscosity and surface tension, artificial viscosity 0.02, particle shifting and relaxed
 packings (presets.WATER_NUMERICS), the liquid's tension limited to the impact's dynamic pressure
