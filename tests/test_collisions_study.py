@@ -118,6 +118,9 @@ def test_a_head_on_first_bracket_that_does_not_hold_moves_a_bracket_factor_past_
     made.clear()
     t = mod.bisect(1.0, 16, 1, None, 1, True, None, run=fake)
     assert made == pytest.approx([lo, hi]) and t["bracket"] is None and "does not hold" in t["note"]
+    # --reuse-only with the moved point not run: the note says both what the ends gave and which point is next
+    t = mod.bisect(1.0, 16, 1, None, 1, True, None, run=lambda we, *a: None if we > hi else fake(we), moves=1)
+    assert t["bracket"] is None and "-> coalescence" in t["note"] and f"We = {hi * 2.5:.3g}, was not run" in t["note"]
 
 
 def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():

@@ -227,7 +227,8 @@ def search(at, lo: float, hi: float, steps: int, above, middle, what: str, moves
             break
         r = at(x)
         if r is None:
-            return lo, hi, "not run (--reuse-only)"
+            return lo, hi, (f"{what} = {lo:.3g} -> {a['outcome']}, {what} = {hi:.3g} -> {b['outcome']}: the bracket "
+                            f"does not hold, and the point past it, {what} = {x:.3g}, was not run (--reuse-only)")
         if r["failed"]:
             return lo, hi, f"the run at {what} = {x:.3g} stopped: {r['failed'][:160]}"
         (lo, a, hi, b) = (hi, b, x, r) if up else (x, r, lo, a)
