@@ -35,7 +35,7 @@ def test_collisions_study_tiny(tmp_path):
     rows = [r for t in again["thresholds"] + again["offcentre"] for r in t["runs"]]
     assert rows and all(r["recorded"] for r in rows) and not any(fresh.iterdir())
     assert [r["outcome"] for r in rows] == [r["outcome"] for t in res["thresholds"] + res["offcentre"] for r in t["runs"]]
-    assert again["snapshots"] == res["snapshots"]
+    assert res["snapshots"] and again["snapshots"] == res["snapshots"]
     assert all((tmp_path / "out" / "figures" / name).is_file() for name in again["snapshots"])
     assert "(recorded) |" in (tmp_path / "out" / "REPORT.md").read_text()
 

@@ -219,6 +219,9 @@ def search(at, lo: float, hi: float, steps: int, above, middle, what: str, moves
         return lo, hi, "not run (--reuse-only)"
     if a["failed"] or b["failed"]:
         return lo, hi, "a run of the first bracket stopped: " + (a["failed"] or b["failed"])[:160]
+    def ends() -> str:
+        return f"{what} = {lo:.3g} -> {a['outcome']}, {what} = {hi:.3g} -> {b['outcome']}"
+
     moved = 0
     while moved < moves and above(a) == above(b):
         up = not above(b)
@@ -227,16 +230,15 @@ def search(at, lo: float, hi: float, steps: int, above, middle, what: str, moves
             break
         r = at(x)
         if r is None:
-            return lo, hi, (f"{what} = {lo:.3g} -> {a['outcome']}, {what} = {hi:.3g} -> {b['outcome']}: the bracket "
-                            f"does not hold, and the point past it, {what} = {x:.3g}, was not run (--reuse-only)")
+            return lo, hi, (f"{ends()}: the bracket does not hold, and the point past it, {what} = {x:.3g}, "
+                            "was not run (--reuse-only)")
         if r["failed"]:
             return lo, hi, f"the run at {what} = {x:.3g} stopped: {r['failed'][:160]}"
         (lo, a, hi, b) = (hi, b, x, r) if up else (x, r, lo, a)
         moved += 1
     if above(a) or not above(b):
         return lo, hi, (f"the {'first ' if not moved else ''}bracket does not hold"
-                        f"{f' (moved {moved} time(s))' if moved else ''}: {what} = {lo:.3g} -> {a['outcome']}, "
-                        f"{what} = {hi:.3g} -> {b['outcome']}")
+                        f"{f' (moved {moved} time(s))' if moved else ''}: {ends()}")
     for _ in range(steps):
         mid = middle(lo, hi)
         r = at(mid)
@@ -275,7 +277,7 @@ def _collecting(runs: list, run_at):
 
 
 def bisect(ratio: float, ppd: float, steps: int, work: Path, ranks: int, reuse_only: bool,
-           end_capillary_times: float | None, oh=None, alpha=None, run=None, moves: int = 0) -> dict:
+           end_capillary_times: float | None, oh=None, alpha=None, moves: int = 0, run=None) -> dict:
     """Head on: bracket the reflexive-separation threshold in We, [lo, hi] with lo coalescing and
     hi separating, moved (move_we) up to ``moves`` times where the first bracket does not hold, and
     halved geometrically ``steps`` times (:func:`search`).  ``run``: one_run, or one that also
@@ -906,11 +908,11 @@ def main(argv=None) -> int:
         for ratio in ratios:
             log.info("head-on, Delta %g, %g across: bisection in We", ratio, ppd)
             res["thresholds"].append(bisect(ratio, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                            args.oh, args.alpha, run, moves))
+                                            args.oh, args.alpha, moves=moves, run=run))
         for we in off_we:
             log.info("off centre, We %g, %g across: bisection in B", we, ppd)
             res["offcentre"].append(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                             args.oh, args.alpha, moves, run))
+                                             args.oh, args.alpha, moves=moves, run=run))
     res["checks"] = []
     for ppd in check_ppds:
         for t in res["thresholds"] + res["offcentre"]:
