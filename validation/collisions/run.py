@@ -713,7 +713,30 @@ TRIED = [
     "Monaghan's alpha 0.005, 0.05 and 0.2: the share of particles across the plane at 184 us 0.24, 0.10 and 0.02, "
     "the heat at 164 us 0.31, 0.34 and 0.55.  The artificial viscosity stops the interpenetration, as it was made "
     "to, but the heat rises with it: the particles' crossing is not where the heat is made, or the viscosity "
-    "that stops it makes more heat than the crossing did.", ""]
+    "that stops it makes more heat than the crossing did.", "",
+    "Later on 2026-12-21, the head-on heat at We 46.7 on a 250-us window at 16 across and a 184-us one at 32 "
+    "(the study's scheme, water's Oh with alpha 0.005, dumps every 6.3 and 4.6 us; shares of the energy "
+    "available).  Split at every dump into the EOS's stored compression work E_el, the sum of m times the "
+    "integral of P / rho^2 from rho0 to rho, and the rest: E_el is at most 0.005 (at 44 us, the impact), so the "
+    "internal energy is heat, 0.30 at 163 us.  Each term's rate of heating on those frames (the reference "
+    "solver's rates with one term at a time, the heat rate being the energy rate less the sum of m P / rho^2 "
+    "times the density rate; the pressure's own comes out at 1e-11 against 1e5, its work being E_el's change), "
+    "in pg um^2/us^3 at 25, 44, 100 and 163 us: delta-SPH 6.8e4, 1.6e5, 2.5e4, 2.2e3; the artificial viscosity "
+    "1.8e4, 2.4e4, 1.4e4, 7.8e3; the viscous stress 1.1e4, 1.6e4, 9.9e3, 5.8e3; the artificial stress 2.5e3, "
+    "-5.5e3, 2.0e3, 5.3e2.  Delta-SPH makes most of it while the drops flatten, yet with one term left out the "
+    "others take its share: the heat at 163 us without re-initialisation 0.27, without delta-SPH 0.25, without "
+    "artificial stress 0.30, without artificial viscosity 0.31, without shifting 0.28.  A lower tension limit, "
+    "-5.6, -1.12 and -0.3 kPa (a half, a tenth and a 37th of `auto`'s -11.2), gives 0.29, 0.19 and 0.15 at "
+    "163 us; the whole run at -0.3 kPa still coalesces (5 fragments, 4 of them satellites, Mach 0.12 in the "
+    "dumps; heat at the widest 0.17 at 221 us against the table's 0.37 at 294 us), and single particles spray "
+    "off the drop all through it, as at -1 kPa.  With resolution: the heat at 16, 24 and 32 across is 0.30, "
+    "0.23 and 0.196 at 163-166 us (32 across: 34,154 particles, 1,595 s on one core); 0.092 + 3.33 / (particles "
+    "across), through the 16 and 32 values, gives 0.231 at 24, so about 0.16 at 48 across and 0.09 in the limit; but the first 42-44 us, the impact, make 0.100 and 0.102 of it at 16 and "
+    "32 across alike: that part does not fall with resolution, the spreading's after it does, as 1 / (particles "
+    "across).  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
+    "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
+    "across: the surface force's work and the colour-gradient area sigma A_CSF counts part ways (not taken "
+    "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
