@@ -733,7 +733,9 @@ TRIED = [
     "0.23 and 0.196 at 163-166 us (32 across: 34,154 particles, 1,595 s on one core); 0.092 + 3.33 / (particles "
     "across), through the 16 and 32 values, gives 0.231 at 24, so about 0.16 at 48 across and 0.09 in the limit; but the first 42-44 us, the impact, make 0.100 and 0.102 of it at 16 and "
     "32 across alike: that part does not fall with resolution, the spreading's after it does, as 1 / (particles "
-    "across).  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
+    "across).  At 16 across and the same approach U t (about 140 um), We 7.47 (103 us) and 117 (26 us) make 0.14 "
+    "and 0.086: the impact's share does not follow the surface energy the merging frees, a sixth of the energy "
+    "available at We 46.7, half at 7.47 and 0.07 at 117.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
     "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
     "across: the surface force's work and the colour-gradient area sigma A_CSF counts part ways (not taken "
     "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", ""]
