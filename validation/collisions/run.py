@@ -735,7 +735,11 @@ TRIED = [
     "32 across alike: that part does not fall with resolution, the spreading's after it does, as 1 / (particles "
     "across).  At 16 across and the same approach U t (about 140 um), We 7.47 (103 us) and 117 (26 us) make 0.14 "
     "and 0.086: the impact's share does not follow the surface energy the merging frees, a sixth of the energy "
-    "available at We 46.7, half at 7.47 and 0.07 at 117.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
+    "available at We 46.7, half at 7.47 and 0.07 at 117.  It sits on the contact plane: of the heat at 44 us, "
+    "0.59 lies in the particles within one spacing of the plane and 0.42 between one and two (the rest, -0.01, "
+    "deeper), and at 32 across (42 us) 0.61 and 0.32, so the layer that holds it thins with the spacing while "
+    "the heat per unit of contact area stays; 0.79 and 0.78 of it is in the particles that started in the drops' "
+    "outer shell (fewer than three quarters of the bulk's neighbours: 0.29 and 0.20 of the particles).  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
     "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
     "across: the surface force's work and the colour-gradient area sigma A_CSF counts part ways (not taken "
     "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", ""]
