@@ -739,7 +739,10 @@ TRIED = [
     "0.59 lies in the particles within one spacing of the plane and 0.42 between one and two (the rest, -0.01, "
     "deeper), and at 32 across (42 us) 0.61 and 0.32, so the layer that holds it thins with the spacing while "
     "the heat per unit of contact area stays; 0.79 and 0.78 of it is in the particles that started in the drops' "
-    "outer shell (fewer than three quarters of the bulk's neighbours: 0.29 and 0.20 of the particles).  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
+    "outer shell (fewer than three quarters of the bulk's neighbours: 0.29 and 0.20 of the particles).  Nor is "
+    "it the start's: with the drops 75 um apart (four spacings, beyond the support) instead of one spacing the "
+    "heat is 0.104 after the same approach since contact, with unrelaxed simple cubic drops 0.104 and with "
+    "relaxed hcp ones 0.101 at 44 us, against 0.100.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
     "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
     "across: the surface force's work and the colour-gradient area sigma A_CSF counts part ways (not taken "
     "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", ""]
