@@ -742,7 +742,10 @@ TRIED = [
     "outer shell (fewer than three quarters of the bulk's neighbours: 0.29 and 0.20 of the particles).  Nor is "
     "it the start's: with the drops 75 um apart (four spacings, beyond the support) instead of one spacing the "
     "heat is 0.104 after the same approach since contact, with unrelaxed simple cubic drops 0.104 and with "
-    "relaxed hcp ones 0.101 at 44 us, against 0.100.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
+    "relaxed hcp ones 0.101 at 44 us, against 0.100; nor acoustic: c0 80 m/s (alpha 0.0025, the same Oh) "
+    "gives 0.103.  A guess, not measured: it is the energy that the root of the thin jet at the growing contact "
+    "carries away in an impact (Wagner's problem), a share of the impact's energy set by the outer flow alone; "
+    "a jet thinner than a spacing cannot form, so that energy is dissipated where the jet would start.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
     "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
     "across: the surface force's work and the colour-gradient area sigma A_CSF counts part ways (not taken "
     "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", ""]
