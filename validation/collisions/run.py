@@ -743,7 +743,7 @@ TRIED = [
     "it the start's: with the drops 75 um apart (four spacings, beyond the support) instead of one spacing the "
     "heat is 0.104 after the same approach since contact, with unrelaxed simple cubic drops 0.104 and with "
     "relaxed hcp ones 0.101 at 44 us, against 0.100; nor acoustic: c0 80 m/s (alpha 0.0025, the same Oh) "
-    "gives 0.103.  A guess, not measured: it is the energy that the root of the thin jet at the growing contact "
+    "gives 0.103; and a Wendland support of 3.0 or 4.5 spacings instead of 3.5 gives 0.102 and 0.093.  A guess, not measured: it is the energy that the root of the thin jet at the growing contact "
     "carries away in an impact (Wagner's problem), a share of the impact's energy set by the outer flow alone; "
     "a jet thinner than a spacing cannot form, so that energy is dissipated where the jet would start.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
     "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
