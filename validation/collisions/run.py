@@ -748,7 +748,23 @@ TRIED = [
     "a jet thinner than a spacing cannot form, so that energy is dissipated where the jet would start.  Also seen and left alone: KE + IE + sigma A_CSF, which the pair forces conserve, falls by 14 % "
     "of its start (0.24 of the energy available) by 168 us and rises again by 6 % of it by 230 us at 16 "
     "across: the surface force's work and the colour-gradient area sigma A_CSF counts part ways (not taken "
-    "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", ""]
+    "apart here; the disc is then 307 um in radius and 95-115 um thick, 1.5-1.8 kernel supports).", "",
+    "Later on 2026-12-21, what those two resolutions say together (the same runs, shares of each run's total KE + IE + sigma A_CSF at "
+    "the start, 78.2 M and 84.5 M pg um^2/us^2, the kinetic energy KE0 39.0 M and 39.4 M): the kinetic energy "
+    "falls nearly alike at 16 and 32 across, to 0.63 and 0.59 of KE0 by 92 and 89 us and 0.229 and 0.238 by 153 and "
+    "156 us, while the heat at 153-156 us falls from 0.36 to 0.24 of KE0 and KE + IE + sigma A_CSF falls by 14 % "
+    "and by 21 %: what the heat gives up with resolution the surface force's energy account takes, while the "
+    "drops slow down nearly alike.  A loss that keeps its size when its mechanism changes is what Wildeman, Visser, "
+    "Sun & Lohse (2016, J. Fluid Mech. 805, arXiv 1602.03782) find for fast impacts on a free-slip surface, "
+    "which the symmetry plane of a head-on collision is: about half the initial kinetic energy becomes surface "
+    "energy by the widest spread and the rest is lost, whatever the loss mechanism (a head loss, as in a pipe's "
+    "sudden expansion); the widest spread they estimate from it agrees with experiments on head-on drop "
+    "collisions, among others.  The heat at the widest in the "
+    "tables, 0.30-0.43 of the energy available (0.45 of KE0 at We 46.7 and 16 across), is of that size, so it "
+    "need not be the scheme's error it was taken for, nor what keeps the head-on runs from separating; Lamb's "
+    "yardstick, an oscillation's viscous damping, is the wrong comparison for an impact.  Not measured: the "
+    "drops' true surface area (sigma A_CSF is the colour gradient's, which also counts the interior's noise), "
+    "without which the energy stored at the widest, which drives the recoil, is not known.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
@@ -786,7 +802,11 @@ def report(res: dict) -> str:
          "a share of the energy available (the impact's kinetic energy and the surface energy merging gives up), "
          "and in brackets Lamb's yardstick, what the run's effective viscosity takes from an oscillation of the "
          "merged drop over the same time (heat_budget); most of the heat appears with no viscosity at all (What "
-         "was tried).", "",
+         "was tried).  Lamb's yardstick counts an oscillation's viscous damping only: an impact loses more, whatever "
+         "the viscosity (Wildeman, Visser, Sun & Lohse 2016, J. Fluid Mech. 805, arXiv 1602.03782: on a free-slip "
+         "surface, which a head-on collision's symmetry plane is, about half the kinetic energy of a fast impact is "
+         "lost by the widest spread, whatever the loss's mechanism), so the heat column is not all the scheme's "
+         "error (What was tried, the last paragraph).", "",
          "Ashgriz & Poo's threshold is for water drops in air with Oh about 0.003; viscosity raises it, so "
          "a run whose effective Oh is several times water's should separate only above it.  A run that stops "
          "(Mach above 0.3) stopped between two dumps: its table row shows its last dumped frame.", "",
