@@ -764,7 +764,23 @@ TRIED = [
     "need not be the scheme's error it was taken for, nor what keeps the head-on runs from separating; Lamb's "
     "yardstick, an oscillation's viscous damping, is the wrong comparison for an impact.  Not measured: the "
     "drops' true surface area (sigma A_CSF is the colour gradient's, which also counts the interior's noise), "
-    "without which the energy stored at the widest, which drives the recoil, is not known.", ""]
+    "without which the energy stored at the widest, which drives the recoil, is not known.", "",
+    "Later on 2026-12-21, a geometric area for it, the convex hull of the particle centres pushed out by half a "
+    "spacing (each drop alone at the start, 2 x 4 pi R^2 to 1-3 %; the merged drop after the neck has filled, a "
+    "flattened, convex body): sigma A_hull at 16 across runs 39.6 M at the start, 42.6 M at 100 us and 53.9 M at "
+    "175 us against sigma A_CSF's 39.2, 36.2 and 46.7 M, so on the disc, 1.5-1.8 supports thick, the colour "
+    "gradient counts 13-15 % too little area, and KE + IE + sigma A_hull falls by only 6 % of its start by 175 us: "
+    "at 16 across the heat is the loss.  At 32 across sigma A_hull and sigma A_CSF agree to 1-3 % from 18 us on "
+    "(40.3 M and 45.1 M at the start, 48.8 M and 49.4 M at 166 us), and yet KE + IE + sigma A_hull falls by 17 % "
+    "of its start (0.28 of the energy available) by 166 us: the surface force takes the flow's energy faster than "
+    "the surface stores it.  Its power, sum f . v (reference solver's CSF on the frames, as the run had it): "
+    "-2.3e5 pg um^2/us^3 at 74 us and -1.7e5 at 129 us at 32 across against sigma dA_hull/dt = 1.2e5 and 1.25e5 "
+    "(1.9 and 1.4 times), at 16 across -1.69e5 and -2.22e5 against 1.72e5 and 1.80e5 (0.98 and 1.23 times); all "
+    "of it along the colour gradient (the rest 27-195 against 2e5), and the excess at the rim: the particles beyond "
+    "0.8 of the disc's radius take -4.1e5 at 32 across and -2.5e5 at 16, the faces within half the radius give "
+    "back +1.1e5 at both.  So a CSF that holds Laplace and Rayleigh on a drop drains a spreading disc's rim at up "
+    "to twice the rate sigma dA/dt, and more so at the finer resolution; that is issue 17's 'surface tension that "
+    "drains energy' in a collision, not yet taken apart (the rim's curvature or its area weights V |n|).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
