@@ -782,10 +782,13 @@ TRIED = [
     "dA_hull/dt = 1.2e5 and 1.25e5 (1.9 and 1.4 times), at 16 across -1.69e5 and -2.22e5 against 1.72e5 and "
     "1.80e5 (0.98 and 1.23 times); all of it along the colour gradient (the rest 24-195 against 2e5), and the "
     "excess at the rim: the particles beyond 0.8 of the disc's radius take -4.1e5 at 32 across and -2.5e5 at 16, "
-    "the faces within half the radius give back +1.1e5 at both.  So a CSF that holds Laplace and Rayleigh on a "
+    "the faces within half the radius give back +1.1e5 at both; it is the surface particles' own (the layer "
+    "model's sources: -2.0e5 and -1.5e5; the particles with |n| h < 0.1 add 600 and -500).  So a CSF that holds Laplace and Rayleigh on a "
     "drop drains a spreading disc's rim at up to twice the rate sigma dA/dt, and more so at the finer resolution;"
-    " that is issue 17's 'surface tension that drains energy' in a collision, not yet taken apart (the rim's "
-    "curvature or its area weights V |n|).", ""]
+    " that is issue 17's 'surface tension that drains energy' in a collision, not yet taken apart: at the rim's "
+    "equator the CSF's curvature is 1.33 and 1.28 times 2 / (rim thickness) + 1 / (disc radius) at 32 and 16 "
+    "across (67 and 60 um thick, 237 and 234 um in radius at 74-75 us), so that excess alone does not make the "
+    "difference; the rim's area weights V |n| and its particles' normal speeds are next.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
