@@ -787,7 +787,7 @@ TRIED = [
     "drop drains a spreading disc's rim at up to twice the rate sigma dA/dt, and more so at the finer resolution;"
     " that is issue 17's 'surface tension that drains energy' in a collision, not yet taken apart: at the rim's "
     "equator the CSF's curvature is 1.33 and 1.28 times 2 / (rim thickness) + 1 / (disc radius) at 32 and 16 "
-    "across (67 and 60 um thick, 237 and 234 um in radius at 74-75 us), so that excess alone does not make the "
+    "across (the particle centres 67 and 60 um apart across it, 237 and 234 um out at 74-75 us), so that excess alone does not make the "
     "difference; the rim's area weights V |n| and its particles' normal speeds are next.", ""]
 
 
