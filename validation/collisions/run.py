@@ -520,6 +520,13 @@ def figure_map(res: dict, path: Path) -> None:
                     mfc="none", mec=col, mew=1.5,
                     label=f"hollow: run at {c['ppd']:g} across (resolution check)" if key not in seen else None)
             seen.add(key)
+        if c.get("fine_bracket"):  # the bracket the check found, thin, beside its hollow runs
+            key = f"fbr{c['ppd']}"
+            fb = c["fine_bracket"]
+            xs, ys = ([c["we"] * 1.06] * 2, fb) if c["offcentre"] else ([v * 1.06 for v in fb], [0.0, 0.0])
+            ax.plot(xs, ys, "-", color="0.3", lw=1.5, alpha=0.8,
+                    label=f"our bracket ({c['ppd']:g} across)" if key not in seen else None)
+            seen.add(key)
     bs = [0.08 + 0.9 * k / 200 for k in range(201)]
     ax.plot([ashgriz_poo_stretching_we(1.0, b) for b in bs], bs, "k--", lw=1.5,
             label="Ashgriz & Poo (1990): stretching separation above")
