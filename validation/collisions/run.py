@@ -477,6 +477,14 @@ def figure(res: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def _bracket_xy(we: float | None, bracket, shift: float):
+    """The map's bar of a bracket: vertical in B at ``we`` (off centre) or, with ``we`` None, along
+    B = 0 between the bracket's Weber numbers (head on); We times ``shift`` (resolutions side by side)."""
+    if we is not None:
+        return [we * shift] * 2, list(bracket)
+    return [v * shift for v in bracket], [0.0, 0.0]
+
+
 def figure_map(res: dict, path: Path) -> None:
     """The regime map of equal drops: every Delta = 1 run (head on at B = 0, off centre above) by
     outcome over (We, B), our brackets, and Ashgriz & Poo's boundaries (the stretching curve, the
@@ -498,10 +506,7 @@ def figure_map(res: dict, path: Path) -> None:
             seen.add(r["outcome"])
         if t.get("bracket"):
             key = f"br{t['ppd']}"
-            if "threshold_b" in t:
-                xs, ys = [t["we"] * f] * 2, t["bracket"]
-            else:
-                xs, ys = [v * f for v in t["bracket"]], [0.0, 0.0]
+            xs, ys = _bracket_xy(t["we"] if "threshold_b" in t else None, t["bracket"], f)
             ax.plot(xs, ys, "-", color="0.3", lw=3, alpha=0.5,
                     label=f"our bracket ({t['ppd']:g} across)" if key not in seen else None)
             seen.add(key)
@@ -523,7 +528,7 @@ def figure_map(res: dict, path: Path) -> None:
         if c.get("fine_bracket"):  # the bracket the check found, thin, beside its hollow runs
             key = f"fbr{c['ppd']}"
             fb = c["fine_bracket"]
-            xs, ys = ([c["we"] * 1.06] * 2, fb) if c["offcentre"] else ([v * 1.06 for v in fb], [0.0, 0.0])
+            xs, ys = _bracket_xy(c["we"] if c["offcentre"] else None, fb, 1.06)
             ax.plot(xs, ys, "-", color="0.3", lw=1.5, alpha=0.8,
                     label=f"our bracket ({c['ppd']:g} across)" if key not in seen else None)
             seen.add(key)
