@@ -417,7 +417,8 @@ class Numerics:
     ``tension_sheet_faces``: True leaves out only those opposed pairs whose normals point at each
     other, r_ij . (nh_j - nh_i) > 0 with r_ij = x_i - x_j (the normals point into the liquid, so
     liquid lies between them: a sheet's faces), and keeps the pairs across a gap; not with
-    ``tension_own_side``.
+    ``tension_own_side`` (the water presets' choice, lammps_drops.presets.WATER_NUMERICS: with it
+    a head-on collision's disc recoils and separates instead of being squeezed).
     ``pressure_floor_kpa``: None (default) or the tension the liquid can carry, a negative
     pressure P_f (kPa) or "auto", -rho0 U^2 with U the largest expected speed (the flow's dynamic
     pressure): the EOS is the base EOS down to P_f / 2 and bends over smoothly to P_f below it

@@ -501,8 +501,9 @@ def test_paper_model_hash_is_unchanged_by_the_new_field():
 
 @pytest.mark.parametrize("field", ["tension_own_side", "tension_sheet_faces"])
 def test_own_side_is_hashed_only_when_on_and_must_be_a_bool(field):
-    sc = preset("water-coalescence")
-    assert field not in sc.to_dict_for_hash()["numerics"]   # the runs made before it are reused
+    # both off (the water presets have the sheet rule on): the runs made before the fields are reused
+    sc = preset("water-coalescence").with_overrides({"numerics.tension_sheet_faces": False})
+    assert field not in sc.to_dict_for_hash()["numerics"]
     assert sc.with_overrides({f"numerics.{field}": True}).content_hash() != sc.content_hash()
     with pytest.raises(ScenarioError, match=f"numerics.{field}"):
         sc.with_overrides({f"numerics.{field}": 1})
