@@ -14,8 +14,8 @@ at which a head-on collision of two water drops stops coalescing and separates, 
 (geometric, in We) from a bracket around Ashgriz & Poo's (1990) criterion (moved a factor
 BRACKET_FACTOR past an end where both ends fall on one side, --moves), and sets the bracket
 beside that criterion.  The drops are the `binary` preset's: 300 um (the experiments' sizes),
-water's viscosity and surface tension, artificial viscosity 0.02, particle shifting and relaxed
-packings (presets.WATER_NUMERICS), the liquid's tension limited to the impact's dynamic pressure
+water's viscosity and surface tension, artificial viscosity 0.02, particle shifting, relaxed
+packings and a sheet's faces their own curvature (presets.WATER_NUMERICS), the liquid's tension limited to the impact's dynamic pressure
 (numerics.pressure_floor_kpa 'auto'); every
 run's effective Ohnesorge number (the artificial viscosity included) is in the tables, beside
 water's.  The outcome of a run is issue 18's rule (lammps_drops.analysis.regime.classify_binary)
@@ -800,7 +800,36 @@ TRIED = [
     " that is issue 17's 'surface tension that drains energy' in a collision, not yet taken apart: at the rim's "
     "equator the CSF's curvature is 1.33 and 1.28 times 2 / (rim thickness) + 1 / (disc radius) at 32 and 16 "
     "across (the particle centres 67 and 60 um apart across it, 237 and 234 um out at 74-75 us), so that excess alone does not make the "
-    "difference; the rim's area weights V |n| and its particles' normal speeds are next.", ""]
+    "difference; the rim's area weights V |n| and its particles' normal speeds are next.", "",
+    "Later on 2026-12-21, the sheet rule (numerics.tension_sheet_faces, validation/capillary/REPORT.md: of the "
+    "pairs with opposed unit normals those with liquid between them are left out of the curvature, so that a "
+    "sheet's two faces each get their own and not a shared one of about 2 / thickness): the study's head-on "
+    "run at We 46.7 (16 across, water's Oh, alpha 0.005) made again with it separated reflexively (two main "
+    "drops and a satellite at 1.75 ms; heat at the widest 0.36 against 0.37 without it), where every head-on "
+    "run without it had coalesced, up to We 117 at Delta 1 and 86.8 at Delta 0.5.  So the disc's recoil, not "
+    "the heat, was what the squeeze took: with the faces' shared curvature the disc, thinner than the kernel "
+    "support, was pulled together across its thickness and drained as it spread.  The rule became the water "
+    "scheme's default (presets.WATER_NUMERICS) and the study's runs since use it; the tables above are its "
+    "runs only.  The runs without it (the study's tables at commit 9ded72b, runs to 2026-12-21): head on "
+    "coalescence at We 7.47, 46.7 and 117 (Delta 1) and 13.9 and 86.8 (Delta 0.5); off centre at 16 across the "
+    "stretching boundary between B 0.22 and 0.32 at We 20, 0.19 and 0.29 at We 40, 0.085 and 0.285 at We 80 "
+    "(Ashgriz & Poo 0.52, 0.39, 0.285), at 24 across between 0.62 and 0.72, 0.29 and 0.39, and below 0.085.  "
+    "Head-on runs with the rule throw a few particles off each drop's rear pole along the axis (in the last "
+    "dump at We 18.7-29.5 clusters of 1-20 particles 1.3-2.1 mm out, at 0.7-2.6 m/s against the impact's "
+    "2.1-2.7): most likely the impact's pressure wave, reflected there as tension, spalls them (not measured); "
+    "the reduced sound speed makes that wave's pressure rho c0 U / 2 five times the dynamic pressure rho U^2, "
+    "and the tension limit lets the liquid part at rho U^2.  Left alone: they are counted as satellites and do "
+    "not change an outcome, though they widen the snapshots' view.", "",
+    "Later on 2026-12-21, off centre with the rule at We 40 (16 across): B 0.191, the first bracket's lower end, "
+    "which coalesced without the rule, separates into two main drops, and the rule names it a stretching "
+    "separation, but its snapshots show the merged drop turning about half a turn before it splits, each main "
+    "drop holding both drops' liquid: a near-head-on reflexive separation more than a graze.  Above the head-on "
+    "threshold Ashgriz & Poo's map has reflexive separation at small B too, with coalescence only in a band "
+    "between it and the stretching boundary; the bisection in B assumes coalescence below the boundary, so at "
+    "We 40 and 80 its lower end has to lie in that band (their reflexive boundary in B is not in "
+    "lammps_drops.experiments yet), and the classifier's 'past the other along the impact' cannot tell the two "
+    "apart once the merged drop has turned.  Left for the next session: the study's walk goes on down to "
+    "B 0.05.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
@@ -824,7 +853,8 @@ def report(res: dict) -> str:
          + " (finished runs are reused)" + _recorded_words(runs) + ".", "",
          "Collisions of two water drops, head on (B = 0) and off centre, the larger 300 um across: Tait water "
          "with a reduced sound speed (10 x the relative speed, `auto`), " + _viscosity_words(res) + ", 0.072 N/m (CSF, its net force and "
-         "torque removed), particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
+         "torque removed; since 2026-12-21 a sheet's two faces each their own curvature, numerics.tension_sheet_faces), "
+         "particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
          "the impact's dynamic pressure rho U^2 (numerics.pressure_floor_kpa `auto`, docs/equations.md \"Tension limit\"; "
          "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
          "sqrt(rho d_s^3 / sigma) after the start, by issue 18's rule: main drops hold at least half the smaller "
