@@ -11,7 +11,7 @@ Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).
 is reused, so an interrupted study continues where it stopped.  Water: Tait EOS with a reduced
 sound speed (material.sound_speed_mps), 1 mPa s, 0.072 N/m, the CSF surface force
 (docs/equations.md, layer model, its net force and torque removed, the curvature referred to the
-surface), the Newtonian viscous stress, the Wendland
+surface, a sheet's faces their own curvature), the Newtonian viscous stress, the Wendland
 C2 kernel with support 3.5 spacings, particle shifting 2, relaxed drop packings
 (lammps_drops.presets.WATER_NUMERICS).
 """
@@ -56,10 +56,11 @@ NECK_PREFACTOR = (1.0, 1.6)               # C of the inertial neck growth r = C 
 #: other choices of the scheme, run beside it (part "level": the level sets' own curvature, the
 #: water scheme's default before the curvature referred to the surface): name -> scenario overrides
 VARIANTS = {"": {}, "level": {"numerics.tension_curvature": "level"},
-            "ownside": {"numerics.tension_own_side": True}, "sheet": {"numerics.tension_sheet_faces": True}}
+            "ownside": {"numerics.tension_own_side": True, "numerics.tension_sheet_faces": False},
+            "allpairs": {"numerics.tension_sheet_faces": False}}
 #: how the report names a variant
 VARIANT_NAMES = {"level": "the level sets' curvature", "ownside": "each face its own curvature (tension_own_side)",
-                 "sheet": "a sheet's faces their own curvature, a gap's shared (tension_sheet_faces)"}
+                 "allpairs": "every pair in the curvature (the scheme before 2026-12-21, tension_sheet_faces off)"}
 WEBER_SWEEP = (5, 10, 20, 40, 60)         # head-on, equal 10 um drops (issue 17)
 #: part "viscosity": the oscillating drop with these artificial viscosities, at these resolutions
 VISCOSITY_ALPHAS = (0.02, 0.1)
@@ -810,7 +811,12 @@ def report(res: dict, made: set) -> str:
          "spacings (the cubic spline's pairing instability showed at the 3-spacing support used before), "
          "particle shifting A = 2 (without it particles pair up at an impact), drops in a relaxed packing "
          "(the lattice drop's particles relaxed as soft spheres in its ball: head-on simple cubic drops meet "
-         "row on row along the axis and shoot a jet out along it).", ""]
+         "row on row along the axis and shoot a jet out along it), and since 2026-12-21 a sheet's two faces each "
+         "their own curvature (numerics.tension_sheet_faces: of the pairs with opposed unit normals, those with "
+         "liquid between them are left out of the curvature; without it the faces of a sheet thinner than the "
+         "kernel support share a curvature of about 2 / thickness that squeezes the sheet).  The Laplace, "
+         "oscillation, level and viscosity rows were run before the sheet rule: a resting drop's force is the same "
+         "with it, and section 2's oscillating drop at 16 per diameter gives the same numbers (What was tried).", ""]
     # 1
     lap = res.get("laplace", [])
     if lap:
@@ -1058,7 +1064,8 @@ def main(argv=None) -> int:
                    help="comma-separated Weber numbers of the sweep (to share it between processes)")
     p.add_argument("--weber-variant", default="", choices=sorted(VARIANTS),
                    help="the Weber sweep with one of the study's variants of the scheme ('ownside': "
-                        "numerics.tension_own_side; 'sheet': numerics.tension_sheet_faces); its rows sit beside the scheme's")
+                        "numerics.tension_own_side; 'allpairs': numerics.tension_sheet_faces off, the scheme before "
+                        "2026-12-21); its rows sit beside the scheme's")
     p.add_argument("--omit", default="", help="comma-separated parts to drop from the report and results.json "
                    "(their last results came from an older scheme and were not rerun)")
     args = p.parse_args(argv)
@@ -1351,14 +1358,15 @@ def notes(res: dict) -> list[str]:
           "(section 3's case, scratch runs) formed no bridge within 1.5 us at 24 or 32 per diameter (at 32 the gap "
           "stayed 0.6-0.7 um wide throughout), where without it the bridge grows as t^0.44 and t^0.46.  A rule that tells a sheet's faces (liquid between the pair) from a gap (vacuum "
           "between) is needed before it can be the scheme's default.", "",
-          "That rule, numerics.tension_sheet_faces (keyword sheetfaces; docs/equations.md; section 4's 'sheet' rows): "
+          "That rule, numerics.tension_sheet_faces (keyword sheetfaces; docs/equations.md; section 4's 'sheet' rows, "
+          "the scheme's own rows since 2026-12-21, when it became the default; the scheme before is the 'allpairs' rows): "
           "of the opposed-normal pairs only those that point at each other, r_ij . (n_j - n_i) > 0, are left out, the "
           "pairs with liquid between them (a sheet's faces); those across a gap (vacuum between) stay in.  On a flat "
           "sheet its force is ownside's to the last bit, on two drops one spacing apart the scheme's, and a resting "
           "drop is not changed at all (tests/test_tension.py).  The neck (section 3's case, scratch runs) bridges "
           "again as the scheme does: slope 0.443 and C = 1.120 at 24 per diameter (the scheme 0.444, 1.117), 0.457 "
           "and 1.151 at 32 (0.457, 1.149), the same onsets.  "
-          "At We 60 and 32 per diameter (section 4's 'sheet' row) the collision ran to 6 us as one drop, Mach "
+          "At We 60 and 32 per diameter (section 4's We 60 row) the collision ran to 6 us as one drop, Mach "
           "0.17 in the dumps, where the scheme stopped at 1.90 us; KE + IE + sigma A fell from 106,400 to 90,600 "
           "pg um^2/us^2, its largest rise 2.1 % (1.68 to 1.98 us, the thin disc) against ownside's 2.9 %, and no "
           "particle left the snapshots' view.  At We 5 it coalesced as the scheme does (Mach 0.24 against 0.21).  "
@@ -1432,7 +1440,19 @@ def notes(res: dict) -> list[str]:
           "agreed and the energy balance held to 1e-6, but that density term is a tension of about "
           "lambda sigma |n| (some 240 kPa at the outer layer) balanced by the position term, and the "
           "difference of the two was unstable (Laplace +48 % at 24 per diameter; the oscillating drop "
-          "blew up after 3,600 steps).", ""]
+          "blew up after 3,600 steps).", "",
+          "2026-12-21, the sheet rule made the scheme's default (lammps_drops.presets.WATER_NUMERICS): section 4's "
+          "We 20 row with it at 32 per diameter coalesced as one drop, Mach 0.16 in the dumps (without it 0.14), "
+          "6,634 s beside another run; with We 5, 10 and 60 (the 'sheet' rows until then) every row of the sweep "
+          "run with it ran to the end.  Its We 40 row was started and cut off at step 2,902 of 14,507 (its restart "
+          "file is kept: the next `--parts weber --weber-ppd 32 --weber-we 40` continues it).  What decided it "
+          "was not this sweep but the collisions study (validation/collisions/REPORT.md): its 300 um drops had never "
+          "separated head on without the rule, up to We 117, and with it they separate reflexively from We 29.5 "
+          "on (16 across).  The rows without it are the 'allpairs' rows; the oscillating drop at 16 per diameter "
+          "run again with the rule gave section 2's numbers to the last digit (frequency, damping and their "
+          "errors), and a resting drop's force is the same with it (tests/test_tension.py), so sections 1, 2, 2b "
+          "and 2c, run before it, are taken to stand for it (checked on the oscillating drop at 16 per diameter "
+          "only); section 3's neck was run again with it.", ""]
     return L + [""]
 
 
