@@ -821,8 +821,8 @@ TRIED = [
     "and the tension limit lets the liquid part at rho U^2.  Left alone: they are counted as satellites and do "
     "not change an outcome, though they widen the snapshots' view.", "",
     "Later on 2026-12-21, off centre with the rule at We 40 (16 across): B 0.191, the first bracket's lower end, "
-    "which coalesced without the rule, separates into two main drops, and the rule names it a stretching "
-    "separation, but its snapshots show the merged drop turning about half a turn before it splits, each main "
+    "which coalesced without the rule, separates into two main drops, and issue 18's classifier names it a "
+    "stretching separation, but its snapshots show the merged drop turning about half a turn before it splits, each main "
     "drop holding both drops' liquid: a near-head-on reflexive separation more than a graze.  Above the head-on "
     "threshold Ashgriz & Poo's map has reflexive separation at small B too, with coalescence only in a band "
     "between it and the stretching boundary; the bisection in B assumes coalescence below the boundary, so at "
