@@ -63,8 +63,8 @@ WATER_TENSION_CURVATURE = "surface"
 #: sheet thinner than the kernel support the faces' opposed normals made a curvature of about 2 /
 #: thickness that squeezed the sheet and drained the spreading disc of a head-on collision.  With it
 #: the capillary sweep's head-on 10 um drops at 32 per diameter run to the end at We 5, 10, 20 and 60
-#: (40 not yet run with it; without it We 60 stopped at the Mach limit), the neck bridges as without it, a resting drop is unchanged; and
-#: the collisions study's 300 um drops separate reflexively head on (We 46.7, 16 across), which
+#: (40 not yet run with it; without it We 60 stopped at the Mach limit), the neck bridges as without
+#: it, a resting drop is unchanged; and the collisions study's 300 um drops separate reflexively head on (We 46.7, 16 across), which
 #: without it they did not up to We 117 (validation/capillary/REPORT.md, validation/collisions/REPORT.md)
 WATER_TENSION_SHEET_FACES = True
 WATER_NUMERICS = {"kernel": WATER_KERNEL, "support_spacings": WATER_SUPPORT_SPACINGS, "viscosity_form": WATER_VISCOSITY_FORM,

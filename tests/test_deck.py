@@ -51,20 +51,24 @@ def test_builtin_pair_style_deck():
     assert "sph/tabeos" not in deck.split("pair_style")[1]
 
 
+def _pair_style_line(s) -> str:
+    return next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
+
+
 def test_water_deck_names_its_surface_tension_choices():
     """The water presets' surface-tension choices reach the pair_style line in the keyword order
     the plugin parses (model, net force, surface, sheet rule); the level sets' curvature drops
     'surface'; the sheet rule is the water presets' (sheetfaces), all pairs drop it, and ownside
     replaces it."""
     s = preset("water-coalescence").with_overrides({"numerics.particles": 8000, "run.end_time_us": 0.05})
-    line = next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
+    line = _pair_style_line(s)
     assert " tension " in line and " layer conserve_torque surface sheetfaces reinit " in line
     s = s.with_overrides({"numerics.tension_curvature": "level"})
-    line = next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
+    line = _pair_style_line(s)
     assert " layer conserve_torque sheetfaces reinit " in line
     s = s.with_overrides({"numerics.tension_sheet_faces": False})
-    line = next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
+    line = _pair_style_line(s)
     assert " layer conserve_torque reinit " in line
     s = s.with_overrides({"numerics.tension_own_side": True})
-    line = next(ln for ln in render_deck(s, make_particles(s)).splitlines() if ln.startswith("pair_style"))
+    line = _pair_style_line(s)
     assert " layer conserve_torque ownside reinit " in line

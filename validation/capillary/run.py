@@ -1359,7 +1359,8 @@ def notes(res: dict) -> list[str]:
           "stayed 0.6-0.7 um wide throughout), where without it the bridge grows as t^0.44 and t^0.46.  A rule that tells a sheet's faces (liquid between the pair) from a gap (vacuum "
           "between) is needed before it can be the scheme's default.", "",
           "That rule, numerics.tension_sheet_faces (keyword sheetfaces; docs/equations.md; section 4's 'sheet' rows, "
-          "the scheme's own rows since 2026-12-21, when it became the default; the scheme before is the 'allpairs' rows): "
+          "the scheme's own rows since 2026-12-21, when it became the default; the scheme before is the "
+          "'allpairs' rows): "
           "of the opposed-normal pairs only those that point at each other, r_ij . (n_j - n_i) > 0, are left out, the "
           "pairs with liquid between them (a sheet's faces); those across a gap (vacuum between) stay in.  On a flat "
           "sheet its force is ownside's to the last bit, on two drops one spacing apart the scheme's, and a resting "

@@ -15,8 +15,8 @@ at which a head-on collision of two water drops stops coalescing and separates, 
 BRACKET_FACTOR past an end where both ends fall on one side, --moves), and sets the bracket
 beside that criterion.  The drops are the `binary` preset's: 300 um (the experiments' sizes),
 water's viscosity and surface tension, artificial viscosity 0.02, particle shifting, relaxed
-packings and a sheet's faces their own curvature (presets.WATER_NUMERICS), the liquid's tension limited to the impact's dynamic pressure
-(numerics.pressure_floor_kpa 'auto'); every
+packings and a sheet's faces their own curvature (presets.WATER_NUMERICS), the liquid's tension
+limited to the impact's dynamic pressure (numerics.pressure_floor_kpa 'auto'); every
 run's effective Ohnesorge number (the artificial viscosity included) is in the tables, beside
 water's.  The outcome of a run is issue 18's rule (lammps_drops.analysis.regime.classify_binary)
 at its end, three capillary times sqrt(rho d_s^3 / sigma) after the start.
@@ -822,7 +822,8 @@ TRIED = [
     "not change an outcome, though they widen the snapshots' view.", "",
     "Later on 2026-12-21, off centre with the rule at We 40 (16 across): B 0.191, the first bracket's lower end, "
     "which coalesced without the rule, separates into two main drops, and issue 18's classifier names it a "
-    "stretching separation, but its snapshots show the merged drop turning about half a turn before it splits, each main "
+    "stretching separation, but its snapshots show the merged drop turning about half a turn before it "
+    "splits, each main "
     "drop holding both drops' liquid: a near-head-on reflexive separation more than a graze.  Above the head-on "
     "threshold Ashgriz & Poo's map has reflexive separation at small B too, with coalescence only in a band "
     "between it and the stretching boundary; the bisection in B assumes coalescence below the boundary, so at "
@@ -853,7 +854,8 @@ def report(res: dict) -> str:
          + " (finished runs are reused)" + _recorded_words(runs) + ".", "",
          "Collisions of two water drops, head on (B = 0) and off centre, the larger 300 um across: Tait water "
          "with a reduced sound speed (10 x the relative speed, `auto`), " + _viscosity_words(res) + ", 0.072 N/m (CSF, its net force and "
-         "torque removed; since 2026-12-21 a sheet's two faces each their own curvature, numerics.tension_sheet_faces), "
+         "torque removed; since 2026-12-21 a sheet's two faces each their own curvature, "
+         "numerics.tension_sheet_faces), "
          "particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
          "the impact's dynamic pressure rho U^2 (numerics.pressure_floor_kpa `auto`, docs/equations.md \"Tension limit\"; "
          "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
