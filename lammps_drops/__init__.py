@@ -37,6 +37,7 @@ _API = {
     "PAPER_SCHEME": ("scenario", "PAPER_SCHEME"),
     "preset": ("presets", "preset"), "preset_names": ("presets", "preset_names"),
     "generate": ("rundir", "generate"), "run": ("api", "run"), "analyze": ("api", "analyze"), "Run": ("api", "Run"),
+    "extend": ("api", "extend"),
 }
 
 

@@ -122,6 +122,30 @@ def run(scenario: Scenario | str | Path | Run, output_dir: str | Path | None = N
     return r
 
 
+def extend(run_or_path: Run | str | Path, end_time_us: float, output_dir: str | Path, *, ranks: int | None = None,
+           progress: bool = True, force: bool = False, analyze: bool = False) -> Run:
+    """Continue a finished LAMMPS run folder to ``end_time_us`` (us, after its own end) in a new
+    folder ``output_dir``: the same scenario run longer, resumed from the finished run's last restart
+    file instead of run again from t = 0 (:mod:`lammps_drops.engine.extend`); the finished run's
+    folder is kept as it was.  ``analyze`` the longer run afterwards."""
+    from .engine.extend import extend_run
+
+    source = _as_path(run_or_path)
+    Run(source)  # refuses what is not a run folder
+    try:
+        end = float(end_time_us)
+    except (TypeError, ValueError):
+        raise ScenarioError(f"end_time_us = {end_time_us!r}: a time in us, after the finished run's end") from None
+    sc = Scenario.load(source / "scenario.toml")
+    longer = sc.with_overrides({"run.end_time_us": end, "run.dump_interval_us": sc.run.dump_interval_us,
+                                "run.thermo_interval_us": sc.run.thermo_interval_us})
+    extend_run(source, longer, output_dir, ranks=ranks, progress=progress, force=force)
+    r = Run(output_dir)
+    if analyze:
+        r.analyze()
+    return r
+
+
 def analyze(run_or_path: Run | str | Path, figures: bool = True, movie: bool = False) -> dict:
     """Analyse a finished (or failed) run folder: results.h5, figures/*.png (and, with ``movie``,
     figures/collision.mp4 or .gif), summary.json; returns the summary."""

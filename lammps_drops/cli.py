@@ -106,6 +106,19 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_extend(args) -> int:
+    from .api import extend
+
+    if not _is_run_dir(args.run_dir):
+        raise ScenarioError(f"{args.run_dir!r} is not a run folder (no scenario.toml); extend takes a finished run")
+    r = extend(args.run_dir, args.end_time_us, args.output, ranks=args.np, progress=not args.no_progress,
+               force=args.force, analyze=args.analyze)
+    if args.analyze:
+        sys.stdout.write(_summary_line(r.summary))
+    sys.stdout.write(f"{r.path}\n")
+    return 0
+
+
 def _summary_line(s: dict) -> str:
     onset = ", ".join(f"{k}: {'-' if v is None else f'{v:.3g} us'}" for k, v in s["contact_onset_us"].items())
     return (f"regime: {s['regime']} ({s['regime_reason']}); fragments {s['fragments']}, satellites "
@@ -163,6 +176,17 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--resume", action="store_true",
                    help="continue an interrupted run folder from its last restart file")
     s.set_defaults(func=cmd_run)
+
+    s = sub.add_parser("extend", help="continue a finished run to a later end time, in a new folder, from its "
+                       "last restart file")
+    s.add_argument("run_dir", help="a finished LAMMPS run folder (kept as it is)")
+    s.add_argument("--end-time-us", type=float, required=True, help="the new end time (us), after the run's own")
+    s.add_argument("-o", "--output", required=True, help="the new run folder")
+    s.add_argument("--np", type=int, default=None, help="MPI ranks (default: the finished run's)")
+    s.add_argument("--force", action="store_true", help="overwrite a finished run in the new folder")
+    s.add_argument("--no-progress", action="store_true", help="no progress bar")
+    s.add_argument("--analyze", action="store_true", help="analyse the longer run when it finishes (as `analyze`)")
+    s.set_defaults(func=cmd_extend)
 
     s = sub.add_parser("analyze", help="analyse a run folder: results.h5, figures/*.png, summary.json")
     s.add_argument("run_dir", help="a run folder that has run")

@@ -26,6 +26,8 @@ from ..scenario import Scenario
 log = logging.getLogger(__name__)
 
 RESUME_DECK = "in.resume.lammps"
+#: the status of a folder that continues a finished run past its end, not yet run (engine.extend)
+EXTENDING = "extending"
 _RESTART = re.compile(r"^restart\.(\d+)$")
 
 
@@ -70,8 +72,9 @@ def check_resumable(run_dir: Path) -> dict:
         raise ScenarioError(f"{run_dir} has finished; nothing to resume")
     if status == "running" and pid_alive(m.get("pid")) and int(m.get("pid")) != os.getpid():
         raise ScenarioError(f"{run_dir} is being run by process {m['pid']}; wait for it or stop it first")
-    if status not in ("running", "failed"):
-        raise ScenarioError(f"{run_dir} has status {status!r}; only an interrupted or failed run can be resumed")
+    if status not in ("running", "failed", EXTENDING):
+        raise ScenarioError(f"{run_dir} has status {status!r}; only an interrupted or failed run, or one written "
+                            "to extend a finished run, can be resumed")
     if m.get("engine", "lammps") != "lammps":
         raise ScenarioError(f"{run_dir} was run by the {m.get('engine')} engine; --resume is for LAMMPS runs")
     return m
