@@ -10,7 +10,9 @@ import logging
 from pathlib import Path
 
 from .analysis.pipeline import ANALYSIS_VERSION, analyze
+from .engine.extend import prepare_extension
 from .engine.runner import run_folder
+from .errors import ScenarioError
 from .rundir import generate, read_manifest
 from .scenario import Scenario
 
@@ -39,11 +41,14 @@ def interrupted_run(sc: Scenario, folder: Path) -> bool:
             and m.get("engine", "lammps") == "lammps" and not pid_alive(m.get("pid")) and bool(restart_files(folder)))
 
 
-def run_only(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False) -> dict:
+def run_only(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False,
+             extend_from: Path | None = None) -> dict:
     """Run ``sc`` in ``folder`` unless a finished run of it is there; returns the manifest.
     A failed run is not repeated; its manifest says why (``reason``).  A run of it that was cut off
     (the process killed, the machine stopped) continues from its last restart file instead of
-    starting again: the hours it ran are not lost."""
+    starting again: the hours it ran are not lost.  ``extend_from``: a folder that may hold a
+    finished, shorter run of the same scenario; where it does, ``sc`` continues it from its last
+    restart file (:mod:`lammps_drops.engine.extend`) instead of running from t = 0."""
     m = finished_run(sc, folder)
     if m is not None:
         log.info("%s: reusing the %s run", folder.name, m["status"])
@@ -57,16 +62,26 @@ def run_only(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = Fals
         except Exception as exc:  # noqa: BLE001 - the failure is recorded in the manifest
             log.warning("%s failed: %s", folder.name, exc)
         return read_manifest(folder)
-    generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
+    resume = False
+    if extend_from is not None and read_manifest(extend_from).get("status") == "finished":
+        try:
+            prepare_extension(extend_from, sc.with_overrides({"run.ranks": ranks}), folder, force=True)
+            resume = True
+            log.info("%s: continuing the finished shorter run %s", folder.name, Path(extend_from).name)
+        except ScenarioError as exc:
+            log.warning("%s: %s cannot be extended (%s); running from the start", folder.name,
+                        Path(extend_from).name, exc)
+    if not resume:
+        generate(sc.with_overrides({"run.ranks": ranks}), folder, force=True)
     try:
-        run_folder(folder, ranks=ranks, progress=False)
+        run_folder(folder, ranks=ranks, progress=False, resume=resume)
     except Exception as exc:  # noqa: BLE001 - the failure is recorded in the manifest
         log.warning("%s failed: %s", folder.name, exc)
     return read_manifest(folder)
 
 
 def run_and_analyze(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False,
-                    figures_too: bool = True) -> dict:
+                    figures_too: bool = True, extend_from: Path | None = None) -> dict:
     """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists; a summary
     from an older ``ANALYSIS_VERSION`` is re-analysed from the run's dumps, which are not re-run);
     a failed run's summary carries ``failed`` (the first line of the reason)."""
@@ -79,7 +94,7 @@ def run_and_analyze(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool
                  summary.get("analysis_version", 1), ANALYSIS_VERSION)
         summary = analyze(folder, figures_too=figures_too)
     else:
-        m = run_only(sc, folder, ranks, reuse_only)
+        m = run_only(sc, folder, ranks, reuse_only, extend_from)
         summary = analyze(folder, figures_too=figures_too)  # a failed run's figures show how it failed
     if m.get("status") == "failed":
         summary["failed"] = (m.get("reason") or "failed").splitlines()[0][:300]

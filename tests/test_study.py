@@ -29,3 +29,23 @@ def test_an_interrupted_run_continues_from_its_restart_and_ends_where_it_would_h
     again = np.loadtxt(folder / "final.dump", skiprows=9)
     assert np.max(np.abs(again[:, 2:5] - whole[:, 2:5])) / m["spacing_um"] < 1e-10
     assert read_manifest(folder)["status"] == "finished"
+
+
+def test_a_longer_run_continues_a_finished_shorter_one(tmp_path, caplog):
+    """With ``extend_from`` a finished shorter run of the same scenario, the longer run resumes from
+    that run's last restart file (the shorter folder kept); a shorter run of another scenario is
+    not continued: the longer run starts at t = 0, saying why."""
+    sc = preset("coalescence").with_overrides({"numerics.particles": 4000, "run.end_time_us": 0.02,
+                                               "run.restart_interval_us": 0.01, "run.dump_interval_us": 0.005,
+                                               "run.thermo_interval_us": 0.0005})
+    longer = sc.with_overrides({"run.end_time_us": 0.03, "run.dump_interval_us": 0.005, "run.thermo_interval_us": 0.0005})
+    short = tmp_path / "short"
+    assert run_only(sc, short)["status"] == "finished"
+    m = run_only(longer, tmp_path / "long", extend_from=short)
+    assert m["status"] == "finished" and m["extended_from"]["folder"] == str(short.resolve())
+    assert m["scenario_hash"] == longer.content_hash() and m["resumed_from_steps"]
+    assert read_manifest(short)["status"] == "finished"
+    other = longer.with_overrides({"numerics.alpha": sc.numerics.alpha + 0.01})
+    m = run_only(other, tmp_path / "other", extend_from=short)
+    assert m["status"] == "finished" and "extended_from" not in m and "resumed_from_steps" not in m
+    assert "numerics.alpha" in caplog.text and "running from the start" in caplog.text
