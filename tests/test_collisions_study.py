@@ -132,6 +132,39 @@ def test_offcentre_runs_are_named_by_b_and_head_on_runs_keep_their_names():
     assert mod.first_bracket_b(1.0, 1e4)[0] == mod.B_MIN   # kept within [B_MIN, B_MAX]
 
 
+def test_a_longer_offcentre_run_is_the_presets_run_continued_and_the_report_sets_them_side_by_side():
+    """Run to 6 capillary times, a point keeps the preset's dump and thermo intervals (up to three
+    capillary times it is the preset's run, which it can extend) and a name of its own; a shorter
+    run dumps as any run.  The report sets each point's outcomes at both lengths side by side and
+    the map takes the longest."""
+    from lammps_drops.engine.extend import check_extension
+
+    mod = load_study("collisions")
+    base = mod.scenario(40.0, 1.0, 16, None, "water", 0.005, 0.3)
+    longer = mod.scenario(40.0, 1.0, 16, 6.0, "water", 0.005, 0.3)
+    assert longer.name == base.name + "-t6" and longer.run.end_time_us == pytest.approx(2 * base.run.end_time_us)
+    assert longer.steps()["dump"] == base.steps()["dump"] and longer.steps()["total"] > base.steps()["total"]
+    check_extension({"scenario_hash": base.content_hash()}, base, longer)    # refuses what it cannot continue
+    short = mod.scenario(40.0, 1.0, 16, 1.5, "water", 0.005, 0.3)
+    assert short.run.dump_interval_us == pytest.approx(short.run.end_time_us / 20)
+
+    def run(b, outcome, passed):
+        return {"b": b, "outcome": outcome, "largest_pass_radii": passed}
+
+    def t(times, runs, bracket):
+        return {"we": 40.0, "ppd": 16.0, "capillary_times": times, "runs": runs, "bracket": bracket, "note": None}
+
+    res = {"offcentre": [t(3.0, [run(0.39, "coalescence", 1.27), run(0.44, "stretching separation", 1.76)], [0.39, 0.44]),
+                         t(6.0, [run(0.39, "stretching separation", 2.5), run(0.34, "coalescence", 0.8)], [0.34, 0.39])]}
+    assert [x["capillary_times"] for x in mod._final_offcentre(res)] == [6.0]
+    text = "\n".join(mod._by_duration(res))
+    assert "| 40 | 16 | 0.39 | coalescence (1.27) | stretching separation (2.5) |" in text
+    assert "0.34 |" not in text and "0.44 |" not in text     # points run at one length only: in their own tables
+    assert "3: B 0.39-0.44; 6: B 0.34-0.39" in text
+    assert mod._by_duration({"offcentre": res["offcentre"][:1]}) == []    # one length: nothing to set side by side
+    assert mod._final_offcentre({"offcentre": [{"we": 20.0}]}) == [{"we": 20.0}]    # recorded before the option
+
+
 def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
     """--reuse-recorded: a point with no finished folder is the earlier results.json's row whose scenario
     hash is this code's for that point (marked recorded, nothing run or written); a row of another

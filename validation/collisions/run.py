@@ -8,6 +8,7 @@ and the off-centre stretching-separation boundary.
     python validation/collisions/run.py --ppd 32 --oh water --alpha 0.01   # at water's Oh, numerical viscosity counted
     python validation/collisions/run.py --parts offcentre --offcentre-we 40   # one stretching boundary
     python validation/collisions/run.py --ppd 16 --check-ppd 24   # each bracket's ends again at 24 across
+    python validation/collisions/run.py --parts offcentre --offcentre-capillary-times 3 6   # off centre, twice as long too
 
 For each size ratio Delta = d_s/d_l the study brackets the Weber number We = rho U^2 d_s / sigma
 at which a head-on collision of two water drops stops coalescing and separates, by bisection
@@ -25,7 +26,11 @@ Off centre, for equal drops at We 20, 40 and 80 (--offcentre-we), it brackets th
 B above which the drops separate by stretching, by bisection in B around Ashgriz & Poo's
 stretching boundary (a first bracket whose ends both separate, or neither, moved past that end,
 --moves), and draws every equal-drop run on a regime map over (We, B) with that
-boundary.  --parts picks head-on, off-centre or both (default).
+boundary.  Off centre the merged drop can turn and split after three capillary times: with
+--offcentre-capillary-times each boundary is bisected again with runs that long (a point's
+longer run continues its finished preset-length run from the last restart file,
+lammps_drops.engine.extend), the points' outcomes at each length set side by side, and the map
+drawn from the longest.  --parts picks head-on, off-centre or both (default).
 
 Regenerates REPORT.md, results.json and figures/ beside this file (or in --out).  Runs live in
 --work (default runs/collisions-study, not in git) and are reused, so an interrupted study
@@ -53,7 +58,8 @@ from lammps_drops.experiments import (ashgriz_poo_reflexive_b, ashgriz_poo_refle
 from lammps_drops.io import atomic_write_text, read_thermo_csv
 from lammps_drops.eos import make_eos
 from lammps_drops.errors import ScenarioError
-from lammps_drops.presets import BINARY_ALPHA, BINARY_DIAMETER_UM, WATER_SURFACE_TENSION_NPM, WATER_VISCOSITY_MPAS, binary
+from lammps_drops.presets import (BINARY_ALPHA, BINARY_CAPILLARY_TIMES, BINARY_DIAMETER_UM, WATER_SURFACE_TENSION_NPM,
+                                 WATER_VISCOSITY_MPAS, binary)
 from lammps_drops.rundir import read_manifest
 from lammps_drops.scenario import capillary_time_us
 from lammps_drops.study import NotRun, finished_run, run_and_analyze
@@ -74,6 +80,16 @@ B_BRACKET, B_MIN, B_MAX = 0.2, 0.05, 0.9
 #: the most steps a resolution check (check_resolution) walks beyond a bracket end that changed sides
 MAX_WALK = 4
 PARTS = ("headon", "offcentre")
+#: the longest off-centre run the study accepts, in capillary times (--offcentre-capillary-times)
+MAX_CAPILLARY_TIMES = 20.0
+
+
+def _final_offcentre(res: dict) -> list[dict]:
+    """The off-centre bisections of the longest runs (--offcentre-capillary-times): the regime map's
+    and the resolution checks'; results recorded before the option existed are the preset's length."""
+    off = res.get("offcentre", [])
+    longest = max((t.get("capillary_times", BINARY_CAPILLARY_TIMES) for t in off), default=None)
+    return [t for t in off if t.get("capillary_times", BINARY_CAPILLARY_TIMES) == longest]
 
 
 def water_oh(ratio: float) -> float:
@@ -87,8 +103,9 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     """The binary preset's run at ``we`` and impact parameter ``b`` (0: head on); ``oh``: None
     (water's viscosity, the artificial one on top), "water" (the effective Oh water's own, the
     artificial viscosity counted in it) or a number (collision.oh); ``alpha``: the artificial
-    viscosity (None: the preset's).  The run's name carries both where they are set, so that runs
-    of other settings are kept beside each other."""
+    viscosity (None: the preset's); ``end_capillary_times``: how long the run lasts, in capillary
+    times of the smaller drop (None: the preset's, BINARY_CAPILLARY_TIMES).  The run's name carries
+    each of the three where it is set, so that runs of other settings are kept beside each other."""
     tag = ""
     over = {}
     if oh is not None:
@@ -97,6 +114,8 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     if alpha is not None:
         over["numerics.alpha"] = float(alpha)
         tag += f"-a{alpha:g}"
+    if end_capillary_times is not None:
+        tag += f"-t{end_capillary_times:g}"
     kind = "headon" if b == 0 else "offc"
     where = "" if b == 0 else f"-b{b:.4g}"
     name = f"{kind}-r{ratio:g}-we{we:.4g}{where}-ppd{ppd:g}{tag}"
@@ -104,7 +123,11 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     sc = sc.with_overrides(over) if over else sc
     if end_capillary_times is not None:
         t_cap = capillary_time_us(sc.material.surface_tension_npm, sc.eos().rho0, sc.drops[0].diameter_um)
-        sc = sc.with_overrides({"run.end_time_us": end_capillary_times * t_cap})
+        over = {"run.end_time_us": end_capillary_times * t_cap}
+        if end_capillary_times > BINARY_CAPILLARY_TIMES:
+            # a longer run dumps as often as the preset's: up to the preset's end it is that run, which it can extend
+            over.update({"run.dump_interval_us": sc.run.dump_interval_us, "run.thermo_interval_us": sc.run.thermo_interval_us})
+        sc = sc.with_overrides(over)
     return sc
 
 
@@ -159,8 +182,11 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
     if row is not None and finished_run(sc, folder) is None:
         log.info("%s: taken from the record (run at commit %s; its folder is not in %s)", sc.name, row["commit"], work)
         return dict(row, recorded=True)
+    # a longer run continues the preset's (the same point to BINARY_CAPILLARY_TIMES) where that one has finished
+    shorter = (work / scenario(we, ratio, ppd, None, oh, alpha, b).name
+               if end_capillary_times is not None and end_capillary_times > BINARY_CAPILLARY_TIMES else None)
     try:
-        s = run_and_analyze(sc, folder, ranks, reuse_only)
+        s = run_and_analyze(sc, folder, ranks, reuse_only, extend_from=shorter)
     except NotRun:
         return None
     m = read_manifest(folder)
@@ -176,6 +202,7 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
             **heat_budget(folder, s),
             "particles": s["particles"], "t_end_us": s["t_end_us"], "wall_s": m.get("lammps_wall_s"),
             "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "folder": str(folder),
+            "extended_from": Path(m["extended_from"]["folder"]).name if m.get("extended_from") else None,
             "hash": m.get("scenario_hash"), "recorded": False}
 
 
@@ -500,7 +527,8 @@ def figure_map(res: dict, path: Path) -> None:
     seen = set()
     ppds = res["ppds"]
     shift = {p: 1.04 ** (k - (len(ppds) - 1) / 2) for k, p in enumerate(ppds)}  # resolutions side by side in We
-    groups = [t for t in res["thresholds"] if t["ratio"] == 1.0] + res.get("offcentre", [])
+    off = _final_offcentre(res)
+    groups = [t for t in res["thresholds"] if t["ratio"] == 1.0] + off
     for t in groups:
         f = shift.get(t["ppd"], 1.0)
         for r in t["runs"]:
@@ -549,7 +577,8 @@ def figure_map(res: dict, path: Path) -> None:
            title="Equal 300 um water drops: outcome over (We, B)\n"
                  f"({', '.join(f'{p:g}' for p in ppds)} particles across"
                  + "".join(sorted({f", hollow {c['ppd']:g}" for c in res.get("checks", [])}))
-                 + "; Ashgriz & Poo at Oh ~ 0.003)")
+                 + (f"; off centre at {off[0].get('capillary_times', BINARY_CAPILLARY_TIMES):g} capillary times"
+                    if off else "") + "; Ashgriz & Poo at Oh ~ 0.003)")
     wes = [r["we"] for t in groups for r in t["runs"]]
     _we_axis(ax, min([5.0] + [0.8 * w for w in wes]), max([200.0] + [1.25 * w for w in wes]))
     ax.legend(fontsize=7, loc="upper right")
@@ -886,6 +915,41 @@ def _recorded_words(runs: list[dict]) -> str:
             "hash is the one this code gives that point), marked 'recorded' in the wall column")
 
 
+def _by_duration(res: dict) -> list[str]:
+    """Where the off-centre boundaries were bisected at more than one duration: each point run at
+    more than one, its outcome (and largest pass) at each, and each boundary at each."""
+    off = res.get("offcentre", [])
+    times = sorted({t.get("capillary_times", BINARY_CAPILLARY_TIMES) for t in off})
+    if len(times) < 2:
+        return []
+    head = " | ".join(f"at {x:g} capillary times" for x in times)
+    L = ["## Off centre: the outcome against the run's length", "",
+         "The same points run for each length (a longer run continues the shorter one from its last restart "
+         "file: up to the shorter run's end it is that run, to round-off).", "",
+         f"| We | across | B | {head} |", "|---|---|---|" + "---|" * len(times)]
+    cells = {}
+    for t in off:
+        for r in t["runs"]:
+            cells.setdefault((t["we"], t["ppd"], round(r["b"], 9)), {})[t.get("capillary_times", BINARY_CAPILLARY_TIMES)] = r
+    for (we, ppd, b), by in sorted(cells.items()):
+        if len(by) < 2:
+            continue
+        row = " | ".join("-" if x not in by else f"{by[x]['outcome']} ({_f(by[x].get('largest_pass_radii'))})"
+                         for x in times)
+        L.append(f"| {we:.3g} | {ppd:g} | {b:.3g} | {row} |")
+    L += ["", "In brackets the largest pass (mean radii).  The boundary (middle of the bracket, or why there is none):", ""]
+    for we, ppd in sorted({(t["we"], t["ppd"]) for t in off}):
+        words = []
+        for x in times:
+            t = next((t for t in off if (t["we"], t["ppd"]) == (we, ppd)
+                      and t.get("capillary_times", BINARY_CAPILLARY_TIMES) == x), None)
+            if t is not None:
+                words.append(f"{x:g}: " + (f"B {t['bracket'][0]:.3g}-{t['bracket'][1]:.3g}" if t["bracket"]
+                                           else (t["note"] or "-")[:80]))
+        L.append(f"- We {we:.3g}, {ppd:g} across, at each length (capillary times): " + "; ".join(words) + ".")
+    return L + [""]
+
+
 def report(res: dict) -> str:
     runs = [r for t in res["thresholds"] + res.get("offcentre", []) for r in t["runs"]]
     runs += [e["fine"] for c in res.get("checks", []) for e in c["ends"] if e["fine"]]
@@ -901,8 +965,8 @@ def report(res: dict) -> str:
          "numerics.tension_sheet_faces), "
          "particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
          "the impact's dynamic pressure rho U^2 (numerics.pressure_floor_kpa `auto`, docs/equations.md \"Tension limit\"; "
-         "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run, three capillary times "
-         "sqrt(rho d_s^3 / sigma) after the start, by issue 18's rule: main drops hold at least half the smaller "
+         "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run (head on three capillary times "
+         "sqrt(rho d_s^3 / sigma) after the start, off centre as each section says), by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation, stretching where the smaller drop's liquid got "
          f"more than {PASS_RADII:g} mean radius (R_s + R_l) / 2 past the larger's along the impact at some time "
          "before the end (the centres of mass of each drop's particles, wherever they are; the tables' 'largest "
@@ -953,7 +1017,9 @@ def report(res: dict) -> str:
     if res["thresholds"]:
         L += ["![outcomes](figures/headon.png)", ""]
     for t in res.get("offcentre", []):
-        L += [f"## Off centre, Delta = {t['ratio']:g}, We = {t['we']:.3g}, {t['ppd']:g} particles across", "",
+        times = t.get("capillary_times", BINARY_CAPILLARY_TIMES)
+        L += [f"## Off centre, Delta = {t['ratio']:g}, We = {t['we']:.3g}, {t['ppd']:g} particles across, "
+              f"to {times:g} capillary times", "",
               "| B | " + ROW_HEAD, "|---|" + "---|" * ROW_HEAD.count("|")]
         L += [f"| {r['b']:.3g} | " + _row(r) for r in t["runs"]]
         if t["bracket"]:
@@ -967,6 +1033,7 @@ def report(res: dict) -> str:
         else:
             L += ["", f"- No boundary: {t['note']}.  Ashgriz & Poo: B = {t['ashgriz_poo_b']:.3g}."]
         L.append("")
+    L += _by_duration(res)
     for c in res.get("checks", []):
         what = (f"off centre, We = {c['we']:.3g}, B" if c["offcentre"] else f"head on, Delta = {c['ratio']:g}, We")
         L += [f"## Resolution check: {what} at the ends of the {c['coarse_ppd']:g}-across bracket, {c['ppd']:g} across", "",
@@ -1013,6 +1080,11 @@ def main(argv=None) -> int:
                    "boundaries, or both (default)")
     p.add_argument("--offcentre-we", type=float, nargs="+", default=list(OFFCENTRE_WE),
                    help="Weber numbers of the off-centre boundaries (equal drops; default 20 40 80)")
+    p.add_argument("--offcentre-capillary-times", type=float, nargs="+", default=[BINARY_CAPILLARY_TIMES],
+                   help="how long the off-centre runs last, in capillary times of the smaller drop: each boundary is "
+                        "bisected at each of these, the longest the regime map's (a longer run continues the "
+                        f"preset's, {BINARY_CAPILLARY_TIMES:g}, where that has finished; default "
+                        f"{BINARY_CAPILLARY_TIMES:g})")
     p.add_argument("--check-ppd", type=float, nargs="+", default=[], help="resolution check: the two ends of every "
                    "bracket found run again at each of these resolutions (particles across), and where the "
                    "threshold lies there; where an end changed sides, points beyond it in steps of the "
@@ -1039,14 +1111,20 @@ def main(argv=None) -> int:
     for we in args.offcentre_we:
         if not 0 < we <= 1e4:
             p.error(f"--offcentre-we {we:g}: a Weber number in (0, 1e4]")
+    for t in args.offcentre_capillary_times:
+        if not 0 < t <= MAX_CAPILLARY_TIMES:
+            p.error(f"--offcentre-capillary-times {t:g}: a duration in (0, {MAX_CAPILLARY_TIMES:g}] capillary times")
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     logging.getLogger("MDAnalysis").setLevel(logging.ERROR)
     t0 = time.perf_counter()
     if args.tiny:
         ppds, steps, end, ratios, off_we, check_ppds = [8.0], 0, 0.5, (1.0,), (OFFCENTRE_WE[1],), []
+        off_ends = [(0.5, 0.5)]
     else:
         ppds, steps, end, ratios, off_we = args.ppd, args.steps, None, tuple(args.ratios), tuple(args.offcentre_we)
         check_ppds = args.check_ppd
+        # (capillary times, the end passed to the runs: None for the preset's, whose runs keep their names)
+        off_ends = [(t, None if t == BINARY_CAPILLARY_TIMES else t) for t in sorted(set(args.offcentre_capillary_times))]
     ratios = ratios if "headon" in args.parts else ()
     off_we = off_we if "offcentre" in args.parts else ()
     res = {"args": " ".join(argv if argv is not None else sys.argv[1:]), "date": time.strftime("%Y-%m-%d"),
@@ -1056,12 +1134,12 @@ def main(argv=None) -> int:
     # so the highest head-on point the search can reach (the first bracket's top moved up --moves times) and each
     # off-centre We is where a too small --oh is refused
     moves = 0 if args.tiny else args.moves
-    checks = [(ratio, first_bracket(ratio)[1] * BRACKET_FACTOR**moves, 0.0) for ratio in ratios] + [
-        (1.0, we, first_bracket_b(1.0, we)[1]) for we in off_we]
+    checks = [(ratio, first_bracket(ratio)[1] * BRACKET_FACTOR**moves, 0.0, end) for ratio in ratios] + [
+        (1.0, we, first_bracket_b(1.0, we)[1], e) for we in off_we for _, e in off_ends]
     for ppd in ppds + check_ppds:
-        for ratio, we, b in checks:
+        for ratio, we, b, e in checks:
             try:
-                scenario(we, ratio, ppd, end, args.oh, args.alpha, b)
+                scenario(we, ratio, ppd, e, args.oh, args.alpha, b)
             except ScenarioError as exc:
                 p.error(f"--oh / --alpha at Delta {ratio:g}, {ppd:g} across, We {we:.3g}: {exc}")
     res["oh"], res["alpha"] = args.oh, args.alpha
@@ -1079,16 +1157,19 @@ def main(argv=None) -> int:
             log.info("head-on, Delta %g, %g across: bisection in We", ratio, ppd)
             res["thresholds"].append(bisect(ratio, ppd, steps, args.work, args.ranks, args.reuse_only, end,
                                             args.oh, args.alpha, moves=moves, run=run))
-        for we in off_we:
-            log.info("off centre, We %g, %g across: bisection in B", we, ppd)
-            res["offcentre"].append(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, end,
-                                             args.oh, args.alpha, moves=moves, run=run))
+        for times, e in off_ends:    # the longest last: the map's, and the one a snapshot is taken from first
+            for we in off_we:
+                log.info("off centre, We %g, %g across, %g capillary times: bisection in B", we, ppd, times)
+                res["offcentre"].append(dict(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, e,
+                                                      args.oh, args.alpha, moves=moves, run=run), capillary_times=times))
     res["checks"] = []
+    longest = off_ends[-1][0] if off_ends else None
     for ppd in check_ppds:
-        for t in res["thresholds"] + res["offcentre"]:
+        for t in res["thresholds"] + _final_offcentre(res):
             if t["ppd"] != ppd and t["bracket"]:
                 log.info("resolution check at %g across of the %g-across bracket %s", ppd, t["ppd"], t["bracket"])
-                res["checks"].append(check_resolution(t, ppd, args.work, args.ranks, args.reuse_only, end,
+                e = end if "threshold_b" not in t else dict(off_ends)[longest]
+                res["checks"].append(check_resolution(t, ppd, args.work, args.ranks, args.reuse_only, e,
                                                       args.oh, args.alpha, run))
     res["wall_s"] = time.perf_counter() - t0
     fig_dir = args.out / "figures"
