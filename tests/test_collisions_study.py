@@ -165,6 +165,15 @@ def test_a_longer_offcentre_run_is_the_presets_run_continued_and_the_report_sets
     assert mod._final_offcentre({"offcentre": [{"we": 20.0}]}) == [{"we": 20.0}]    # recorded before the option
 
 
+def test_a_continued_runs_wall_time_counts_the_run_it_continued(tmp_path):
+    mod = load_study("collisions")
+    assert mod._wall_s({"lammps_wall_s": 700.0}) == 700.0
+    assert mod._wall_s({"lammps_wall_s": 700.0, "extended_from": {"lammps_wall_s": 900.0}}) == 1600.0
+    (tmp_path / "manifest.json").write_text(json.dumps({"lammps_wall_s": 800.0}))    # recorded before it was kept
+    assert mod._wall_s({"lammps_wall_s": 700.0, "extended_from": {"folder": str(tmp_path)}}) == 1500.0
+    assert mod._wall_s({"lammps_wall_s": 700.0, "extended_from": {"folder": str(tmp_path / "gone")}}) is None
+
+
 def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
     """--reuse-recorded: a point with no finished folder is the earlier results.json's row whose scenario
     hash is this code's for that point (marked recorded, nothing run or written); a row of another

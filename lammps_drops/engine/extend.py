@@ -100,7 +100,8 @@ def prepare_extension(source: str | Path, scenario: Scenario, out_dir: str | Pat
     update_manifest(out, status=EXTENDING, pid=None, segments=list(m.get("segments", [])),
                     resumed_from_steps=list(m.get("resumed_from_steps", [])),
                     extended_from={"folder": str(source), "scenario_hash": m["scenario_hash"],
-                                   "end_time_us": short.run.end_time_us, "steps_total": m["steps"]["total"]})
+                                   "end_time_us": short.run.end_time_us, "steps_total": m["steps"]["total"],
+                                   "lammps_wall_s": m.get("lammps_wall_s")})
     log.info("%s: continues %s from t = %.4g us to %.4g us", out, source.name, short.run.end_time_us,
              scenario.run.end_time_us)
     return out

@@ -200,10 +200,24 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
             "oh_physical": (s.get("ohnesorge") or {}).get("physical"),
             "oh_effective": (s.get("ohnesorge") or {}).get("effective"),
             **heat_budget(folder, s),
-            "particles": s["particles"], "t_end_us": s["t_end_us"], "wall_s": m.get("lammps_wall_s"),
+            "particles": s["particles"], "t_end_us": s["t_end_us"], "wall_s": _wall_s(m),
             "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "folder": str(folder),
             "extended_from": Path(m["extended_from"]["folder"]).name if m.get("extended_from") else None,
             "hash": m.get("scenario_hash"), "recorded": False}
+
+
+def _wall_s(m: dict) -> float | None:
+    """A run's LAMMPS wall time (s) from its manifest ``m``: for a run that continued a shorter one
+    (engine.extend), that run's time included, as the extension recorded it or, where it did not,
+    as the shorter run's folder has it."""
+    wall = m.get("lammps_wall_s")
+    src = m.get("extended_from")
+    if wall is None or not src:
+        return wall
+    before = src.get("lammps_wall_s")
+    if before is None:
+        before = read_manifest(Path(src["folder"])).get("lammps_wall_s")
+    return None if before is None else wall + before
 
 
 def read_record(path: Path) -> dict[str, dict]:
