@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lammps_drops import Scenario, preset
-from lammps_drops.analysis.regime import classify_binary, largest_pass_um
+from lammps_drops.analysis.regime import classify_binary, largest_pass_um, main_drop_count, split_frame
 from lammps_drops.errors import ScenarioError
 
 
@@ -102,6 +102,33 @@ def test_pass_measure_reads_the_largest_pass_along_the_impact():
         largest_pass_um((0.0, 0.0, 0.0), [[-200.0, 0.0, 0.0]])
     with pytest.raises(ValueError, match="no frames"):
         largest_pass_um((1.0, 0.0, 0.0), np.zeros((0, 3)))
+
+
+def test_the_pass_counts_up_to_the_split_only():
+    """After the merged drop split, p grows as the main drops fly apart (by their separation times
+    the difference of their shares of the smaller drop's particles, once the labels are mixed): a
+    longer run must not name the same split otherwise, so the pass counts up to the split."""
+    # two drops, one merged drop, then two main drops again (with a satellite) from frame 3
+    mains = [2, 1, 1, 2, 2, 2]
+    assert split_frame(mains) == 3
+    along = (-2.0, 0.1, 0.3, 0.4, 0.9, 1.6)    # a merged drop that turned, split at 0.4, then flew apart
+    assert _passed(along) == pytest.approx(1.6, rel=1e-12)
+    u0 = np.array([3.0, 0.0, 0.0])
+    x = np.array([[a * 100.0, 300.0, 0.0] for a in along])
+    assert largest_pass_um(u0, x, upto=split_frame(mains)) / 100.0 == pytest.approx(0.4, rel=1e-12)
+    assert classify_binary(masses_pg=[1000.0, 1000.0], small_counts=[550, 450], small_drop_mass_pg=1000.0,
+                           largest_pass_radii=largest_pass_um(u0, x, upto=3) / 100.0).regime == "reflexive separation"
+    # a graze that passed by 1.5 mean radii while still one body, then split: stretching at any length
+    assert largest_pass_um(u0, np.array([[a * 100.0, 0, 0] for a in (-2.0, 0.5, 1.5, 1.2, 2.0)]), upto=3) == 150.0
+    # never merged (two main drops in every frame), or never split: every frame counts
+    assert split_frame([2, 2, 2, 2]) == 3 and split_frame([2, 1, 1, 1]) == 3
+    assert split_frame([1, 1, 2]) == 2       # merged from the first frame: split at the first with two
+    with pytest.raises(ValueError, match="no frames"):
+        split_frame([])
+    with pytest.raises(ValueError, match="upto = 6"):
+        largest_pass_um(u0, x, upto=6)
+    # main drops: at least half the smaller drop's mass, exactly half included
+    assert main_drop_count([500.0, 1500.0, 499.0], 1000.0) == 2
 
 
 def test_outcome_rule_on_constructed_cases():

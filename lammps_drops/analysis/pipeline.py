@@ -30,8 +30,9 @@ log = logging.getLogger(__name__)
 MIN_FRAGMENT_PARTICLES = 5
 #: raised whenever what the analysis measures changes, so that a study re-analyses older summaries
 #: (2: contact and gap between the drops' bodies, pressed-together flocs; 3: a binary separation named
-#: by the liquids' relative velocity; 4: by how far the liquids got past each other, regime.classify_binary)
-ANALYSIS_VERSION = 4
+#: by the liquids' relative velocity; 4: by how far the liquids got past each other, regime.classify_binary;
+#: 5: that pass counted up to the merged drop's split only)
+ANALYSIS_VERSION = 5
 
 
 def _pair_energy(run_dir: Path):
@@ -48,12 +49,15 @@ def _pair_energy(run_dir: Path):
 def _binary_outcome(scenario, fr, drops, last, counts, mass_pg: float) -> dict:
     """classify_binary on the last frame's fragments and the two liquids' motion over all frames
     (DropMotion ``drops``), with the collision's parameters."""
-    from .regime import classify_binary, largest_pass_um
+    from .regime import classify_binary, largest_pass_um, main_drop_count, split_frame
 
     small, large = scenario.drops
     x = drops.results.com_um
     impact = np.subtract(small.velocity_mps, large.velocity_mps)
-    passed = largest_pass_um(impact, x[:, 0] - x[:, 1]) / (0.5 * (small.radius_um + large.radius_um))
+    r = fr.results
+    mains = [main_drop_count(r.fragment_mass_pg[r.fragment_frame == i], counts[0] * mass_pg) for i in range(len(x))]
+    split = split_frame(mains)
+    passed = largest_pass_um(impact, x[:, 0] - x[:, 1], upto=split) / (0.5 * (small.radius_um + large.radius_um))
     outcome = classify_binary(masses_pg=fr.results.fragment_mass_pg[last],
                               small_counts=fr.results.fragment_drop_counts[last][:, 0],
                               small_drop_mass_pg=counts[0] * mass_pg, largest_pass_radii=passed)
@@ -61,6 +65,8 @@ def _binary_outcome(scenario, fr, drops, last, counts, mass_pg: float) -> dict:
     return {"outcome": outcome.regime, "reason": outcome.reason, "we": c.we, "b": c.b, "ratio": c.ratio,
             # how far the smaller drop's liquid got past the larger's along the impact, in mean radii (classify_binary)
             "largest_pass_radii": passed,
+            # when the merged drop split (classify_binary counts the pass up to it); None where it did not
+            "split_us": float(r.time_us[split]) if mains[split] >= 2 and 1 in mains[:split] else None,
             "diameter_large_um": c.diameter_large_um,
             "relative_speed_mps": float(np.linalg.norm(impact)),
             "at_us": float(fr.results.time_us[-1])}

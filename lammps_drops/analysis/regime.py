@@ -108,24 +108,32 @@ def classify_binary(*, masses_pg, small_counts, small_drop_mass_pg: float, large
     - *main drops*: fragments of at least MAIN_DROP_FRACTION (0.5) of the smaller initial drop's
       mass; every other fragment is a satellite (counted in the reason).
     - no main drop: ``disintegration``; one: ``coalescence``.
-    - two or more: a separation, named by how far the two liquids got past each other.  p(t) is
-      the centre of mass of the smaller drop's particles minus that of the larger drop's
-      (wherever they are) along the initial impact direction, negative at the start.  If its
-      largest value over the frames up to the classified one (:func:`largest_pass_um`) exceeds
-      PASS_RADII (1) mean radius (R_s + R_l) / 2, the drops went past each other, as a graze
-      does, and pulled apart: ``stretching separation``.  If it never did, they met as one body
-      whose recoil split it (head on p stays below 0), or that turned as one body before it
-      split: ``reflexive separation``.  The liquids over the run, not the final drops: off centre
-      a merged drop can turn a right angle or more before it splits, and its main drops can each
-      hold both liquids (particle shifting interleaves them), so where the main drops end up does
-      not say how they got there.  A merged body keeps its liquids' centres within about a radius
-      of each other (0.94 R for the two halves of a sphere of both drops' volume); at 16 particles
-      across the largest p was -0.20 mean radii head on at We 29.5, +0.12 off centre at We 40,
-      B 0.19 (the merged drop turned about a right angle, then split), and +3.1 and +9.3 at B 0.49
-      and 0.59 (grazes pulled apart by their ligament).
+    - two or more: a separation, named by how far the two liquids got past each other before
+      they split.  p(t) is the centre of mass of the smaller drop's particles minus that of the
+      larger drop's (wherever they are) along the initial impact direction, negative at the
+      start.  If its largest value over the frames up to the split (:func:`split_frame`: the
+      first frame with two or more main drops after one with a single main drop; all frames
+      up to the classified one where the drops never merged) exceeds PASS_RADII (1) mean
+      radius (R_s + R_l) / 2, the drops went past each other, as a graze does, and pulled apart:
+      ``stretching separation``.  If it never did, they met as one body whose recoil split it
+      (head on p stays below 0), or that turned as one body before it split: ``reflexive
+      separation``.  The liquids up to the split, not the final drops: off centre a merged drop
+      can turn a right angle or more before it splits, and its main drops can each hold both
+      liquids (particle shifting interleaves them), so where the main drops end up does not say
+      how they got there.  Not after the split either: once the labels are mixed, p is the main
+      drops' separation times the difference of their shares of the smaller drop's particles,
+      and it grows as they fly apart, so a longer run would name the same split otherwise (off
+      centre at We 40, B 0.19: +0.12 at the split, 1.1 ms, and +0.41 by 3.7 ms, the main drops
+      holding 0.55 / 0.44 of the smaller drop's particles).  A merged body keeps its liquids'
+      centres within about a radius of each other (0.94 R for the two halves of a sphere of both
+      drops' volume); at 16 particles across p up to the split was at most -0.20 mean radii head
+      on at We 29.5, +0.12 off centre at We 40, B 0.19 (the merged drop turned about a right
+      angle, then split), +0.68 at We 20, B 0.32 (turned for 1.9 ms, then split), and +2.6 and
+      +4.6 at We 40, B 0.49 and 0.59 (grazes pulled apart by their ligament).
 
     ``masses_pg`` (k,), ``small_counts`` (k,) particles of the smaller initial drop in each
-    fragment (counted in the reason); ``largest_pass_radii`` the largest p over the mean radius."""
+    fragment (counted in the reason); ``largest_pass_radii`` the largest p up to the split over
+    the mean radius."""
     m = np.asarray(masses_pg, float)
     main = np.flatnonzero(m >= MAIN_DROP_FRACTION * small_drop_mass_pg)
     satellites = len(m) - len(main)
@@ -139,20 +147,46 @@ def classify_binary(*, masses_pg, small_counts, small_drop_mass_pg: float, large
     in_main = np.asarray(small_counts, float)[main]
     share = in_main / max(1.0, in_main.sum())
     return Outcome(kind, f"{len(main)} main drops; the smaller drop's liquid got at most {passed:+.2f} mean radii "
-                         f"past the larger's along the impact ({'more' if passed > PASS_RADII else 'not more'} than "
+                         f"past the larger's along the impact before they split ({'more' if passed > PASS_RADII else 'not more'} than "
                          f"{PASS_RADII:g}); the main drops hold {', '.join(f'{x:.2f}' for x in share)} of the "
                          "smaller drop's particles in them" + tail)
 
 
-def largest_pass_um(impact_velocity_mps, relative_position_um) -> float:
-    """The largest, over the frames, of the two liquids' relative position (x_small - x_large, um,
-    shape (frames, 3)) along the initial impact velocity ``impact_velocity_mps``: negative while
-    the smaller drop's liquid is behind the larger's, positive once it has passed it."""
+def split_frame(main_drops_per_frame) -> int:
+    """The frame at which a binary collision's merged drop split: the first frame with two or more
+    main drops after the first frame with one; the last frame where there is no such frame (the
+    drops never merged, or never split).  ``main_drops_per_frame``: the number of main drops
+    (classify_binary's) in each frame."""
+    n = np.asarray(main_drops_per_frame, int)
+    if len(n) == 0:
+        raise ValueError("main_drops_per_frame: no frames")
+    merged = np.flatnonzero(n == 1)
+    if len(merged) == 0:
+        return len(n) - 1
+    after = np.flatnonzero(n[merged[0]:] >= 2)
+    return int(merged[0] + after[0]) if len(after) else len(n) - 1
+
+
+def main_drop_count(masses_pg, small_drop_mass_pg: float) -> int:
+    """How many of the fragments (``masses_pg``) are main drops: MAIN_DROP_FRACTION of the smaller
+    drop's mass or more (classify_binary)."""
+    return int(np.count_nonzero(np.asarray(masses_pg, float) >= MAIN_DROP_FRACTION * small_drop_mass_pg))
+
+
+def largest_pass_um(impact_velocity_mps, relative_position_um, upto: int | None = None) -> float:
+    """The largest, over the frames (up to and including frame ``upto``, all where None), of the
+    two liquids' relative position (x_small - x_large, um, shape (frames, 3)) along the initial
+    impact velocity ``impact_velocity_mps``: negative while the smaller drop's liquid is behind
+    the larger's, positive once it has passed it."""
     u0 = np.asarray(impact_velocity_mps, float)
     speed = float(np.linalg.norm(u0))
     if not speed > 0:
         raise ValueError(f"impact_velocity_mps = {tuple(u0)}: a binary collision needs a nonzero impact velocity")
     along = np.asarray(relative_position_um, float).reshape(-1, 3) @ (u0 / speed)
+    if upto is not None:
+        if not 0 <= upto < len(along):
+            raise ValueError(f"upto = {upto}: a frame index in [0, {len(along)})")
+        along = along[:upto + 1]
     if len(along) == 0:
         raise ValueError("relative_position_um: no frames")
     return float(along.max())

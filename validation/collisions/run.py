@@ -631,8 +631,9 @@ def _against_experiment(lo: float, hi: float, experiment: float, offcentre: bool
 
 def _row(r: dict) -> str:
     """A run's outcome (a stop's reason in brackets) and the columns of ROW_HEAD ('largest pass': how far,
-    at most over the run, the smaller drop's liquid got past the larger's along the impact, in mean radii,
-    which names a separation stretching above PASS_RADII; '-' for a row recorded before it was kept)."""
+    at most up to the merged drop's split, the smaller drop's liquid got past the larger's along the impact,
+    in mean radii, which names a separation stretching above PASS_RADII; '-' for a row recorded before it was
+    kept)."""
     out = r["outcome"] + (f" ({r['failed'][:90]})" if r["failed"] else "")
     passed = r.get("largest_pass_radii")
     passed = "-" if passed is None else f"{passed:+.2f}"
@@ -982,10 +983,11 @@ def report(res: dict) -> str:
          "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run (head on three capillary times "
          "sqrt(rho d_s^3 / sigma) after the start, off centre as each section says), by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation, stretching where the smaller drop's liquid got "
-         f"more than {PASS_RADII:g} mean radius (R_s + R_l) / 2 past the larger's along the impact at some time "
-         "before the end (the centres of mass of each drop's particles, wherever they are; the tables' 'largest "
+         f"more than {PASS_RADII:g} mean radius (R_s + R_l) / 2 past the larger's along the impact before the "
+         "merged drop split (the centres of mass of each drop's particles, wherever they are; the tables' 'largest "
          "pass', in mean radii), reflexive where it never did (since 2026-12-22; before, by which side of the other "
-         "the smaller drop's main drop ended on, What was tried).  Oh = mu / sqrt(rho sigma d_s), of the physical "
+         "the smaller drop's main drop ended on; until 2026-12-22's second change the pass counted after the split "
+         "too, What was tried).  Oh = mu / sqrt(rho sigma d_s), of the physical "
          "viscosity mu the run has "
          "(water's 1 mPa s, or, with --oh, what the artificial viscosity leaves of the effective mu) and the "
          "effective one with the artificial viscosity alpha h c0 / 10 added (`summary.json`); the oscillating drop of "
