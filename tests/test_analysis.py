@@ -366,20 +366,30 @@ def test_one_pass_gives_what_separate_runs_give(tmp_path):
             assert np.array_equal(np.asarray(ra[name]), np.asarray(rt[name]), equal_nan=True), (key, name)
 
 
-def test_views_leave_out_a_stray_particle_and_count_it():
-    """A lone particle thrown 50 radii off a drop of 4000 sets no axis limit (at most 5e-4 of the
-    particles, 2 here, may lie outside per side) and is counted as outside the view; among 500
-    particles (below 1/5e-4) nothing is left out."""
+def test_views_leave_out_what_was_thrown_off_and_count_it():
+    """A lone particle thrown 50 radii off a drop sets no axis limit and is counted as outside the
+    view; so do a few satellites of 10 particles each beyond a gap (at most 2 % of the particles at
+    each end, VIEW_OUTLIER_FRACTION); a drop itself is never cut (its particles lie closer than the
+    gap of 4 pads), nor a second drop of many particles however far it went."""
     from types import SimpleNamespace
 
     from lammps_drops.analysis.figures import _limits, _outside
 
+    def view(x, pad=0.1):
+        return _limits(SimpleNamespace(trajectory=[SimpleNamespace(positions=x)]), [0], pad)
+
     rng = np.random.default_rng(3)
     drop = rng.uniform(-1.0, 1.0, (4000, 3))
     stray = np.vstack([drop, [[50.0, 0.0, 0.0]]])
-    universe = SimpleNamespace(trajectory=[SimpleNamespace(positions=stray)])
-    lo, hi = _limits(universe, [0], 0.1)
+    lo, hi = view(stray)
     assert hi[0] < 1.2 and lo[0] > -1.2 and _outside(stray, lo, hi) == 1
-    small = np.vstack([drop[:500], [[50.0, 0.0, 0.0]]])
-    lo, hi = _limits(SimpleNamespace(trajectory=[SimpleNamespace(positions=small)]), [0], 0.1)
-    assert hi[0] == pytest.approx(50.1) and _outside(small, lo, hi) == 0
+    lo, hi = view(drop)     # nothing thrown off: the drop's whole extent, a pad beyond
+    assert lo[0] == pytest.approx(drop[:, 0].min() - 0.1) and hi[1] == pytest.approx(drop[:, 1].max() + 0.1)
+    satellites = np.vstack([drop] + [c + 0.01 * rng.standard_normal((10, 3)) for c in
+                                     ([[-40.0, -20.0, 0.0]], [[-20.0, -30.0, 0.0]], [[-10.0, -8.0, 0.0]])])
+    lo, hi = view(satellites)
+    assert lo[0] > -1.2 and lo[1] > -1.2 and _outside(satellites, lo, hi) == 30
+    # more than 2 % of the particles beyond the gap: a drop, kept in view
+    two = np.vstack([drop, drop[:1000] + [30.0, 0.0, 0.0]])
+    lo, hi = view(two)
+    assert hi[0] > 30.9 and _outside(two, lo, hi) == 0

@@ -60,21 +60,37 @@ def _frame_data(universe, index):
     return ts.time, ts.positions.astype(float), ts.velocities.astype(float), np.asarray(ts.data["mol"]).astype(int)
 
 
-#: the views leave out at most this fraction of the particles on each side, in x and in y, per frame,
-#: so that a few particles thrown off (one at We 60) do not shrink the drops into a corner; a
-#: satellite of more particles than that stays in view, and each panel says how many are outside
-VIEW_OUTLIER_FRACTION = 5e-4
+#: the views leave out, on each side in x and in y, what lies beyond a gap of VIEW_GAP_SPACINGS
+#: spacings from the rest, at most this fraction of the particles per frame: satellites thrown far
+#: off (8 of them up to 4 mm from the merged drop at We 80) do not shrink the drops into a corner,
+#: while a drop, whose particles lie a spacing apart, is never cut; each panel says how many
+#: particles are outside
+VIEW_OUTLIER_FRACTION = 0.02
+VIEW_GAP_SPACINGS = 4.0
 
 
-def _limits(universe, frames, pad, outliers: float = VIEW_OUTLIER_FRACTION):
-    """(lo, hi) of x and y (um) over ``frames``, ``pad`` um beyond: in each frame and direction the
-    k-th smallest and largest coordinates, k = floor(``outliers`` N) (0, the whole extent, below
-    1 / ``outliers`` particles)."""
+def _trimmed(sorted_x, kmax: int, gap: float) -> tuple[float, float]:
+    """The smallest and largest of ``sorted_x`` once up to ``kmax`` values at each end, lying
+    beyond a gap wider than ``gap`` from the rest, are left out (the most that can be)."""
+    n = len(sorted_x)
+    kmax = min(kmax, (n - 1) // 2)
+    d = np.diff(sorted_x)
+    lo_k = max((k for k in range(1, kmax + 1) if d[k - 1] > gap), default=0)
+    hi_k = max((k for k in range(1, kmax + 1) if d[n - 1 - k] > gap), default=0)
+    return sorted_x[lo_k], sorted_x[n - 1 - hi_k]
+
+
+def _limits(universe, frames, pad, outliers: float = VIEW_OUTLIER_FRACTION, gap_spacings: float = VIEW_GAP_SPACINGS):
+    """(lo, hi) of x and y (um) over ``frames``, ``pad`` um (a spacing) beyond: in each frame and
+    direction the extent of the particles less those, at most ``outliers`` N at each end, that lie
+    beyond a gap of ``gap_spacings`` pads from the rest (:func:`_trimmed`)."""
     lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
     for i in frames:
         x = np.sort(universe.trajectory[i].positions[:, :2], axis=0)
         k = int(outliers * len(x))
-        lo, hi = np.minimum(lo, x[k]), np.maximum(hi, x[len(x) - 1 - k])
+        for c in range(2):
+            a, b = _trimmed(x[:, c], k, gap_spacings * pad)
+            lo[c], hi[c] = min(lo[c], a), max(hi[c], b)
     return lo - pad, hi + pad
 
 
@@ -94,7 +110,7 @@ def snapshots(universe, path, n_drops: int, spacing_um: float, title: str, count
     lo, hi = _limits(universe, frames, spacing_um)
     ncol = 3
     nrow = -(-len(frames) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 4.0 * nrow), squeeze=False, constrained_layout=True)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 4.4 * nrow), squeeze=False, constrained_layout=True)
     for ax, i in zip(axes.flat, frames):
         ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xlabel="x (um)", ylabel="y (um)")
     size = _marker_area(axes.flat[0], fig, spacing_um, hi[0] - lo[0])
