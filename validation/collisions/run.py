@@ -917,7 +917,29 @@ TRIED = [
     "B 0.42, 0.52 and 0.72 stretching separations, the first two late (two main drops from about 1.56 and 1.5 ms, "
     "of 1.84, after the merged drop turned).  Off centre near the boundaries the merged drop turns and splits late, "
     "so three capillary times are too short to call it: the next off-centre runs should run longer (a new "
-    "run.end_time_us, so new runs).", ""]
+    "run.end_time_us, so new runs).", "",
+    "2026-12-22, six capillary times (3.7 ms) off centre, 16 across (--offcentre-capillary-times 3 6): each point's "
+    "longer run continued its three-capillary-time run from the last restart file (lammps-drops extend), 12-16 min "
+    "a point on one core instead of 25-30.  At We 20, B 0.32, which ended as a dumbbell at three capillary times, "
+    "splits at 1.93 ms into two main drops and 3 satellites after the merged drop has turned for 1.9 ms; its pass "
+    "up to the split is +0.68, so a reflexive separation, where Ashgriz & Poo have coalescence (their reflexive "
+    "boundary at We 20 is B 0.017).  B 0.37 is still one drop (7 satellites), so at We 20 the boundary stays "
+    "0.37-0.42, now with a reflexive separation below it.  We 40 B 0.191 is still a reflexive separation, but "
+    "counted over the whole run its pass had grown from +0.12 to +0.41 by 3.7 ms: after the split the main drops, "
+    "holding 0.55 / 0.44 of the smaller drop's particles, fly apart, and the difference of the label centres is "
+    "their separation times 0.11.  A long enough run would have named that split stretching, so since this change "
+    "the pass counts up to the split only (regime.split_frame; analysis version 5); the runs on disk keep their "
+    "names (up to the split, reflexive at most +0.68, stretching at least +1.58).  Which way the liquids went "
+    "cannot be read from the particle labels once a merged drop has turned for a millisecond: at We 20 B 0.32 the "
+    "main drop holding more of the smaller drop's particles (0.64 against 0.38) ends 4.1 mean radii behind the "
+    "other along the impact, moving back at 0.15 U, while following the merged body's long axis frame by frame "
+    "(a scratch script) counts more than a full turn, which its angular momentum (1.3-2.5 rad/ms for a body of its "
+    "size, 150-290 degrees over 1.9 ms) does not allow: neither is a tracer.  A colour that the shifting carries "
+    "with the liquid (corrected by dr . grad c) would be one; not built.  We 80, run to six capillary times only "
+    "(each point 50-75 min on one core beside three others): B 0.085 coalescence with 8 satellites, where Ashgriz & "
+    "Poo have reflexive separation (below their B_r 0.206), B 0.285 and 0.485 stretching separations (+1.80 and "
+    "+4.80), so the boundary lies in 0.085-0.285; the next bisection point, B 0.185, was started and cut off at the "
+    "session's end (where runs/ is kept, the study resumes it from its last restart file).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
