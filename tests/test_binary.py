@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lammps_drops import Scenario, preset
-from lammps_drops.analysis.regime import classify_binary, largest_pass_um, main_drop_count, split_frame
+from lammps_drops.analysis.regime import classify_binary, largest_pass_um, main_drops, split_frame
 from lammps_drops.errors import ScenarioError
 
 
@@ -120,15 +120,16 @@ def test_the_pass_counts_up_to_the_split_only():
                            largest_pass_radii=largest_pass_um(u0, x, upto=3) / 100.0).regime == "reflexive separation"
     # a graze that passed by 1.5 mean radii while still one body, then split: stretching at any length
     assert largest_pass_um(u0, np.array([[a * 100.0, 0, 0] for a in (-2.0, 0.5, 1.5, 1.2, 2.0)]), upto=3) == 150.0
-    # never merged (two main drops in every frame), or never split: every frame counts
-    assert split_frame([2, 2, 2, 2]) == 3 and split_frame([2, 1, 1, 1]) == 3
+    # never merged (two main drops in every frame), or never split: no split, every frame counts
+    assert split_frame([2, 2, 2, 2]) is None and split_frame([2, 1, 1, 1]) is None
+    assert largest_pass_um(u0, x, upto=None) == pytest.approx(160.0, rel=1e-12)
     assert split_frame([1, 1, 2]) == 2       # merged from the first frame: split at the first with two
     with pytest.raises(ValueError, match="no frames"):
         split_frame([])
     with pytest.raises(ValueError, match="upto = 6"):
         largest_pass_um(u0, x, upto=6)
     # main drops: at least half the smaller drop's mass, exactly half included
-    assert main_drop_count([500.0, 1500.0, 499.0], 1000.0) == 2
+    assert main_drops([500.0, 1500.0, 499.0], 1000.0).tolist() == [0, 1]
 
 
 def test_outcome_rule_on_constructed_cases():

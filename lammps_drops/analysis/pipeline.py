@@ -49,13 +49,13 @@ def _pair_energy(run_dir: Path):
 def _binary_outcome(scenario, fr, drops, last, counts, mass_pg: float) -> dict:
     """classify_binary on the last frame's fragments and the two liquids' motion over all frames
     (DropMotion ``drops``), with the collision's parameters."""
-    from .regime import classify_binary, largest_pass_um, main_drop_count, split_frame
+    from .regime import classify_binary, largest_pass_um, main_drops, split_frame
 
     small, large = scenario.drops
     x = drops.results.com_um
     impact = np.subtract(small.velocity_mps, large.velocity_mps)
     r = fr.results
-    mains = [main_drop_count(r.fragment_mass_pg[r.fragment_frame == i], counts[0] * mass_pg) for i in range(len(x))]
+    mains = [len(main_drops(r.fragment_mass_pg[r.fragment_frame == i], counts[0] * mass_pg)) for i in range(len(x))]
     split = split_frame(mains)
     passed = largest_pass_um(impact, x[:, 0] - x[:, 1], upto=split) / (0.5 * (small.radius_um + large.radius_um))
     outcome = classify_binary(masses_pg=fr.results.fragment_mass_pg[last],
@@ -66,7 +66,7 @@ def _binary_outcome(scenario, fr, drops, last, counts, mass_pg: float) -> dict:
             # how far the smaller drop's liquid got past the larger's along the impact, in mean radii (classify_binary)
             "largest_pass_radii": passed,
             # when the merged drop split (classify_binary counts the pass up to it); None where it did not
-            "split_us": float(r.time_us[split]) if mains[split] >= 2 and 1 in mains[:split] else None,
+            "split_us": None if split is None else float(r.time_us[split]),
             "diameter_large_um": c.diameter_large_um,
             "relative_speed_mps": float(np.linalg.norm(impact)),
             "at_us": float(fr.results.time_us[-1])}

@@ -113,7 +113,7 @@ def classify_binary(*, masses_pg, small_counts, small_drop_mass_pg: float, large
       larger drop's (wherever they are) along the initial impact direction, negative at the
       start.  If its largest value over the frames up to the split (:func:`split_frame`: the
       first frame with two or more main drops after one with a single main drop; all frames
-      up to the classified one where the drops never merged) exceeds PASS_RADII (1) mean
+      up to the classified one where the drops never merged or never split) exceeds PASS_RADII (1) mean
       radius (R_s + R_l) / 2, the drops went past each other, as a graze does, and pulled apart:
       ``stretching separation``.  If it never did, they met as one body whose recoil split it
       (head on p stays below 0), or that turned as one body before it split: ``reflexive
@@ -134,9 +134,8 @@ def classify_binary(*, masses_pg, small_counts, small_drop_mass_pg: float, large
     ``masses_pg`` (k,), ``small_counts`` (k,) particles of the smaller initial drop in each
     fragment (counted in the reason); ``largest_pass_radii`` the largest p up to the split over
     the mean radius."""
-    m = np.asarray(masses_pg, float)
-    main = np.flatnonzero(m >= MAIN_DROP_FRACTION * small_drop_mass_pg)
-    satellites = len(m) - len(main)
+    main = main_drops(masses_pg, small_drop_mass_pg)
+    satellites = len(masses_pg) - len(main)
     tail = f"; {satellites} satellite(s) below {MAIN_DROP_FRACTION} x the smaller drop's mass"
     if len(main) == 0:
         return Outcome("disintegration", "no fragment holds half the smaller drop's mass" + tail)
@@ -146,31 +145,30 @@ def classify_binary(*, masses_pg, small_counts, small_drop_mass_pg: float, large
     kind = "stretching separation" if passed > PASS_RADII else "reflexive separation"
     in_main = np.asarray(small_counts, float)[main]
     share = in_main / max(1.0, in_main.sum())
+    more = "more" if passed > PASS_RADII else "not more"
     return Outcome(kind, f"{len(main)} main drops; the smaller drop's liquid got at most {passed:+.2f} mean radii "
-                         f"past the larger's along the impact before they split ({'more' if passed > PASS_RADII else 'not more'} than "
+                         f"past the larger's along the impact before they split ({more} than "
                          f"{PASS_RADII:g}); the main drops hold {', '.join(f'{x:.2f}' for x in share)} of the "
                          "smaller drop's particles in them" + tail)
 
 
-def split_frame(main_drops_per_frame) -> int:
+def split_frame(main_drops_per_frame) -> int | None:
     """The frame at which a binary collision's merged drop split: the first frame with two or more
-    main drops after the first frame with one; the last frame where there is no such frame (the
-    drops never merged, or never split).  ``main_drops_per_frame``: the number of main drops
-    (classify_binary's) in each frame."""
+    main drops after the first frame with one; None where there is no such frame (the drops never
+    merged, or never split).  ``main_drops_per_frame``: the number of main drops (:func:`main_drops`)
+    in each frame."""
     n = np.asarray(main_drops_per_frame, int)
     if len(n) == 0:
         raise ValueError("main_drops_per_frame: no frames")
     merged = np.flatnonzero(n == 1)
-    if len(merged) == 0:
-        return len(n) - 1
-    after = np.flatnonzero(n[merged[0]:] >= 2)
-    return int(merged[0] + after[0]) if len(after) else len(n) - 1
+    after = np.flatnonzero(n[merged[0]:] >= 2) if len(merged) else []
+    return int(merged[0] + after[0]) if len(after) else None
 
 
-def main_drop_count(masses_pg, small_drop_mass_pg: float) -> int:
-    """How many of the fragments (``masses_pg``) are main drops: MAIN_DROP_FRACTION of the smaller
-    drop's mass or more (classify_binary)."""
-    return int(np.count_nonzero(np.asarray(masses_pg, float) >= MAIN_DROP_FRACTION * small_drop_mass_pg))
+def main_drops(masses_pg, small_drop_mass_pg: float) -> np.ndarray:
+    """The indices of the fragments (``masses_pg``) that are main drops: MAIN_DROP_FRACTION of the
+    smaller drop's mass or more."""
+    return np.flatnonzero(np.asarray(masses_pg, float) >= MAIN_DROP_FRACTION * small_drop_mass_pg)
 
 
 def largest_pass_um(impact_velocity_mps, relative_position_um, upto: int | None = None) -> float:
