@@ -109,8 +109,6 @@ def cmd_run(args) -> int:
 def cmd_extend(args) -> int:
     from .api import extend
 
-    if not _is_run_dir(args.run_dir):
-        raise ScenarioError(f"{args.run_dir!r} is not a run folder (no scenario.toml); extend takes a finished run")
     r = extend(args.run_dir, args.end_time_us, args.output, ranks=args.np, progress=not args.no_progress,
                force=args.force, analyze=args.analyze)
     if args.analyze:

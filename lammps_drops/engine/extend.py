@@ -82,15 +82,8 @@ def prepare_extension(source: str | Path, scenario: Scenario, out_dir: str | Pat
         raise ScenarioError(f"{source} has no restart file to continue from")
     short = Scenario.load(source / "scenario.toml")
     check_extension(m, short, scenario)
+    # the same scenario but its end (check_extension): the same time step, particles and dump and thermo steps
     generate(scenario, out, force=force)
-    new = read_manifest(out)
-    for key in ("dt_us", "particles", "spacing_um"):
-        if new.get(key) != m.get(key):
-            raise ScenarioError(f"{out}: {key} {new.get(key)} differs from the finished run's {m.get(key)}")
-    for key in ("dump", "thermo"):
-        if new["steps"][key] != m["steps"][key]:
-            raise ScenarioError(f"{out}: the {key} interval ({new['steps'][key]} steps) differs from the finished "
-                                f"run's ({m['steps'][key]})")
     for name in CARRIED:
         if (source / name).is_file():
             shutil.copy2(source / name, out / name)

@@ -84,12 +84,18 @@ PARTS = ("headon", "offcentre")
 MAX_CAPILLARY_TIMES = 20.0
 
 
+def _times(t: dict) -> float:
+    """How long an off-centre bisection's runs last, in capillary times (recorded before
+    --offcentre-capillary-times existed: the preset's)."""
+    return t.get("capillary_times", BINARY_CAPILLARY_TIMES)
+
+
 def _final_offcentre(res: dict) -> list[dict]:
     """The off-centre bisections of the longest runs (--offcentre-capillary-times): the regime map's
     and the resolution checks'; results recorded before the option existed are the preset's length."""
     off = res.get("offcentre", [])
-    longest = max((t.get("capillary_times", BINARY_CAPILLARY_TIMES) for t in off), default=None)
-    return [t for t in off if t.get("capillary_times", BINARY_CAPILLARY_TIMES) == longest]
+    longest = max((_times(t) for t in off), default=None)
+    return [t for t in off if _times(t) == longest]
 
 
 def water_oh(ratio: float) -> float:
@@ -591,7 +597,7 @@ def figure_map(res: dict, path: Path) -> None:
            title="Equal 300 um water drops: outcome over (We, B)\n"
                  f"({', '.join(f'{p:g}' for p in ppds)} particles across"
                  + "".join(sorted({f", hollow {c['ppd']:g}" for c in res.get("checks", [])}))
-                 + (f"; off centre at {off[0].get('capillary_times', BINARY_CAPILLARY_TIMES):g} capillary times"
+                 + (f"; off centre at {_times(off[0]):g} capillary times"
                     if off else "") + "; Ashgriz & Poo at Oh ~ 0.003)")
     wes = [r["we"] for t in groups for r in t["runs"]]
     _we_axis(ax, min([5.0] + [0.8 * w for w in wes]), max([200.0] + [1.25 * w for w in wes]))
@@ -956,7 +962,7 @@ def _by_duration(res: dict) -> list[str]:
     """Where the off-centre boundaries were bisected at more than one duration: each point run at
     more than one, its outcome (and largest pass) at each, and each boundary at each."""
     off = res.get("offcentre", [])
-    times = sorted({t.get("capillary_times", BINARY_CAPILLARY_TIMES) for t in off})
+    times = sorted({_times(t) for t in off})
     if len(times) < 2:
         return []
     head = " | ".join(f"at {x:g} capillary times" for x in times)
@@ -967,7 +973,7 @@ def _by_duration(res: dict) -> list[str]:
     cells = {}
     for t in off:
         for r in t["runs"]:
-            cells.setdefault((t["we"], t["ppd"], round(r["b"], 9)), {})[t.get("capillary_times", BINARY_CAPILLARY_TIMES)] = r
+            cells.setdefault((t["we"], t["ppd"], round(r["b"], 9)), {})[_times(t)] = r
     for (we, ppd, b), by in sorted(cells.items()):
         if len(by) < 2:
             continue
@@ -979,7 +985,7 @@ def _by_duration(res: dict) -> list[str]:
         words = []
         for x in times:
             t = next((t for t in off if (t["we"], t["ppd"]) == (we, ppd)
-                      and t.get("capillary_times", BINARY_CAPILLARY_TIMES) == x), None)
+                      and _times(t) == x), None)
             if t is not None:
                 words.append(f"{x:g}: " + (f"B {t['bracket'][0]:.3g}-{t['bracket'][1]:.3g}" if t["bracket"]
                                            else (t["note"] or "-")[:80]))
@@ -1055,7 +1061,7 @@ def report(res: dict) -> str:
     if res["thresholds"]:
         L += ["![outcomes](figures/headon.png)", ""]
     for t in res.get("offcentre", []):
-        times = t.get("capillary_times", BINARY_CAPILLARY_TIMES)
+        times = _times(t)
         L += [f"## Off centre, Delta = {t['ratio']:g}, We = {t['we']:.3g}, {t['ppd']:g} particles across, "
               f"to {times:g} capillary times", "",
               "| B | " + ROW_HEAD, "|---|" + "---|" * ROW_HEAD.count("|")]
@@ -1201,12 +1207,12 @@ def main(argv=None) -> int:
                 res["offcentre"].append(dict(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, e,
                                                       args.oh, args.alpha, moves=moves, run=run), capillary_times=times))
     res["checks"] = []
-    longest = off_ends[-1][0] if off_ends else None
+    longest_end = off_ends[-1][1] if off_ends else None    # the runs' end argument of the longest length
     for ppd in check_ppds:
         for t in res["thresholds"] + _final_offcentre(res):
             if t["ppd"] != ppd and t["bracket"]:
                 log.info("resolution check at %g across of the %g-across bracket %s", ppd, t["ppd"], t["bracket"])
-                e = end if "threshold_b" not in t else dict(off_ends)[longest]
+                e = end if "threshold_b" not in t else longest_end
                 res["checks"].append(check_resolution(t, ppd, args.work, args.ranks, args.reuse_only, e,
                                                       args.oh, args.alpha, run))
     res["wall_s"] = time.perf_counter() - t0
