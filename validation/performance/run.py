@@ -586,23 +586,47 @@ def report(res: dict) -> str:
         L.append(f"| {e['ranks']} | {e['particles']} | {e['steps']} | {e['total_s']:.1f} | {e['generate_s']:.1f} "
                  f"| {e['lammps_s']:.1f} | {e['analysis_s']:.1f} |")
     L.append("")
-    wt = res.get("water_terms")
-    if wt:
-        rows = wt["rows"]
-        base = rows[0]["step_ms"]
-        L += ["## The water scheme's terms", "",
-              f"Measured at commit `{wt['commit']}` on {wt['date']} (`--water-terms`): two 20 um water drops head-on, "
-              f"{rows[0]['particles']} particles, Tait with c0 = 100 m/s, {wt['steps']} steps after a 10-step warm-up, "
-              f"median of {wt['repeats']} alternating repeats, one rank; each row adds one term to the row above "
-              "(docs/equations.md).", "",
-              "| variant | neighbours | ms/step (spread) | x the first row | x the row above |", "|---|---|---|---|---|"]
-        for k, r in enumerate(rows):
-            above = rows[k - 1]["step_ms"] if k else r["step_ms"]
-            L.append(f"| {r['variant']} | {r['neighbours']:.0f} | {r['step_ms']:.1f} ({r['min_ms']:.1f}-{r['max_ms']:.1f}) | "
-                     f"{r['step_ms'] / base:.2f} | {r['step_ms'] / above:.2f} |")
-        L += [""]
+    if res.get("water_terms"):
+        L += _water_terms_lines(res["water_terms"])
     L += ["## Targets (issue 9) against what was reached", ""] + res["targets"] + [""]
     return "\n".join(L)
+
+
+def _water_terms_lines(wt: dict) -> list[str]:
+    """The report's section on the water scheme's terms (--water-terms), with the measurement it
+    replaced beside it where there is one."""
+    L = []
+    rows = wt["rows"]
+    base = rows[0]["step_ms"]
+    prev = wt.get("previous")
+    before = {r["variant"]: r["step_ms"] for r in prev["rows"]} if prev else {}
+    L += ["## The water scheme's terms", "",
+          f"Measured at commit `{wt['commit']}` on {wt['date']} (`--water-terms`): two 20 um water drops head-on, "
+          f"{rows[0]['particles']} particles, Tait with c0 = 100 m/s, {wt['steps']} steps after a 10-step warm-up, "
+          f"median of {wt['repeats']} alternating repeats, one rank; each row adds one term to the row above "
+          "(docs/equations.md)."
+          + (f"  Beside it the measurement it replaced, at commit `{prev['commit']}` on {prev['date']}, the same "
+             "particles and steps." if prev else ""), "",
+          "Besides the pair loop, the terms after the first row each walk the pairs in passes of their own "
+          "(the viscous stress two, surface tension one to three, shifting two, XSPH one, the density "
+          "re-initialisation one every 30 steps).  Since 2026-12-22 each pair's separation, distance and kernel "
+          "values are gathered once per step for all of them, where two or more of those passes run "
+          "(lammps_drops/engine/src/pair_sph_tabeos_impl.h, build_pair_geometry): before, every pass tested "
+          "every listed neighbour against the cutoff and evaluated the kernel again.  Results are unchanged to "
+          "the last bit (the same expressions in the same order).", "",
+          "| variant | neighbours | ms/step (spread) | x the first row | x the row above |"
+          + (f" ms/step at `{prev['commit']}` | speed-up |" if prev else ""),
+          "|---|---|---|---|---|" + ("---|---|" if prev else "")]
+    for k, r in enumerate(rows):
+        above = rows[k - 1]["step_ms"] if k else r["step_ms"]
+        row = (f"| {r['variant']} | {r['neighbours']:.0f} | {r['step_ms']:.1f} ({r['min_ms']:.1f}-{r['max_ms']:.1f}) | "
+               f"{r['step_ms'] / base:.2f} | {r['step_ms'] / above:.2f} |")
+        if prev:
+            b = before.get(r["variant"])
+            row += f" {b:.1f} | {b / r['step_ms']:.2f}x |" if b else " - | - |"
+        L.append(row)
+    L += [""]
+    return L
 
 
 def targets(res: dict) -> list[str]:
@@ -646,11 +670,15 @@ def main(argv=None) -> int:
         old = args.out / "results.json"
         res = json.loads(old.read_text())
         t0 = time.perf_counter()
+        prev = res.get("water_terms")
         with tempfile.TemporaryDirectory() as tmp:
             n, repeats, steps = (3000, 1, 20) if args.quick else (8000, 3, 100)
             res["water_terms"] = {"rows": bench_water_terms(Path(tmp), n, repeats, steps), "commit": _commit(),
                                   "date": time.strftime("%Y-%m-%d"), "steps": steps, "repeats": repeats,
                                   "wall_s": time.perf_counter() - t0}
+        if prev and not args.quick and prev["rows"][0]["particles"] == res["water_terms"]["rows"][0]["particles"]:
+            # the measurement this one replaces, kept beside it (one level: not the one before that)
+            res["water_terms"]["previous"] = {k: prev[k] for k in ("commit", "date", "rows")}
         res["targets"] = targets(res)
         atomic_write_text(args.out / "REPORT.md", report(res))
         atomic_write_text(old, json.dumps(res, indent=1) + "\n")

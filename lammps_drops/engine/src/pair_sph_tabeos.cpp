@@ -56,6 +56,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   xsph_eps = 0.0;
   shift_coeff = shift_uref = shift_threshold = shift_dp = 0.0;
   mls_fallbacks = mls_warned_at = 0;
+  pgeom_valid = false;
   // compute pair sph/tabeos: [1] atoms the MLS re-initialisation left to Shepard, since the start
   nextra = 1;
   pvector = new double[nextra];
@@ -116,7 +117,7 @@ PairSPHTabEOS::~PairSPHTabEOS()
 
 /* ----------------------------------------------------------------------
    kernels; H is the support radius (the LAMMPS cutoff), s = r/H.
-   (the loops call Kernel<>::fw, kernel_f and kernel_w_s directly; F = (dW/dr)/r is finite at r = 0)
+   (the loops call Kernel<>::fw and kernel_w_s directly; F = (dW/dr)/r is finite at r = 0)
 ------------------------------------------------------------------------- */
 
 double PairSPHTabEOS::smoothing_length(double H) const
@@ -208,6 +209,7 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   grow_peratom();
+  pgeom_valid = false;    // the pairs of the passes besides the pair loop, gathered at the first of them
 
   // fix sph copies v into vest for owned atoms at setup, after the ghosts were
   // sent: refresh ghost rho, esph and vest so ranks see the same state.
@@ -740,12 +742,13 @@ double PairSPHTabEOS::memory_usage()
 {
   // pressure, rho_sum, vol_sum, the packed records and, with surface tension, the CSF arrays
   // (cgrad 3, nhat 3, bmat 6, gmat 9, curv 1, curv_has 1, kbar_sum 2 per atom, as grow_peratom allocates them), the
-  // XSPH correction (3) and the MLS sums (14) when those are on
+  // XSPH correction (3) and the MLS sums (14) when those are on, and the passes' pair records
   const double csf = (tension_sigma > 0.0) ? 25.0 * nmax * sizeof(double) : 0.0;
   const double newton = (mu_newton > 0.0) ? double(VISC_NSUM + 9) * nmax * sizeof(double) : 0.0;
   const double xsph = (xsph_eps > 0.0) ? 3.0 * nmax * sizeof(double) : 0.0;
   const double mls = (reinit_mode == REINIT_MLS) ? double(MLS_NSUM) * nmax * sizeof(double) : 0.0;
   const double shift = (shift_coeff > 0.0) ? double(SHIFT_NSUM + 8) * nmax * sizeof(double) : 0.0;
   return 3.0 * nmax * sizeof(double) + csf + newton + xsph + mls + shift + coef.size() * sizeof(double) + patom.capacity() * sizeof(PairAtom) +
-         peos.capacity() * sizeof(PairEOS) + pacc.capacity() * sizeof(PairAcc);
+         peos.capacity() * sizeof(PairEOS) + pacc.capacity() * sizeof(PairAcc) + pgeom.capacity() * sizeof(PairGeom) +
+         pgeom_first.capacity() * sizeof(int);
 }

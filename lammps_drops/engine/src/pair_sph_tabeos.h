@@ -139,7 +139,29 @@ class PairSPHTabEOS : public Pair {
   void shift_positions();
   template <int KERNEL> void shift_positions_k();
   template <int KERNEL> void xsph_velocity_k();
-  template <typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
+  // one pair within the cutoff, as the passes after the pair loop see it: r_ij = x_i - x_j, |r_ij|,
+  // the kernel's F = (dW/dr)/r and W, j, and whether j's share is accumulated here (newton on, or j owned)
+  struct PairGeom {
+    double dx, dy, dz, r, F, W;
+    int j, to_j;
+    double set_separation(const double *xi, const double *xj);    // dx, dy, dz; returns |r_ij|^2
+    template <int KERNEL> void set_kernel(double rsq, double iH);   // r, F, W
+  };
+  std::vector<PairGeom> pgeom;    // the pairs of this evaluation, atom by atom in neighbour-list order
+  std::vector<int> pgeom_first;   // pgeom_first[ii] .. pgeom_first[ii + 1]: the pairs of ilist[ii]
+  bool pgeom_valid;               // pgeom holds this evaluation's pairs (reset at the start of compute)
+  template <int KERNEL> void build_pair_geometry();
+  // the records pay where two or more passes walk the pairs each step (the viscous stress two, surface
+  // tension one, three with the layer model, XSPH one, shifting two); with one, or with the density
+  // re-initialisation alone (once every reinit_every steps), writing them costs more than they save
+  // (the water-terms benchmark's reliable-model row, one pass, ran 0.81x with them, 2026-12-22)
+  bool keeps_pair_records() const
+  {
+    const int passes = (mu_newton > 0.0 ? 2 : 0) + (tension_sigma > 0.0 ? (tension_layer ? 3 : 1) : 0) +
+                       (xsph_eps > 0.0 ? 1 : 0) + (shift_coeff > 0.0 ? 2 : 0);
+    return passes >= 2;
+  }
+  template <int KERNEL, typename PerAtom, typename PerPair> void each_pair(PerAtom &&on_atom, PerPair &&on_pair);
   void viscous_stress();    // the newtonian viscous stress: gradient, stress, force
   template <int KERNEL> void viscous_stress_k();
   void surface_terms();    // normals (summed by the pair loop), curvature, force

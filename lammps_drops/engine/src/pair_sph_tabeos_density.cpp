@@ -46,16 +46,16 @@ template <int KERNEL> void PairSPHTabEOS::reinit_density_k()
 
   for (int i = 0; i < nall; i++) rho_sum[i] = vol_sum[i] = 0.0;
   const PairEOS *pe = peos.data();
-  each_pair(
+  each_pair<KERNEL>(
       [&](int i, int itype) {
         const double w0 = kernel_w_s<KERNEL>(0.0, inv_cut[itype][itype]);
         rho_sum[i] += pe[i].m * w0;
         vol_sum[i] += pe[i].vol * w0;
         return true;
       },
-      [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
-        const double iH = inv_cut[itype][jtype];
-        const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
+      [&](int i, int j, int, int, const PairGeom &g) {
+        const double w = g.W;
+        const bool to_j = g.to_j;
         rho_sum[i] += pe[j].m * w;
         vol_sum[i] += pe[j].vol * w;
         if (to_j) {
@@ -147,15 +147,15 @@ template <int KERNEL> void PairSPHTabEOS::reinit_density_mls()
     a[12] += mw * y;
     a[13] += mw * z;
   };
-  each_pair(
+  each_pair<KERNEL>(
       [&](int i, int itype) {
         const double w0 = kernel_w_s<KERNEL>(0.0, inv_cut[itype][itype]);
         add(mls_sum[i], pe[i].vol * w0, pe[i].m * w0, 0.0, 0.0, 0.0);
         return true;
       },
-      [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
-        const double iH = inv_cut[itype][jtype];
-        const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
+      [&](int i, int j, int, int, const PairGeom &g) {
+        const double w = g.W, dx = g.dx, dy = g.dy, dz = g.dz;
+        const bool to_j = g.to_j;
         add(mls_sum[i], pe[j].vol * w, pe[j].m * w, dx, dy, dz);
         if (to_j) add(mls_sum[j], pe[i].vol * w, pe[i].m * w, -dx, -dy, -dz);
       });

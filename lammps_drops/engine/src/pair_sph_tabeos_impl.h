@@ -1,5 +1,5 @@
 /* lammps-drops: pair style sph/tabeos, what its source files share: constants, the kernels
- * and the neighbour loop of the passes before the pair loop (see docs/equations.md)
+ * and the pairs of the passes besides the pair loop, gathered once per evaluation (see docs/equations.md)
  *
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
@@ -126,13 +126,7 @@ template <> struct Kernel<PairSPHTabEOS::KERNEL_CUBIC> {
   }
 };
 
-// F or W alone, from the one formula of each kernel (the unused other is optimised away)
-template <int KERNEL> inline double kernel_f(double s, double iH)
-{
-  double f, w;
-  Kernel<KERNEL>::fw(s, iH, f, w);
-  return f;
-}
+// W alone, from the one formula of each kernel (F is optimised away): the self terms W(0)
 template <int KERNEL> inline double kernel_w_s(double s, double iH)
 {
   double f, w;
@@ -177,16 +171,57 @@ template <typename Fn> inline void with_kernel(int kernel, Fn &&fn)
       fn(std::integral_constant<int, PairSPHTabEOS::KERNEL_CUBIC>{});
   }
 }
+
+// ownside: unit normals more than 90 degrees apart (a thin sheet's two faces, or two drops' facing
+// surfaces); an unreliable normal is 0 and never opposed.  sheetfaces: opposed normals that also
+// point at each other, d . (nh_j - nh_i) > 0 with d = x_i - x_j (the normals point into the liquid,
+// so there is liquid between i and j: a sheet's faces; across a gap between two drops they point
+// apart).  Both tests are symmetric in i and j.
+inline bool opposed_normals(double **nhat, int i, int j)
+{
+  return nhat[i][0] * nhat[j][0] + nhat[i][1] * nhat[j][1] + nhat[i][2] * nhat[j][2] < 0.0;
+}
+
+inline bool facing_across_liquid(double **nhat, int i, int j, double dx, double dy, double dz)
+{
+  return dx * (nhat[j][0] - nhat[i][0]) + dy * (nhat[j][1] - nhat[i][1]) + dz * (nhat[j][2] - nhat[i][2]) > 0.0;
+}
+
 }    // namespace TabEOS
 
+// a pair left out of the curvature and its Shepard average (tension_own_side: 0 none, 1 ownside, 2 sheetfaces);
+// inline: it is called for every pair of two passes
+inline bool PairSPHTabEOS::other_side(int i, int j, double dx, double dy, double dz) const
+{
+  if (tension_own_side == 0 || !TabEOS::opposed_normals(nhat, i, j)) return false;
+  return tension_own_side == 1 || TabEOS::facing_across_liquid(nhat, i, j, dx, dy, dz);
+}
+
 /* ----------------------------------------------------------------------
-   the neighbour loop of the passes before the pair loop (density summation, surface
-   normals and curvature): on_atom(i, itype) for each listed atom, false skips its pairs;
-   on_pair(i, j, itype, jtype, dx, dy, dz, rsq, to_j) for each pair within the cutoff, to_j
-   when j's share is accumulated here (newton on, or j owned)
+   the pairs of the passes besides the pair loop (density re-initialisation, viscous stress, surface
+   tension, XSPH, shifting), gathered once per evaluation: the positions do not change between the
+   passes, so each pair's separation, distance and kernel values are computed once, not once a
+   pass, and the passes walk a packed array with no cutoff test (a third of the listed neighbours
+   fail it, at random).  The values are those each pass computed itself before (the same
+   expressions, in the same neighbour-list order), so no result changes.
 ------------------------------------------------------------------------- */
 
-template <typename PerAtom, typename PerPair> void PairSPHTabEOS::each_pair(PerAtom &&on_atom, PerPair &&on_pair)
+// the two halves of a pair record, written once here for the kept records and the fallback alike
+// (both must give the same bits): r_ij = x_i - x_j, returning |r_ij|^2; then |r_ij|, F and W
+inline double PairSPHTabEOS::PairGeom::set_separation(const double *xi, const double *xj)
+{
+  dx = xi[0] - xj[0];
+  dy = xi[1] - xj[1];
+  dz = xi[2] - xj[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+template <int KERNEL> inline void PairSPHTabEOS::PairGeom::set_kernel(double rsq, double iH)
+{
+  r = std::sqrt(rsq);
+  TabEOS::Kernel<KERNEL>::fw(r * iH, iH, F, W);
+}
+
+template <int KERNEL> void PairSPHTabEOS::build_pair_geometry()
 {
   double **x = atom->x;
   const int *type = atom->type;
@@ -196,21 +231,85 @@ template <typename PerAtom, typename PerPair> void PairSPHTabEOS::each_pair(PerA
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  std::size_t listed = 0;
+  for (int ii = 0; ii < inum; ii++) listed += numneigh[ilist[ii]];
+  if (pgeom.size() < listed + 1) pgeom.resize(listed + 1);
+  pgeom_first.resize(inum + 1);
+  PairGeom *pg = pgeom.data();
+  std::size_t n = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double *cutsqi = cutsq[type[i]];
+    const double *xi = x[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    pgeom_first[ii] = static_cast<int>(n);
+    for (int jj = 0; jj < jnum; jj++) {
+      // every neighbour is written to slot n, which only those inside the cutoff keep (no branch)
+      const int j = jlist[jj] & NEIGHMASK;
+      PairGeom &g = pg[n];
+      const double rsq = g.set_separation(xi, x[j]);
+      g.r = rsq;    // |r|^2 until the kernel pass below
+      g.j = j;
+      g.to_j = (newton_pair || j < nlocal) ? 1 : 0;
+      n += (rsq < cutsqi[type[j]]);
+    }
+  }
+  pgeom_first[inum] = static_cast<int>(n);
+  for (int ii = 0; ii < inum; ii++) {
+    const double *inv_cuti = inv_cut[type[ilist[ii]]];
+    for (int k = pgeom_first[ii]; k < pgeom_first[ii + 1]; k++) {
+      PairGeom &g = pg[k];
+      g.set_kernel<KERNEL>(g.r, inv_cuti[type[g.j]]);
+    }
+  }
+  pgeom_valid = true;
+}
+
+// on_atom(i, itype) for each listed atom, false skips its pairs; on_pair(i, j, itype, jtype, g) for
+// each of its pairs within the cutoff (g.to_j: j's share is accumulated here)
+template <int KERNEL, typename PerAtom, typename PerPair> void PairSPHTabEOS::each_pair(PerAtom &&on_atom, PerPair &&on_pair)
+{
+  const int *type = atom->type;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  if (!keeps_pair_records()) {
+    // fewer than two passes a step (keeps_pair_records): each pair computed where it is used, nothing
+    // kept, through the same set_separation and set_kernel as build_pair_geometry
+    double **x = atom->x;
+    const int nlocal = atom->nlocal;
+    const int newton_pair = force->newton_pair;
+    const int *numneigh = list->numneigh;
+    int **firstneigh = list->firstneigh;
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      const int itype = type[i];
+      if (!on_atom(i, itype)) continue;
+      const int *jlist = firstneigh[i];
+      for (int jj = 0; jj < numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const int jtype = type[j];
+        PairGeom g;
+        const double rsq = g.set_separation(x[i], x[j]);
+        if (rsq >= cutsq[itype][jtype]) continue;
+        g.set_kernel<KERNEL>(rsq, inv_cut[itype][jtype]);
+        g.j = j;
+        g.to_j = (newton_pair || j < nlocal) ? 1 : 0;
+        on_pair(i, j, itype, jtype, g);
+      }
+    }
+    return;
+  }
+  if (!pgeom_valid) build_pair_geometry<KERNEL>();
+  const PairGeom *pg = pgeom.data();
+  const int *first = pgeom_first.data();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
     if (!on_atom(i, itype)) continue;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double dx = x[i][0] - x[j][0];
-      const double dy = x[i][1] - x[j][1];
-      const double dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      on_pair(i, j, itype, jtype, dx, dy, dz, rsq, newton_pair || j < nlocal);
+    for (int k = first[ii]; k < first[ii + 1]; k++) {
+      const PairGeom &g = pg[k];
+      on_pair(i, g.j, itype, type[g.j], g);
     }
   }
 }

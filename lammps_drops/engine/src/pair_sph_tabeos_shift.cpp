@@ -41,12 +41,11 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
     for (int k = 0; k < SHIFT_NSUM; k++) shift_sum[i][k] = 0.0;
     surface_flag[i] = 0.0;
   }
-  each_pair([](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
-              const double iH = inv_cut[itype][jtype];
-              double F, W;
-              Kernel<KERNEL>::fw(std::sqrt(rsq) * iH, iH, F, W);
-              const double fw = W * shift_inv_wdp[itype][jtype];
+  each_pair<KERNEL>([](int, int) { return true; },
+            [&](int i, int j, int itype, int jtype, const PairGeom &g) {
+              const double F = g.F, dx = g.dx, dy = g.dy, dz = g.dz;
+              const bool to_j = g.to_j;
+              const double fw = g.W * shift_inv_wdp[itype][jtype];
               const double corr = 1.0 + SHIFT_TENSILE_R * (fw * fw) * (fw * fw);
               const double d[3] = {dx, dy, dz};
               const double b[6] = {-F * dx * dx, -F * dx * dy, -F * dx * dz, -F * dy * dy, -F * dy * dz, -F * dz * dz};
@@ -84,9 +83,10 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
 
   // 3. the scan: a neighbour within 50 degrees of a candidate's outward normal covers it
   for (int i = 0; i < nall; i++) shift_covered[i] = 0.0;
-  each_pair([](int, int) { return true; },
-            [&](int i, int j, int, int, double dx, double dy, double dz, double rsq, bool to_j) {
-              const double r = std::sqrt(rsq);
+  each_pair<KERNEL>([](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
+              const double r = g.r, dx = g.dx, dy = g.dy, dz = g.dz;
+              const bool to_j = g.to_j;
               // x_j - x_i = -r_ij seen from i; x_i - x_j = r_ij seen from j
               if (surface_flag[i] > 0.0 &&
                   -(dx * shift_normal[i][0] + dy * shift_normal[i][1] + dz * shift_normal[i][2]) > SCAN_COS * r)

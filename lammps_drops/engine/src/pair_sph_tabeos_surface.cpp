@@ -9,28 +9,6 @@
 using namespace LAMMPS_NS;
 using namespace LAMMPS_NS::TabEOS;
 
-// ownside: unit normals more than 90 degrees apart (a thin sheet's two faces, or two drops' facing
-// surfaces); an unreliable normal is 0 and never opposed.  sheetfaces: opposed normals that also
-// point at each other, d . (nh_j - nh_i) > 0 with d = x_i - x_j (the normals point into the liquid,
-// so there is liquid between i and j: a sheet's faces; across a gap between two drops they point
-// apart).  Both tests are symmetric in i and j.
-static inline bool opposed_normals(double **nhat, int i, int j)
-{
-  return nhat[i][0] * nhat[j][0] + nhat[i][1] * nhat[j][1] + nhat[i][2] * nhat[j][2] < 0.0;
-}
-
-static inline bool facing_across_liquid(double **nhat, int i, int j, double dx, double dy, double dz)
-{
-  return dx * (nhat[j][0] - nhat[i][0]) + dy * (nhat[j][1] - nhat[i][1]) + dz * (nhat[j][2] - nhat[i][2]) > 0.0;
-}
-
-// a pair left out of the curvature and its Shepard average (tension_own_side: 0 none, 1 ownside, 2 sheetfaces)
-bool PairSPHTabEOS::other_side(int i, int j, double dx, double dy, double dz) const
-{
-  if (tension_own_side == 0 || !opposed_normals(nhat, i, j)) return false;
-  return tension_own_side == 1 || facing_across_liquid(nhat, i, j, dx, dy, dz);
-}
-
 /* ----------------------------------------------------------------------
    surface tension: the continuum surface force (Brackbill et al. 1992; Morris 2000)
    at a free surface, docs/equations.md "Surface tension"; three steps:
@@ -62,11 +40,10 @@ template <int KERNEL> void PairSPHTabEOS::surface_moments()
     for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
   if (tension_surface)
     for (int i = 0; i < nall; i++) colour[i] = 0.0;
-  each_pair([](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
-              const double iH = inv_cut[itype][jtype];
-              double F, W;
-              Kernel<KERNEL>::fw(std::sqrt(rsq) * iH, iH, F, W);
+  each_pair<KERNEL>([](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
+              const double F = g.F, W = g.W, dx = g.dx, dy = g.dy, dz = g.dz;
+              const bool to_j = g.to_j;
               const double b[6] = {-F * dx * dx, -F * dx * dy, -F * dx * dz, -F * dy * dy, -F * dy * dz, -F * dz * dz};
               const double vj = pe[j].vol;
               for (int k = 0; k < 6; k++) bmat[i][k] += vj * b[k];
@@ -174,13 +151,13 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature()
     for (int k = 0; k < 6; k++) bmat[i][k] = 0.0;
     for (int k = 0; k < 9; k++) gmat[i][k] = 0.0;
   }
-  each_pair([&](int i, int) { return reliable(i); },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+  each_pair<KERNEL>([&](int i, int) { return reliable(i); },
+            [&](int i, int j, int, int, const PairGeom &pg) {
               if (!reliable(j)) return;
-              if (other_side(i, j, dx, dy, dz)) return;
-              const double d[3] = {dx, dy, dz};
-              const double iH = inv_cut[itype][jtype];
-              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+              if (other_side(i, j, pg.dx, pg.dy, pg.dz)) return;
+              const double d[3] = {pg.dx, pg.dy, pg.dz};
+              const double F = pg.F;
+              const bool to_j = pg.to_j;
               const double dn[3] = {nhat[j][0] - nhat[i][0], nhat[j][1] - nhat[i][1], nhat[j][2] - nhat[i][2]};
               // both ends: B += V_other (-F) r r^T, G += V_other F r (nh_j - nh_i)^T
               const double b[6] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
@@ -262,12 +239,12 @@ template <int KERNEL> void PairSPHTabEOS::surface_curvature_layer()
   comm_mode = COMM_CURV;
   comm->forward_comm(this, 2);
   for (int i = 0; i < nall; i++) kbar_sum[i][0] = kbar_sum[i][1] = 0.0;
-  each_pair([&](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
+  each_pair<KERNEL>([&](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
               // ownside, sheetfaces: a thin sheet's two faces do not share their curvature
-              if (other_side(i, j, dx, dy, dz)) return;
-              const double iH = inv_cut[itype][jtype];
-              const double w = kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH);
+              if (other_side(i, j, g.dx, g.dy, g.dz)) return;
+              const double w = g.W;
+              const bool to_j = g.to_j;
               const double wj = pe[j].vol * w * curv_has[j];
               kbar_sum[i][0] += wj * curv[j];
               kbar_sum[i][1] += wj;

@@ -37,11 +37,11 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
 
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < VISC_NSUM; k++) visc_sum[i][k] = 0.0;
-  each_pair([&](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
-              const double iH = inv_cut[itype][jtype];
-              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
-              const double d[3] = {dx, dy, dz};
+  each_pair<KERNEL>([&](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
+              const double F = g.F;
+              const bool to_j = g.to_j;
+              const double d[3] = {g.dx, g.dy, g.dz};
               const double dv[3] = {pa[j].vx - pa[i].vx, pa[j].vy - pa[i].vy, pa[j].vz - pa[i].vz};
               // the same for both ends: -F r r^T and F (v_j - v_i) r_ij^T (r_ji and v_i - v_j both flip)
               double s[VISC_NSUM] = {-F * d[0] * d[0], -F * d[0] * d[1], -F * d[0] * d[2],
@@ -86,10 +86,10 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
 
   double **f = atom->f;
   double *desph = atom->desph;
-  each_pair([&](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, bool to_j) {
-              const double iH = inv_cut[itype][jtype];
-              const double F = kernel_f<KERNEL>(std::sqrt(rsq) * iH, iH);
+  each_pair<KERNEL>([&](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
+              const double F = g.F, dx = g.dx, dy = g.dy, dz = g.dz;
+              const bool to_j = g.to_j;
               const double *ti = visc_tau[i], *tj = visc_tau[j];
               double S[9];
               for (int k = 0; k < 9; k++) S[k] = ti[k] + tj[k];

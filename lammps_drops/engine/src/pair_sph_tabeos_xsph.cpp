@@ -30,10 +30,10 @@ template <int KERNEL> void PairSPHTabEOS::xsph_velocity_k()
   const PairAtom *pa = patom.data();
   const PairEOS *pe = peos.data();
   const double eps = xsph_eps;
-  each_pair([](int, int) { return true; },
-            [&](int i, int j, int itype, int jtype, double, double, double, double rsq, bool to_j) {
-              const double iH = inv_cut[itype][jtype];
-              const double k = eps * kernel_w_s<KERNEL>(std::sqrt(rsq) * iH, iH) / (pa[i].rho + pa[j].rho);
+  each_pair<KERNEL>([](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
+              const bool to_j = g.to_j;
+              const double k = eps * g.W / (pa[i].rho + pa[j].rho);
               const double dvx = pa[j].vx - pa[i].vx;
               const double dvy = pa[j].vy - pa[i].vy;
               const double dvz = pa[j].vz - pa[i].vz;
