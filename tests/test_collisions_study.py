@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -172,6 +173,10 @@ def test_a_continued_runs_wall_time_counts_the_run_it_continued(tmp_path):
     (tmp_path / "manifest.json").write_text(json.dumps({"lammps_wall_s": 800.0}))    # recorded before it was kept
     assert mod._wall_s({"lammps_wall_s": 700.0, "extended_from": {"folder": str(tmp_path)}}) == 1500.0
     assert mod._wall_s({"lammps_wall_s": 700.0, "extended_from": {"folder": str(tmp_path / "gone")}}) is None
+    # a resumed run's manifest times its last segment only: the column says so
+    assert mod._wall_note({"wall_segments": 4}) == " (the last of 4 segments)"
+    assert mod._wall_note({"wall_segments": 1, "recorded": True}) == " (recorded)"
+    assert mod._wall_note({}) == ""    # a row recorded before the count was kept
 
 
 def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
@@ -333,3 +338,17 @@ def test_resolution_check_reruns_a_brackets_ends_and_says_where_the_threshold_we
     # every verdict the rule can give has the report's words
     states = (True, False, None)
     assert {mod.resolution_verdict(a, b) for a in states for b in states} == set(mod.VERDICT_WORDS)
+
+
+def test_a_section_with_no_run_gets_one_line_and_no_empty_table():
+    """Under --reuse-only a length or size ratio may have no finished run: the report says so in
+    one line instead of printing a table head with no rows."""
+    mod = load_study("collisions")
+    res = json.loads((Path(__file__).resolve().parents[1] / "validation" / "collisions" / "results.json").read_text())
+    empty_t = dict(res["thresholds"][0], runs=[], bracket=None, note="not run (--reuse-only)")
+    empty_o = dict(res["offcentre"][0], runs=[], bracket=None, note="not run (--reuse-only)")
+    res["thresholds"], res["offcentre"] = [empty_t], [empty_o]
+    text = mod.report(res)
+    assert "- Not run: --reuse-only found no finished run of it." in text
+    assert f"- Not run to {mod._times(empty_o):g} capillary times: --reuse-only found" in text
+    assert "| We | U (m/s) |" not in text and "| B | outcome |" not in text

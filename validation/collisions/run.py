@@ -207,6 +207,8 @@ def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_o
             "oh_effective": (s.get("ohnesorge") or {}).get("effective"),
             **heat_budget(folder, s),
             "particles": s["particles"], "t_end_us": s["t_end_us"], "wall_s": _wall_s(m),
+            # a resumed run's manifest times its last segment only (an interrupted one records none)
+            "wall_segments": 1 + len(m.get("resumed_from_steps") or []),
             "commit": (m.get("versions", {}).get("git_commit") or "")[:7], "folder": str(folder),
             "extended_from": Path(m["extended_from"]["folder"]).name if m.get("extended_from") else None,
             "hash": m.get("scenario_hash"), "recorded": False}
@@ -645,7 +647,14 @@ def _row(r: dict) -> str:
     passed = "-" if passed is None else f"{passed:+.2f}"
     return (f"{out} | {passed} | {r['fragments']} ({r['satellites']}) | {r['mach_max']:.2f} | "
             f"{_heat(r)} | {_f(r['oh_physical'])} | "
-            f"{_f(r['oh_effective'])} | {r['particles']} | {_f(r['wall_s'])} s{' (recorded)' * bool(r.get('recorded'))} |")
+            f"{_f(r['oh_effective'])} | {r['particles']} | {_f(r['wall_s'])} s{_wall_note(r)} |")
+
+
+def _wall_note(r: dict) -> str:
+    """What the wall column's time is, where it is not the whole run's made here: a row taken from
+    the record, or a resumed run, whose manifest times its last segment only."""
+    n = r.get("wall_segments") or 1
+    return (" (recorded)" if r.get("recorded") else "") + (f" (the last of {n} segments)" if n > 1 else "")
 
 
 def _viscosity_words(res: dict) -> str:
@@ -945,7 +954,37 @@ TRIED = [
     "(each point 50-75 min on one core beside three others): B 0.085 coalescence with 8 satellites, where Ashgriz & "
     "Poo have reflexive separation (below their B_r 0.206), B 0.285 and 0.485 stretching separations (+1.80 and "
     "+4.80), so the boundary lies in 0.085-0.285; the next bisection point, B 0.185, was started and cut off at the "
-    "session's end (where runs/ is kept, the study resumes it from its last restart file).", ""]
+    "session's end (where runs/ is kept, the study resumes it from its last restart file).", "",
+    "Later on 2026-12-22 (a second session): the plugin's passes besides the pair loop (viscous stress, surface "
+    "tension, shifting) now share one record of each pair per step, with results byte-identical "
+    "(validation/performance/REPORT.md); We 80 B 0.185's last segment ran 15,163 steps in 476 s on one core "
+    "beside another run, 32 steps/s against 16 before.  We 80 bisected on at six capillary times: B 0.185 "
+    "coalescence (1 satellite), B 0.235 a separation (two main drops from 3.12 ms, after the merged drop turned; "
+    "pass +0.84, so reflexive by the rule), so the stretching boundary lies in 0.235-0.285, 0.26 against Ashgriz & "
+    "Poo's 0.285, and any separation begins between 0.185 and 0.235.  Whether 0.235 is reflexive or stretching the "
+    "labels cannot say: its main drops hold 0.53 / 0.47 of one drop's particles.  How the labels mix, measured "
+    "as the share of each drop's particles on its own side of the plane midway between the two label centres "
+    "(1 while they are apart; for equal drops head on that plane is the symmetry plane, which no liquid "
+    "crosses): at We 80 B 0.235 0.70 at 92 us and 0.65-0.67 from 184 us to 3.6 ms; head on at We 29.5 0.84, 0.71, "
+    "0.67 and 0.63 at 92, 184, 276 and 367 us, then 0.63; grazing at We 80 B 0.485 0.81 at 92 us, then "
+    "0.82-0.83.  So the labels mix in the impact, within the first 0.1-0.2 ms, while the drops flatten against "
+    "each other, and not afterwards.  The first 0.74 ms of B 0.235 made again with a dump every 37 us gave, with "
+    "XSPH (numerics.xsph_eps 0.5), 0.94, 0.78, 0.67 and 0.66 at 37, 74, 111 and 148 us, and without particle "
+    "shifting the same four values, 0.66-0.68 after: neither is the cause, so the earlier paragraph's remedy, a colour carried through the shift, "
+    "would not help; the particles pass through the contact plane with the flow's own velocities (the artificial "
+    "viscosity, which stops it, makes more heat: alpha 0.2 left 0.02 across the plane on 2026-12-21).  The "
+    "outcome's count of main drops does not depend on the labels; its reflexive / stretching name does, by a "
+    "pass read from centres that mixing pulls together.  Head on at Delta = 0.5 (19,186 particles, 16 across the "
+    "150 um drop; effective Oh 0.0096 at the smaller drop, with the sheet rule, first runs): We 13.9 and 86.8 "
+    "coalesce at the end, 0.65 ms, three capillary times of the smaller drop, and so does We 34.7 (run ahead of the "
+    "bisection, Mach 0.22 in its dumps), so the first bracket does not hold and the point past it, We 217 "
+    "(34,865 steps), was not started.  But that end is one capillary time of the larger drop (0.61 ms), whose "
+    "liquid makes most of the merged drop: at We 86.8 the merged drop's longest rms axis over its shortest grew "
+    "to 4.8 by the end (4.7-4.8 over the last 0.15 ms), against 3.1 falling to 2.5 at We 34.7 and 2.7 falling "
+    "to 2.2 at 13.9, so We 86.8 may still split.  For Delta 0.5 the outcome time should follow the larger drop "
+    "(not done: the runs' end is the preset's); an extension of the We 86.8 run to 1.84 ms, three capillary "
+    "times of the larger drop, was started at the session's end (lammps-drops extend, runs/collisions-study/"
+    "headon-r0.5-we86.8-ppd16-oh0.00962-a0.005-to1837us, 62,725 steps, about 2.5 h on one core).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
@@ -1044,8 +1083,11 @@ def report(res: dict) -> str:
          "has changed sides there, steps on beyond it by the coarser bracket's width (at most "
          f"{MAX_WALK} steps; in B arithmetically, in We geometrically) until a point lies on the other side.", ""]
     for t in res["thresholds"]:
-        L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", "",
-              "| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * ROW_HEAD.count("|")]
+        L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", ""]
+        if not t["runs"]:    # no empty table, which a reader would search for rows (only --reuse-only leaves one)
+            L += [f"- Not run: --reuse-only found no finished run of it.  Ashgriz & Poo: {t['ashgriz_poo_we']:.3g}.", ""]
+            continue
+        L += ["| We | U (m/s) | " + ROW_HEAD, "|---|---|" + "---|" * ROW_HEAD.count("|")]
         L += [f"| {r['we']:.3g} | {_f(r['u_rel_mps'])} | " + _row(r) for r in t["runs"]]
         if t["bracket"]:
             lo, hi = t["bracket"]
@@ -1063,8 +1105,12 @@ def report(res: dict) -> str:
     for t in res.get("offcentre", []):
         times = _times(t)
         L += [f"## Off centre, Delta = {t['ratio']:g}, We = {t['we']:.3g}, {t['ppd']:g} particles across, "
-              f"to {times:g} capillary times", "",
-              "| B | " + ROW_HEAD, "|---|" + "---|" * ROW_HEAD.count("|")]
+              f"to {times:g} capillary times", ""]
+        if not t["runs"]:
+            L += [f"- Not run to {times:g} capillary times: --reuse-only found no finished run of that length.  "
+                  f"Ashgriz & Poo: B = {t['ashgriz_poo_b']:.3g}.", ""]
+            continue
+        L += ["| B | " + ROW_HEAD, "|---|" + "---|" * ROW_HEAD.count("|")]
         L += [f"| {r['b']:.3g} | " + _row(r) for r in t["runs"]]
         if t["bracket"]:
             lo, hi = t["bracket"]
