@@ -102,7 +102,10 @@ def water_material(drops) -> Material:
 
 
 #: the binary family (issue 18): water drops of Ashgriz & Poo's (1990) sizes (a few hundred um to
-#: 1 mm), 32 particles across the smaller drop, 3 capillary times sqrt(rho d_s^3 / sigma)
+#: 1 mm), 32 particles across the smaller drop, 3 capillary times sqrt(rho d_l^3 / sigma) of the
+#: larger drop, whose liquid makes most of the merged drop (at Delta 0.5 eight ninths): three of the
+#: smaller drop's are about one of the merged drop's there, too short for it to split back (a
+#: head-on run at We 86.8 was still stretching then, validation/collisions/REPORT.md)
 BINARY_DIAMETER_UM = 300.0
 BINARY_PARTICLES_ACROSS = 32
 BINARY_CAPILLARY_TIMES = 3.0
@@ -119,13 +122,16 @@ def binary(we: float = 40.0, b: float = 0.0, ratio: float = 1.0, diameter_large_
     sound speed 'auto' (follows We), the water numerics (WATER_NUMERICS: particle shifting 2 and relaxed
     packings among them), artificial viscosity 0.02 (see BINARY_ALPHA), the tension limited to the impact's dynamic
     pressure (BINARY_PRESSURE_FLOOR); the spacing is d_s / ``particles_across``,
-    fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it."""
+    fixed here: after --set collision.ratio, set numerics.spacing_um too to keep it (and
+    run.end_time_us, BINARY_CAPILLARY_TIMES capillary times of the larger drop, if that changes)."""
     ds = ratio * diameter_large_um
-    t_cap = capillary_time_us(WATER_SURFACE_TENSION_NPM, make_eos("tait").rho0, ds)
+    t_cap = capillary_time_us(WATER_SURFACE_TENSION_NPM, make_eos("tait").rho0, diameter_large_um)
     return Scenario(
         name=name,
         description=(f"two water drops ({diameter_large_um:g} um, ratio {ratio:g}) at We = {we:g}, B = {b:g}; "
-                     f"{particles_across:g} particles across the smaller drop; {BINARY_CAPILLARY_TIMES:g} capillary times"),
+                     f"{particles_across:g} particles across the smaller drop; {BINARY_CAPILLARY_TIMES:g} capillary times"
+                     # (equal drops: either's, in words their runs' scenario hashes have always had)
+                     + (" of the larger drop" if ratio != 1 else "")),
         collision=Collision(diameter_large_um=diameter_large_um, ratio=ratio, we=we, b=b),
         material=Material(eos="tait", viscosity_mpas=WATER_VISCOSITY_MPAS, surface_tension_npm=WATER_SURFACE_TENSION_NPM,
                           sound_speed_mps="auto"),

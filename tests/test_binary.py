@@ -32,6 +32,17 @@ def test_collision_makes_the_drops_of_its_parameters(we, b, ratio):
     assert sc.material.sound_speed_mps == 10.0 * math.ceil(U - 1e-9)
 
 
+def test_binary_runs_three_capillary_times_of_the_larger_drop():
+    """The preset's end is 3 sqrt(rho d_l^3 / sigma) of the larger drop at any ratio: at Delta 0.5
+    2^1.5 = 2.83 times three of the smaller drop's; equal drops keep the end (and hash) they had."""
+    from lammps_drops.presets import binary
+
+    t_cap_large = math.sqrt(1.0 * 300.0**3 / 72.0)    # rho0 1 pg/um^3, sigma 72 pg/us^2: 612.4 us
+    for ratio in (1.0, 0.5, 0.75):
+        assert binary(ratio=ratio).run.end_time_us == pytest.approx(3.0 * t_cap_large, rel=1e-12)
+    assert "of the larger drop" in binary(ratio=0.5).description and "larger" not in binary().description
+
+
 def test_collision_round_trips_through_toml_keeping_auto():
     sc = preset("binary").with_overrides({"collision.we": 60.0})
     text = sc.to_toml()

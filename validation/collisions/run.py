@@ -20,7 +20,8 @@ packings and a sheet's faces their own curvature (presets.WATER_NUMERICS), the l
 limited to the impact's dynamic pressure (numerics.pressure_floor_kpa 'auto'); every
 run's effective Ohnesorge number (the artificial viscosity included) is in the tables, beside
 water's.  The outcome of a run is issue 18's rule (lammps_drops.analysis.regime.classify_binary)
-at its end, three capillary times sqrt(rho d_s^3 / sigma) after the start.
+at its end, three capillary times sqrt(rho d_l^3 / sigma) of the larger drop after the start (for
+equal drops either's; at Delta 0.5 the larger drop's is 2.8 times the smaller's).
 
 Off centre, for equal drops at We 20, 40 and 80 (--offcentre-we), it brackets the impact parameter
 B above which the drops separate by stretching, by bisection in B around Ashgriz & Poo's
@@ -110,7 +111,7 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     (water's viscosity, the artificial one on top), "water" (the effective Oh water's own, the
     artificial viscosity counted in it) or a number (collision.oh); ``alpha``: the artificial
     viscosity (None: the preset's); ``end_capillary_times``: how long the run lasts, in capillary
-    times of the smaller drop (None: the preset's, BINARY_CAPILLARY_TIMES).  The run's name carries
+    times of the larger drop, as the preset's (None: the preset's, BINARY_CAPILLARY_TIMES).  The run's name carries
     each of the three where it is set, so that runs of other settings are kept beside each other."""
     tag = ""
     over = {}
@@ -128,7 +129,7 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     sc = binary(we=we, b=b, ratio=ratio, particles_across=ppd, name=name)
     sc = sc.with_overrides(over) if over else sc
     if end_capillary_times is not None:
-        t_cap = capillary_time_us(sc.material.surface_tension_npm, sc.eos().rho0, sc.drops[0].diameter_um)
+        t_cap = capillary_time_us(sc.material.surface_tension_npm, sc.eos().rho0, max(d.diameter_um for d in sc.drops))
         over = {"run.end_time_us": end_capillary_times * t_cap}
         if end_capillary_times > BINARY_CAPILLARY_TIMES:
             # a longer run dumps as often as the preset's: up to the preset's end it is that run, which it can extend
@@ -1048,7 +1049,8 @@ def report(res: dict) -> str:
          "particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
          "the impact's dynamic pressure rho U^2 (numerics.pressure_floor_kpa `auto`, docs/equations.md \"Tension limit\"; "
          "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run (head on three capillary times "
-         "sqrt(rho d_s^3 / sigma) after the start, off centre as each section says), by issue 18's rule: main drops hold at least half the smaller "
+         "sqrt(rho d_l^3 / sigma) of the larger drop after the start, since 2026-12-22 (before, of the smaller drop: "
+         "for equal drops the same), off centre as each section says), by issue 18's rule: main drops hold at least half the smaller "
          "drop's mass; one is coalescence, two or more a separation, stretching where the smaller drop's liquid got "
          f"more than {PASS_RADII:g} mean radius (R_s + R_l) / 2 past the larger's along the impact before the "
          "merged drop split (the centres of mass of each drop's particles, wherever they are; the tables' 'largest "
@@ -1171,7 +1173,7 @@ def main(argv=None) -> int:
     p.add_argument("--offcentre-we", type=float, nargs="+", default=list(OFFCENTRE_WE),
                    help="Weber numbers of the off-centre boundaries (equal drops; default 20 40 80)")
     p.add_argument("--offcentre-capillary-times", type=float, nargs="+", default=[BINARY_CAPILLARY_TIMES],
-                   help="how long the off-centre runs last, in capillary times of the smaller drop: each boundary is "
+                   help="how long the off-centre runs last, in capillary times of the (equal) drops: each boundary is "
                         "bisected at each of these, the longest the regime map's (a longer run continues the "
                         f"preset's, {BINARY_CAPILLARY_TIMES:g}, where that has finished; default "
                         f"{BINARY_CAPILLARY_TIMES:g})")
