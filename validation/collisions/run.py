@@ -985,7 +985,20 @@ TRIED = [
     "to 2.2 at 13.9, so We 86.8 may still split.  For Delta 0.5 the outcome time should follow the larger drop "
     "(not done: the runs' end is the preset's); an extension of the We 86.8 run to 1.84 ms, three capillary "
     "times of the larger drop, was started at the session's end (lammps-drops extend, runs/collisions-study/"
-    "headon-r0.5-we86.8-ppd16-oh0.00962-a0.005-to1837us, 62,725 steps, about 2.5 h on one core).", ""]
+    "headon-r0.5-we86.8-ppd16-oh0.00962-a0.005-to1837us, 62,725 steps, about 2.5 h on one core).", "",
+    "Later on 2026-12-22 (a third session): the second session's commits did not land, and its runs/ folder went "
+    "with its checkout, the We 86.8 extension too (about 28,900 of its 62,725 steps done); its code was "
+    "committed again as it was (the rows it made cite its commits 167d101 and 24a558f, which are not in this "
+    "history: the same code is 12b2ed4 and the commit after it).  The binary preset now runs three capillary "
+    "times of the larger drop (1.84 ms at 300 um; for equal drops the same end and the same scenario hashes "
+    "as before), so the Delta 0.5 rows above are new runs and the 0.65 ms ones are not the study's.  We 86.8 "
+    "to 1.84 ms (62,725 steps, 2 ranks, 5,263 s): a reflexive separation, the merged drop split by the dump "
+    "at 643 us into main drops of 14,361 and 4,756 particles (the smaller drop has 2,109, the larger 17,077) that stayed apart to "
+    "the end, the smaller drop's liquid never past the larger's (largest pass -0.33 mean radii), 4 satellites, "
+    "Mach 0.09 in the dumps.  The earlier run (1 rank, a dump every 32 us) still had one main drop at 650 us, "
+    "its end, with the merged drop's long rms axis 4.8 times its short: the neck pinched within a few us of "
+    "that time, where runs on 1 and 2 ranks, which sum in another order, may part.  So at Delta 0.5 the "
+    "study's first bracket's top end separates, as Ashgriz & Poo's 34.7 says it should.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
