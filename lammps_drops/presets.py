@@ -104,8 +104,9 @@ def water_material(drops) -> Material:
 #: the binary family (issue 18): water drops of Ashgriz & Poo's (1990) sizes (a few hundred um to
 #: 1 mm), 32 particles across the smaller drop, 3 capillary times sqrt(rho d_l^3 / sigma) of the
 #: larger drop, whose liquid makes most of the merged drop (at Delta 0.5 eight ninths): three of the
-#: smaller drop's are about one of the merged drop's there, too short for it to split back (a
-#: head-on run at We 86.8 was still stretching then, validation/collisions/REPORT.md)
+#: smaller drop's are about one of the merged drop's there, which is when a head-on run at We 86.8
+#: was pinching off (one main drop at 650 us on 1 rank, two from 643 us on 2 ranks,
+#: validation/collisions/REPORT.md): an outcome read then is a coin toss
 BINARY_DIAMETER_UM = 300.0
 BINARY_PARTICLES_ACROSS = 32
 BINARY_CAPILLARY_TIMES = 3.0
