@@ -998,7 +998,13 @@ TRIED = [
     "Mach 0.09 in the dumps.  The earlier run (1 rank, a dump every 32 us) still had one main drop at 650 us, "
     "its end, with the merged drop's long rms axis 4.8 times its short: the neck pinched within a few us of "
     "that time, where runs on 1 and 2 ranks, which sum in another order, may part.  So at Delta 0.5 the "
-    "study's first bracket's top end separates, as Ashgriz & Poo's 34.7 says it should.", ""]
+    "study's first bracket's top end separates, as Ashgriz & Poo's 34.7 says it should.  Its low end, We 13.9 "
+    "(26,754 steps, 2 ranks, 2,595 s), coalesces: one drop of all 19,186 particles, no satellite, its long rms "
+    "axis 1.5-2.2 times its short over 0.92-1.19 ms as it oscillates, Mach 0.08.  Its outcome is read at its "
+    "last dump, 1,746 us, not at its end, 1,837 us: a dump every round(91.9 us / dt) = 1,338 steps leaves the "
+    "twentieth after the last step (left alone: every run's row is its last dump's, t_end_us).  So the first "
+    "bracket holds, 13.9-86.8 around Ashgriz & Poo's 34.7, and the next bisection point is We 34.7 (about "
+    "39,700 steps, an hour on 2 ranks).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
