@@ -1004,7 +1004,7 @@ TRIED = [
     "last dump, 1,746 us, not at its end, 1,837 us: a dump every round(91.9 us / dt) = 1,338 steps leaves the "
     "twentieth after the last step (left alone: every run's row is its last dump's, t_end_us).  So the first "
     "bracket holds, 13.9-86.8 around Ashgriz & Poo's 34.7, and the next bisection point is We 34.7 (44,436 "
-    "steps, about 65 min on 2 ranks, started at the session's end).", ""]
+    "steps, about 65 min on 2 ranks: not run, it did not fit the session).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
