@@ -352,3 +352,22 @@ def test_a_section_with_no_run_gets_one_line_and_no_empty_table():
     assert "- Not run: --reuse-only found no finished run of it." in text
     assert f"- Not run to {mod._times(empty_o):g} capillary times: --reuse-only found" in text
     assert "| We | U (m/s) |" not in text and "| B | outcome |" not in text
+
+
+def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
+    """The recorded rows are reused by scenario hash (--reuse-recorded): a change to the preset or to
+    the study's scenario() that altered an equal-drop run's scenario would silently drop its row.
+    Each Delta 1 row of results.json must be the hash this code gives its point."""
+    mod = load_study("collisions")
+    res = json.loads((Path(__file__).resolve().parents[1] / "validation" / "collisions" / "results.json").read_text())
+    rows = 0
+    for t in res["thresholds"] + res["offcentre"]:
+        times = mod._times(t)
+        end = None if times == mod.BINARY_CAPILLARY_TIMES else times
+        for r in t["runs"]:
+            if r["ratio"] != 1.0:
+                continue
+            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"])
+            assert sc.content_hash() == r["hash"], sc.name
+            rows += 1
+    assert rows >= 20    # the report's Delta 1 tables: 5 head on and 25 off centre on 2026-12-22

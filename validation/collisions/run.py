@@ -129,7 +129,7 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     sc = binary(we=we, b=b, ratio=ratio, particles_across=ppd, name=name)
     sc = sc.with_overrides(over) if over else sc
     if end_capillary_times is not None:
-        t_cap = capillary_time_us(sc.material.surface_tension_npm, sc.eos().rho0, max(d.diameter_um for d in sc.drops))
+        t_cap = capillary_time_us(sc.material.surface_tension_npm, sc.eos().rho0, sc.collision.diameter_large_um)
         over = {"run.end_time_us": end_capillary_times * t_cap}
         if end_capillary_times > BINARY_CAPILLARY_TIMES:
             # a longer run dumps as often as the preset's: up to the preset's end it is that run, which it can extend
