@@ -1004,7 +1004,20 @@ TRIED = [
     "last dump, 1,746 us, not at its end, 1,837 us: a dump every round(91.9 us / dt) = 1,338 steps leaves the "
     "twentieth after the last step (left alone: every run's row is its last dump's, t_end_us).  So the first "
     "bracket holds, 13.9-86.8 around Ashgriz & Poo's 34.7, and the next bisection point is We 34.7 (44,436 "
-    "steps, about 65 min on 2 ranks: not run, it did not fit the session).", ""]
+    "steps, about 65 min on 2 ranks: not run, it did not fit the session).", "",
+    "Later on 2026-12-22 (a fourth session, whose machine kept the third's runs/ folder): We 34.7 at Delta 0.5 "
+    "(44,436 steps, 2 ranks, 4,273 s, 10.4 steps/s at 19,186 particles) coalesces: one main drop of 19,168 "
+    "particles at the end, no satellite, largest pass +0.02 mean radii.  The merged drop stretches along the "
+    "impact to a radius of gyration of 177 um at 459 us (1.47 times a sphere's of its volume; relative shape "
+    "anisotropy 0.57), pulls back to 126 um by 735 us and oscillates on (anisotropy 0.39 at 1,194 us, 0.21 at "
+    "the end), where at We 86.8 the same stretch had split by 643 us.  Its Mach 0.22 in the dumps (0.08-0.09 "
+    "in the other two) is one particle of the smaller drop, thrown off by 276 us and flying at 11.2 m/s "
+    "(2.7 U) to the end, 18 mm out: a spalled particle as in the sheet rule's paragraph above, counted in no "
+    "fragment.  So at 16 across the Delta 0.5 threshold lies in 34.7-86.8, its geometric middle 54.9, +58 % "
+    "from Ashgriz & Poo's 34.7, beside +41 % at Delta 1 (23.5-29.5 against 18.7): at both size ratios the "
+    "16-across threshold lies above the experiment's by more than the issue's 25 %, and at Delta 0.5 the "
+    "bracket (a factor 2.5) is still too wide to say by how much.  The next bisection point, We 54.9, is "
+    "53,485 steps (about 85 min on 2 ranks).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
