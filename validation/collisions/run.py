@@ -578,7 +578,8 @@ def figure_map(res: dict, path: Path) -> None:
             key = f"check{c['ppd']}"
             ax.plot((c["we"] if c["offcentre"] else e["x"]) * 1.06, e["x"] if c["offcentre"] else 0.0, m, ms=9,
                     mfc="none", mec=col, mew=1.5,
-                    label=f"hollow: run at {c['ppd']:g} across (resolution check)" if key not in seen else None)
+                    label=f"hollow: run at {c['ppd']:g} across (resolution check; drawn at 1.06 x its We)"
+                    if key not in seen else None)
             seen.add(key)
         if c.get("fine_bracket"):  # the bracket the check found, thin, beside its hollow runs
             key = f"fbr{c['ppd']}"
@@ -601,7 +602,7 @@ def figure_map(res: dict, path: Path) -> None:
                  f"({', '.join(f'{p:g}' for p in ppds)} particles across"
                  + "".join(sorted({f", hollow {c['ppd']:g}" for c in res.get("checks", [])}))
                  + (f"; off centre at {_times(off[0]):g} capillary times"
-                    if off else "") + "; Ashgriz & Poo at Oh ~ 0.003)")
+                    if off else "") + ")\nAshgriz & Poo's boundaries: water at Oh ~ 0.003")
     wes = [r["we"] for t in groups for r in t["runs"]]
     _we_axis(ax, min([5.0] + [0.8 * w for w in wes]), max([200.0] + [1.25 * w for w in wes]))
     ax.legend(fontsize=7, loc="upper right")
@@ -1017,7 +1018,19 @@ TRIED = [
     "from Ashgriz & Poo's 34.7, beside +41 % at Delta 1 (23.5-29.5 against 18.7): at both size ratios the "
     "16-across threshold lies above the experiment's by more than the issue's 25 %, and at Delta 0.5 the "
     "bracket (a factor 2.5) is still too wide to say by how much.  The next bisection point, We 54.9, is "
-    "53,485 steps (about 85 min on 2 ranks).", ""]
+    "53,485 steps (about 85 min on 2 ranks).", "",
+    "Later on 2026-12-22 (the fourth session), the first resolution check (--check-ppd 32): the Delta 1 "
+    "bracket's lower end, We 23.5, at 32 across (34,154 particles, 25,885 steps, 2 ranks, 4,188 s, 6.2 steps/s, "
+    "a CI dry run beside it for 19 of its 70 min) coalesces as at 16 across: one drop of 34,153 of the 34,154 "
+    "particles, no satellite (at 16 across 5 fragments, 4 of them satellites), largest pass -0.38 mean radii, "
+    "Mach 0.15.  The merged drop stretches along the impact twice without breaking: 676 um long at 643-735 us "
+    "(1.8 diameters of a sphere of its volume), a disc 209 um thick and about 490 um across at 1,102 us, and "
+    "645 um long again at 1,561 us.  Its physical Oh is 0.0051 against 0.0035 at 16 across (the effective one "
+    "water's 0.0068 at both: half the artificial viscosity), and its heat at the widest 0.23 of the energy "
+    "available against 0.34.  So doubling the resolution did not bring the Delta 1 threshold below 23.5, +26 % "
+    "from Ashgriz & Poo's 18.7: at 32 across the issue's 25 % is not met whatever the upper end gives.  The "
+    "upper end, We 29.5 at 32 across (25,998 steps, about 62 min on 2 ranks), says whether the threshold moved "
+    "up: not run, it did not fit the session.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
