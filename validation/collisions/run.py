@@ -1030,8 +1030,8 @@ TRIED = [
     "available against 0.34.  So doubling the resolution did not bring the Delta 1 threshold below 23.5, +26 % "
     "from Ashgriz & Poo's 18.7: at 32 across the issue's 25 % is not met whatever the upper end gives.  The "
     "upper end, We 29.5 at 32 across (25,998 steps, about 62 min on 2 ranks), says whether the threshold moved "
-    "up: started at the session's end and cut off there (its restart files, every 2,588 steps, let the "
-    "next session continue it where the machine keeps runs/).", ""]
+    "up: started at the session's end and cut off there (its restart files, every 2,600 steps, the first at "
+    "184 us, let the next session continue it where the machine keeps runs/).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
