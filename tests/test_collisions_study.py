@@ -371,3 +371,16 @@ def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
             assert sc.content_hash() == r["hash"], sc.name
             rows += 1
     assert rows >= 20    # the report's Delta 1 tables: 5 head on and 25 off centre on 2026-12-22
+    # the resolution checks' runs are recorded the same way (read_record): head on at the preset's end,
+    # off centre at the longest length the study ran (as main() passes them)
+    longest = max((mod._times(t) for t in res["offcentre"]), default=mod.BINARY_CAPILLARY_TIMES)
+    for c in res.get("checks", []):
+        end = (None if longest == mod.BINARY_CAPILLARY_TIMES else longest) if c["offcentre"] else None
+        for e in c["ends"]:
+            r = e["fine"]
+            if r is None or r["ratio"] != 1.0:
+                continue
+            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"])
+            assert sc.content_hash() == r["hash"], sc.name
+            rows += 1
+    assert rows >= 31    # and the 32-across check at We 23.5 on 2026-12-22
