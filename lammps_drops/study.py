@@ -80,18 +80,32 @@ def run_only(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = Fals
     return read_manifest(folder)
 
 
+def _stale_summary(folder: Path, manifest: dict, summary: dict) -> str | None:
+    """Why the folder's summary is not the analysis of its run as it stands (None where it is): an
+    older ``ANALYSIS_VERSION``, a status other than the manifest's (a failed run resumed and finished
+    since: lammps-drops run --resume), or a trajectory written after the summary was."""
+    if summary.get("analysis_version") != ANALYSIS_VERSION:
+        return f"analysis version {summary.get('analysis_version', 1)} -> {ANALYSIS_VERSION}"
+    if summary.get("status") != manifest.get("status"):
+        return f"the summary is of the {summary.get('status')} run"
+    traj, made = folder / "traj.lammpstrj", folder / "summary.json"
+    if traj.is_file() and traj.stat().st_mtime > made.stat().st_mtime:
+        return "its trajectory is newer than the summary"
+    return None
+
+
 def run_and_analyze(sc: Scenario, folder: Path, ranks: int = 1, reuse_only: bool = False,
                     figures_too: bool = True, extend_from: Path | None = None) -> dict:
-    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused when it exists; a summary
-    from an older ``ANALYSIS_VERSION`` is re-analysed from the run's dumps, which are not re-run);
-    a failed run's summary carries ``failed`` (the first line of the reason)."""
+    """The summary of a finished, analysed run of ``sc`` in ``folder`` (reused where it is the analysis
+    of the run as it stands; one that is not, :func:`_stale_summary`, is made again from the run's
+    dumps, which are not re-run); a failed run's summary carries ``failed`` (the first line of the reason)."""
     m = finished_run(sc, folder)
     summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").is_file() else {}
-    if m is not None and summary.get("analysis_version") == ANALYSIS_VERSION:
+    stale = None if m is None else _stale_summary(folder, m, summary)
+    if m is not None and stale is None:
         log.info("%s: reusing the %s run", folder.name, m["status"])
     elif m is not None:
-        log.info("%s: re-analysing the %s run (analysis version %s -> %d)", folder.name, m["status"],
-                 summary.get("analysis_version", 1), ANALYSIS_VERSION)
+        log.info("%s: re-analysing the %s run (%s)", folder.name, m["status"], stale)
         summary = analyze(folder, figures_too=figures_too)
     else:
         m = run_only(sc, folder, ranks, reuse_only, extend_from)

@@ -1,11 +1,15 @@
 """The studies' run helper (lammps_drops.study): a finished run is reused, an interrupted one continues."""
 from __future__ import annotations
 
+import json
+import logging
+import os
+
 import numpy as np
 
 from lammps_drops.presets import preset
 from lammps_drops.rundir import read_manifest, update_manifest
-from lammps_drops.study import interrupted_run, run_only
+from lammps_drops.study import interrupted_run, run_and_analyze, run_only
 
 
 def test_an_interrupted_run_continues_from_its_restart_and_ends_where_it_would_have(tmp_path):
@@ -49,3 +53,33 @@ def test_a_longer_run_continues_a_finished_shorter_one(tmp_path, caplog):
     m = run_only(other, tmp_path / "other", extend_from=short)
     assert m["status"] == "finished" and "extended_from" not in m and "resumed_from_steps" not in m
     assert "numerics.alpha" in caplog.text and "running from the start" in caplog.text
+
+
+def test_a_summary_is_made_again_when_the_run_changed_after_it(tmp_path, caplog):
+    """A run's summary is reused only while it is the analysis of the run as it stands: one written
+    while the run had failed (the run resumed with a raised guard and finished since) or before its
+    trajectory was last written is made again from the dumps, and then reused."""
+    sc = preset("coalescence").with_overrides({"numerics.particles": 4000, "run.end_time_us": 0.02,
+                                               "run.dump_interval_us": 0.01})
+    folder = tmp_path / "run"
+    first = run_and_analyze(sc, folder, figures_too=False)
+    assert first["status"] == "finished"
+    path = folder / "summary.json"
+
+    def again():
+        caplog.clear()
+        with caplog.at_level(logging.INFO, logger="lammps_drops.study"):
+            return run_and_analyze(sc, folder, figures_too=False), caplog.text
+
+    s, text = again()
+    assert "reusing the finished run" in text and s == first
+    path.write_text(json.dumps(dict(first, status="failed", t_end_us=0.01)))
+    s, text = again()
+    assert "the summary is of the failed run" in text
+    assert s["status"] == "finished" and s["t_end_us"] == first["t_end_us"]
+    earlier = (folder / "traj.lammpstrj").stat().st_mtime - 5.0    # the summary made before the last dump
+    os.utime(path, (earlier, earlier))
+    s, text = again()
+    assert "its trajectory is newer than the summary" in text and s["t_end_us"] == first["t_end_us"]
+    s, text = again()
+    assert "reusing the finished run" in text
