@@ -480,7 +480,7 @@ def walk_step(lo: float, hi: float, offcentre: bool, coarse) -> Callable[[float,
 #: each outcome's marker and colour in the figures, and the legend's words where not the outcome's name
 MARKER = {"coalescence": ("o", "C0"), "reflexive separation": ("s", "C3"), "stretching separation": ("^", "C2"),
           "disintegration": ("x", "k"), "failed": ("X", "0.5")}
-LABEL = {"failed": "stopped (Mach > 0.3 or density out of the table)"}
+LABEL = {"failed": f"stopped (Mach > {MACH_LIMIT:g} or density out of the table)"}
 
 
 def _pyplot():
@@ -1125,7 +1125,8 @@ def report(res: dict) -> str:
          "error (What was tried).", "",
          "Ashgriz & Poo's threshold is for water drops in air with Oh about 0.003; viscosity raises it, so "
          "a run whose effective Oh is several times water's should separate only above it.  A run that stops "
-         "(Mach above 0.3) stopped between two dumps: its table row shows its last dumped frame.", "",
+         f"(Mach above {MACH_LIMIT:g}, the study's guard: MACH_LIMIT) stopped between two dumps: its table row shows "
+         "its last dumped frame.", "",
          "Head on, the study brackets the Weber number above which the drops separate (geometric bisection from "
          f"Ashgriz & Poo's threshold divided and multiplied by {BRACKET_FACTOR:g}; where both ends fall on one side, it moves "
          f"a factor {BRACKET_FACTOR:g} past that end, --moves times).  Off centre (equal drops), it brackets the impact "
