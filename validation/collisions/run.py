@@ -83,11 +83,11 @@ MAX_WALK = 4
 PARTS = ("headon", "offcentre")
 #: the longest off-centre run the study accepts, in capillary times (--offcentre-capillary-times)
 MAX_CAPILLARY_TIMES = 20.0
-#: the Mach guard of the study's runs (numerics.mach_limit, 0.3 by default): the head-on recoil at 32 across
-#: drives the retracting disc's liquid into the centre at up to 3.4 U (We 29.5: Mach 0.30 at one particle,
-#: the densest 1.11 rho0, for a few steps), which the default's stop would call a failed run.  A check, not
-#: a change to the run: out of the scenario hash, so every row made under 0.3 stands; each row's Mach is
-#: reported (in its dumps), and the report says where a run went past 0.3.
+#: the Mach guard of the study's runs (numerics.mach_limit, 0.3 by default): head on at 32 across the
+#: retracting disc's liquid meets at the centre (We 29.5: 2.8 U there at 367 us, the densest 1.11 rho0) and
+#: throws one particle out at 3.75 U, Mach 0.33, which flies on alone: the default's stop would call that
+#: a failed run.  A check, not a change to the run: out of the scenario hash, so every row made under 0.3
+#: stands; each row's Mach is reported (in its dumps), and the report says where a run went past 0.3.
 MACH_LIMIT = 0.5
 
 
