@@ -1037,7 +1037,27 @@ TRIED = [
     "from Ashgriz & Poo's 18.7: at 32 across the issue's 25 % is not met whatever the upper end gives.  The "
     "upper end, We 29.5 at 32 across (25,998 steps, about 62 min on 2 ranks), says whether the threshold moved "
     "up: started at the session's end and cut off there (its restart files, every 2,600 steps, the first at "
-    "184 us, let the next session continue it where the machine keeps runs/).", ""]
+    "184 us, let the next session continue it where the machine keeps runs/).", "",
+    "Later on 2026-12-22 (a fifth session): the upper end, We 29.5 at 32 across, coalesces too, where at 16 across "
+    "it separated reflexively.  Continued from restart.2600, it stopped at step 5,217 (369 us) on the Mach guard, "
+    "then 0.3: when the retracting disc's liquid meets at the centre the dump at 367 us has 7.4 m/s there (2.8 U) "
+    "and the densest particle at 1.11 rho0 (1.01-1.04 on every other thermo row), and one particle is thrown out at "
+    "9.98 m/s (3.75 U, Mach 0.33) to fly on alone, 14 mm out by the end, counted in no fragment.  The guard is a "
+    "check, not a change to the run (out of the scenario hash), so the study's runs now stop at Mach 0.5 "
+    "(MACH_LIMIT) and the run went on from restart.5200 under it (4,110 s for its last 20,798 steps on 2 ranks, a CI "
+    "dry run beside it for 18 min).  One main drop of 34,120 of the 34,154 particles, one satellite of 12-19 "
+    "particles thrown off one end of the merged drop along the impact (2 mm out at the end), largest pass -0.38 mean "
+    "radii, heat at the widest 0.25 against 0.35 at 16 across.  The merged drop stretches to 646 um along the impact "
+    "at 827 us (676 um at We 23.5), pulls back into a disc 210 um thick and 464-522 um across at 1,194 us, and "
+    "stretches again to 592 um at 1,562 us without breaking.  So at 32 across the threshold moved up past the whole "
+    "16-across bracket: above 29.5, more than +58 % from Ashgriz & Poo's 18.7 (16 across: 26.3, +41 %).  With less "
+    "heat at the finer resolution (0.25 against 0.35, the artificial part of the viscosity halved and the physical "
+    "part raised to keep the effective Oh) the merged drop still does not split, and at We 29.5 it stretches no "
+    "further than at 23.5: what the finer resolution changes that keeps it together is not measured.  The walk "
+    "up at 32 across, We 37.1 (29.5 x 29.5 / 23.5), was started next.  A fault found on the way: the study "
+    "reused the summary of the stopped run (t_end 367 us) for the finished one, since it was of the same "
+    "analysis version; a summary is now made again when its status is not the manifest's or the trajectory is "
+    "newer (lammps_drops.study).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
