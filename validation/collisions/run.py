@@ -87,7 +87,8 @@ MAX_CAPILLARY_TIMES = 20.0
 #: retracting disc's liquid meets at the centre (We 29.5: 2.8 U there at 367 us, the densest 1.11 rho0) and
 #: throws one particle out at 3.75 U, Mach 0.33, which flies on alone: the default's stop would call that
 #: a failed run.  A check, not a change to the run: out of the scenario hash, so every row made under 0.3
-#: stands; each row's Mach is reported (in its dumps), and the report says where a run went past 0.3.
+#: stands.  Each row's table gives the largest Mach in its dumps; a run that went past 0.3 only between two
+#: dumps does not show it there (thermo has no Mach column).
 MACH_LIMIT = 0.5
 
 
