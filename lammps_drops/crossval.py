@@ -75,6 +75,7 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["tension", repr(opt.tension), opt.tension_model] + ({1: ["conserve"], 2: ["conserve_torque"]}.get(int(opt.tension_conserve), []))
         words += ["surface"] if opt.tension_surface else []
         words += ["ownside"] if opt.tension_own_side else ["sheetfaces"] if opt.tension_sheet_faces else []
+        words += ["smoothnormals"] if opt.tension_smooth_normals else []
     if opt.reinit_every:
         words += ["reinit", str(opt.reinit_every), opt.reinit_mode]
     if opt.xsph_eps:

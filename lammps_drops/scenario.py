@@ -419,6 +419,13 @@ class Numerics:
     liquid lies between them: a sheet's faces), and keeps the pairs across a gap; not with
     ``tension_own_side`` (the water presets' choice, lammps_drops.presets.WATER_NUMERICS: with it
     a head-on collision's disc recoils and separates instead of being squeezed).
+    ``tension_smooth_normals``: False (default) takes the curvature from the unit normals of each
+    particle's own colour gradient; True from those of its Shepard average over the same-side
+    neighbours (layer model; docs/equations.md): a disordered surface layer's raw normals bias the
+    curvature upward by about (noise)^2 / h, so that at a finer resolution the same disorder in
+    spacings adds more force (a ball of 16 spacings' radius jittered by 0.1 spacings: +20-23 %,
+    smoothed +1.5-2 %; a 32-across collision at its first dump did 1.43 times the work its area
+    growth took, smoothed 0.97).  Not yet the water presets' choice.
     ``pressure_floor_kpa``: None (default) or the tension the liquid can carry, a negative
     pressure P_f (kPa) or "auto", -rho0 U^2 with U the largest expected speed (the flow's dynamic
     pressure): the EOS is the base EOS down to P_f / 2 and bends over smoothly to P_f below it
@@ -457,6 +464,7 @@ class Numerics:
     tension_curvature: str = "level"
     tension_own_side: bool = False
     tension_sheet_faces: bool = False
+    tension_smooth_normals: bool = False
     viscosity_form: str = "morris"
     pressure_floor_kpa: float | str | None = None
     astress_eps: float = 0.2
@@ -496,6 +504,9 @@ class Numerics:
         if d["tension_own_side"] and d["tension_sheet_faces"]:
             _fail(f"{path}.tension_sheet_faces", self.tension_sheet_faces,
                   "not with tension_own_side (which leaves out every opposed pair, these among them)")
+        d["tension_smooth_normals"] = _flag(f"{path}.tension_smooth_normals", self.tension_smooth_normals)
+        if d["tension_smooth_normals"] and d["tension_model"] != "layer":
+            _fail(f"{path}.tension_smooth_normals", self.tension_smooth_normals, "true is for tension_model = 'layer'")
         d["viscosity_form"] = _choice(f"{path}.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
         floor = self.pressure_floor_kpa
         if floor is not None and floor != "auto":
@@ -1060,7 +1071,7 @@ class Scenario:
             d["numerics"].pop("tension_net_force", None)
         if d["numerics"].get("tension_curvature") == "level":
             d["numerics"].pop("tension_curvature", None)  # absent before it existed
-        for key in ("tension_own_side", "tension_sheet_faces"):
+        for key in ("tension_own_side", "tension_sheet_faces", "tension_smooth_normals"):
             if not d["numerics"].get(key):
                 d["numerics"].pop(key, None)  # absent before it existed
         if d["numerics"].get("tension_net_force") == "keep":

@@ -199,6 +199,59 @@ def test_the_water_csf_does_the_work_a_spreading_discs_area_takes(seed):
     assert ratios[False] > 1.15
 
 
+def _jittered_sphere_curvature(radius, jitter, smooth):
+    """The |n|-weighted mean curvature (1/um) over the particles that get one, on an hcp ball of spacing
+    1 um (Wendland at 3.5), each point moved by a normal deviate of ``jitter`` um per axis (seed 1)."""
+    from lammps_drops.geometry.lattice import lattice_points
+
+    x = lattice_points("hcp", 1.0, radius + 2.0)
+    x = x[np.linalg.norm(x, axis=1) <= radius]
+    x = x + np.random.default_rng(1).normal(scale=jitter, size=x.shape)
+    pairs = PairList(3.5, 0.0)
+    pairs.build(x)
+    _, _, diag = tension.csf_at(x, np.ones(len(x)), np.ones(len(x)), pairs, make_kernel("wendland"), 3.5, 1.0,
+                                model="layer", conserve=2, surface_curvature=True, sheet_faces=True,
+                                smooth_normals=smooth)
+    w = np.linalg.norm(diag["normal"], axis=1) * (diag["curvature"] != 0.0)
+    return float(np.average(diag["curvature"], weights=w))
+
+
+def test_smoothed_normals_take_the_disorder_bias_out_of_the_curvature():
+    """Disorder of 0.1 spacings raises the curvature of a ball of 16 spacings' radius (a 300 um drop at
+    32 across) by 20-23 % with the raw normals, and of a ball of 8 (16 across) by 6-7 %: the bias grows
+    as h shrinks against the radius, so a finer resolution puts more force on the same surface (two
+    seeds, measured).  With the same-side smoothed normals both are within 2 % of the lattice's own
+    value (measured 1.002-1.020; bound 5 %, the Laplace test's bar, which the raw normals miss by 4x
+    at 16 spacings)."""
+    ratio = {(R, smooth): _jittered_sphere_curvature(R, 0.1, smooth) / _jittered_sphere_curvature(R, 0.0, smooth)
+             for R in (8.0, 16.0) for smooth in (False, True)}
+    assert ratio[16.0, False] > 1.12
+    assert ratio[16.0, False] - 1.0 > 2.0 * (ratio[8.0, False] - 1.0)
+    for R in (8.0, 16.0):
+        assert ratio[R, True] == pytest.approx(1.0, abs=0.05)
+
+
+def test_smooth_normals_in_both_engines(tmp_path):
+    """LAMMPS (keyword smoothnormals) and the reference agree to round-off on a jittered ball
+    (Wendland at 3.5 spacings, the water scheme's curvature and sheet rule), where smoothing the
+    normals changes the force by 5.2 % of its largest value (measured; bound 1 %)."""
+    from lammps_drops.geometry.lattice import lattice_points
+
+    rng = np.random.default_rng(3)
+    x = lattice_points("sc", 1.0, 5.0)
+    x = x[np.linalg.norm(x, axis=1) <= 3.6]
+    x = x + rng.uniform(-0.15, 0.15, x.shape)
+    p = _at_rest(x)
+    opt = PairOptions(support_um=3.5, kernel="wendland", tension=72.0, tension_model="layer", tension_conserve=2,
+                      tension_surface=True, tension_sheet_faces=True, tension_smooth_normals=True,
+                      rho_min=0.5, rho_max=1.5)
+    lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
+    ref = cv.reference_evaluation(p, opt, make_eos("paper"))
+    assert np.abs(lam["f"] - ref["f"]).max() < 1e-12 * np.abs(ref["f"]).max()   # summation order only
+    raw = cv.reference_evaluation(p, dataclasses.replace(opt, tension_smooth_normals=False), make_eos("paper"))
+    assert np.abs(raw["f"] - ref["f"]).max() > 0.01 * np.abs(ref["f"]).max()
+
+
 @pytest.mark.parametrize("name", ["cubic", "lucy", "wendland"])
 def test_half_space_colour_table(name):
     """phi(0) = 1/2 at the surface (the kernel's normalisation), increasing; its slope at the surface is
@@ -449,12 +502,13 @@ def test_a_collision_of_relaxed_drops_keeps_its_momentum_only_with_the_net_force
 
 @pytest.mark.mpi
 @pytest.mark.parametrize("curvature,sides", [("level", None), ("surface", None), ("surface", "tension_own_side"),
-                                             ("surface", "tension_sheet_faces")])
+                                             ("surface", "tension_sheet_faces"), ("surface", "tension_smooth_normals")])
 def test_one_and_two_ranks_agree_with_surface_tension(tmp_path, curvature, sides):
     """The colour gradients and curvature matrices (and with 'surface' the colours) cross rank
     boundaries (reverse comm) and the unit normals go to the ghosts (forward comm; own_side and
-    sheet_faces compare them with the owners' across the gap between the drops): 1 and 2 ranks
-    differ by summation order only."""
+    sheet_faces compare them with the owners' across the gap between the drops; smooth_normals sends
+    the colour gradients forward and sums their Shepard average back): 1 and 2 ranks differ by
+    summation order only."""
     from lammps_drops.analysis import frames
     from lammps_drops.engine.runner import run_folder
     from lammps_drops.rundir import generate
@@ -538,7 +592,7 @@ def test_paper_model_hash_is_unchanged_by_the_new_field():
     assert sc.content_hash() != _one_drop(surface_tension_npm=0.01).content_hash()
 
 
-@pytest.mark.parametrize("field", ["tension_own_side", "tension_sheet_faces"])
+@pytest.mark.parametrize("field", ["tension_own_side", "tension_sheet_faces", "tension_smooth_normals"])
 def test_own_side_is_hashed_only_when_on_and_must_be_a_bool(field):
     # both off (the water presets have the sheet rule on): the runs made before the fields are reused
     sc = preset("water-coalescence").with_overrides({"numerics.tension_sheet_faces": False})
@@ -546,6 +600,14 @@ def test_own_side_is_hashed_only_when_on_and_must_be_a_bool(field):
     assert sc.with_overrides({f"numerics.{field}": True}).content_hash() != sc.content_hash()
     with pytest.raises(ScenarioError, match=f"numerics.{field}"):
         sc.with_overrides({f"numerics.{field}": 1})
+
+
+def test_smooth_normals_need_the_layer_model():
+    sc = _one_drop(eos="tait", surface_tension_npm=0.072, sound_speed_mps=100.0)
+    with pytest.raises(ScenarioError, match="numerics.tension_smooth_normals.*layer"):
+        sc.with_overrides({"numerics.tension_model": "reliable", "numerics.tension_smooth_normals": True})
+    line = sc.with_overrides({"numerics.tension_smooth_normals": True}).to_dict_for_hash()["numerics"]
+    assert line["tension_smooth_normals"] is True
 
 
 def test_own_side_and_sheet_faces_are_not_both_on():

@@ -73,7 +73,8 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "delta": repr(num.delta) if num.delta else 0,
         "tension": repr(mat.surface_tension) if mat.surface_tension else 0,
         "tension_model": num.tension_model + {"remove": " conserve", "remove_torque": " conserve_torque"}.get(num.tension_net_force, "")
-        + (" surface" if num.tension_curvature == "surface" else "") + (" ownside" if num.tension_own_side else " sheetfaces" if num.tension_sheet_faces else ""),
+        + (" surface" if num.tension_curvature == "surface" else "") + (" ownside" if num.tension_own_side else " sheetfaces" if num.tension_sheet_faces else "")
+        + (" smoothnormals" if num.tension_smooth_normals else ""),
         "reinit_every": num.reinit_every,
         "reinit_mode": num.reinit_mode,
         "xsph": repr(num.xsph_eps) if num.xsph_eps else 0,

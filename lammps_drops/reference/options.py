@@ -28,6 +28,8 @@ class PairOptions:
     tension_own_side pairs with opposed unit normals left out of the curvature (``ownside``: a thin
                      sheet's faces each get their own)
     tension_sheet_faces  only those opposed pairs that face each other across liquid (``sheetfaces``)
+    tension_smooth_normals  the curvature's unit normals from the same-side Shepard-smoothed colour
+                     gradient (``smoothnormals``)
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
@@ -53,6 +55,7 @@ class PairOptions:
     tension_surface: bool = False
     tension_own_side: bool = False
     tension_sheet_faces: bool = False
+    tension_smooth_normals: bool = False
     reinit_every: int = 0
     reinit_mode: str = "shepard"
     xsph_eps: float = 0.0
@@ -110,7 +113,8 @@ class PairOptions:
                        tension_model=num.tension_model, tension_conserve={"remove": 1, "remove_torque": 2}.get(num.tension_net_force, 0),
                        tension_surface=num.tension_curvature == "surface",
                        tension_own_side=num.tension_own_side,
-                       tension_sheet_faces=num.tension_sheet_faces, reinit_every=num.reinit_every,
+                       tension_sheet_faces=num.tension_sheet_faces,
+                       tension_smooth_normals=num.tension_smooth_normals, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
                        shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,
                        shift_dp_um=num.spacing_um, cavitation_rho=scenario.cavitation_density() or 0.0, **table)

@@ -199,7 +199,8 @@ class Rates:
             fs, self.pair_energy, _ = csf(pairs, d, F, mass / rho, self.h, opt.tension, model=opt.tension_model,
                                           W=W, w0=self.w0, conserve=opt.tension_conserve, x=x,
                                           depth_table=self.depth_table, H=self.H, own_side=opt.tension_own_side,
-                                          sheet_faces=opt.tension_sheet_faces)
+                                          sheet_faces=opt.tension_sheet_faces,
+                                          smooth_normals=opt.tension_smooth_normals)
             f = f + fs
         return f, sums[:, 3], desph, at
 

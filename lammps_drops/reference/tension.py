@@ -21,7 +21,16 @@ across the sheet (about 2 / thickness) is not the curvature of either face; with
 gets its own (0 on a flat sheet), and a rim still its own around it.  Two drops' facing surfaces
 across a gap have opposed normals too; ``sheet_faces`` (numerics.tension_sheet_faces) leaves out
 only the opposed pairs whose normals point at each other, r_ij . (nh_j - nh_i) > 0, which have
-liquid between them (a sheet), and keeps those across a gap (which pull the drops together).  With ``layer`` (the
+liquid between them (a sheet), and keeps those across a gap (which pull the drops together).  With
+``smooth_normals`` (numerics.tension_smooth_normals) the unit normals that enter B_i, G_i and the
+sheet rule are those of the Shepard-smoothed colour gradient, m_i = sum_{j: nh_i . nh_j > 0} V_j W_ij
+n_j (j = i included; same-side neighbours only, so that a sheet's two faces are not averaged
+away), nh_i = m_i / |m_i| where N_i = 1: the raw nh_i of a disordered surface layer carry noise
+whose mean shrinks with depth, and the divergence of that shrinking mean is a positive
+curvature bias of order (noise)^2 / h, larger at finer resolution for the same disorder in
+spacings (a ball of 16 spacings' radius jittered by 0.1 spacings: +20-23 % with the raw normals,
++1.5-2 % smoothed).  The
+force keeps the raw n_i.  With ``layer`` (the
 model "layer", docs/equations.md), the curvature is carried to every particle as a Shepard average
 over the particles that have one, each weighted by how much it is at a free surface:
 K_i = S((0.75 - lambda_min_i) / 0.1) where kappa_i was computed, else 0, S the smoothstep on [0, 1]
@@ -70,14 +79,14 @@ LAYER_SURFACE_RAMP = 0.1
 
 def csf_at(x, rho, mass, pairs, kernel, H: float, sigma: float, model: str = "layer",
            conserve: int = 0, surface_curvature: bool = False, own_side: bool = False,
-           sheet_faces: bool = False) -> tuple[np.ndarray, float, dict]:
+           sheet_faces: bool = False, smooth_normals: bool = False) -> tuple[np.ndarray, float, dict]:
     """:func:`csf` for positions x (computes the pair geometry itself; for diagnostics and tests)."""
     d = x[pairs.i] - x[pairs.j]
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
     table = half_space_colour_table(kernel) if surface_curvature else None
     return csf(pairs, d, kernel.f(r, H), mass / rho, kernel.smoothing_length(H), sigma, model=model,
                W=kernel.w(r, H), w0=float(kernel.w(0.0, H)), conserve=conserve, x=x, depth_table=table, H=H, own_side=own_side,
-               sheet_faces=sheet_faces)
+               sheet_faces=sheet_faces, smooth_normals=smooth_normals)
 
 
 def surface_referred(kappa, J, nh, depth):
@@ -98,7 +107,8 @@ def surface_referred(kappa, J, nh, depth):
 
 def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0: float = 0.0,
         conserve: int = 0, x=None, depth_table=None, H: float | None = None,
-        own_side: bool = False, sheet_faces: bool = False) -> tuple[np.ndarray, float, dict]:
+        own_side: bool = False, sheet_faces: bool = False,
+        smooth_normals: bool = False) -> tuple[np.ndarray, float, dict]:
     """(force (n,3) pg um/us^2, surface energy sigma A pg um^2/us^2, diagnostics) from the pair
     geometry the rates already have: d = x_i - x_j, F_ij and (model "layer") W_ij for each pair,
     W(0) = w0 (um^-3), V = m/rho (um^3), h (um).  ``conserve`` 1: the net force is taken off again,
@@ -109,7 +119,8 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
     its colour sum_j V_j W_ij (j = i included).  ``own_side``: pairs with opposed unit normals
     (nh_i . nh_j < 0) left out of the curvature and its Shepard average (a sheet's two faces);
     ``sheet_faces``: only those of them that also point at each other, d . (nh_j - nh_i) > 0 (the
-    normals point into the liquid: liquid lies between i and j, not a gap)."""
+    normals point into the liquid: liquid lies between i and j, not a gap).  ``smooth_normals``:
+    the unit normals from the same-side Shepard sum of n (needs ``W`` and ``w0``)."""
     i, j = pairs.i, pairs.j
     n = len(V)
     # colour gradient: grad_j W_ji = -r_ij F_ij
@@ -125,6 +136,18 @@ def csf(pairs, d, F, V, h: float, sigma: float, model: str = "layer", W=None, w0
         source = t * t * (3.0 - 2.0 * t)
     nh = np.zeros_like(cn)
     nh[flag] = cn[flag] / mag[flag, None]
+    if smooth_normals:
+        if W is None:
+            raise ValueError("smooth_normals needs the kernel values W")
+        # same side: both normals reliable and less than 90 degrees apart (an unreliable nh is 0)
+        ws = W * (np.einsum("ij,ij->i", nh[i], nh[j]) > 0.0)
+        buf, on_i, on_j = pairs.buffer(3)
+        np.multiply(cn[j], (V[j] * ws)[:, None], out=on_i)
+        np.multiply(cn[i], (V[i] * ws)[:, None], out=on_j)
+        m = pairs.scatter(buf) + (V * w0)[:, None] * cn
+        mm = np.sqrt(np.einsum("ij,ij->i", m, m))
+        nh = np.zeros_like(cn)
+        nh[flag] = m[flag] / np.where(mm[flag] > 0.0, mm[flag], 1.0)[:, None]
     # divergence of the unit normal, first-order consistent over the reliable neighbours:
     # div_i = tr(B_i^-1 G_i), B_i = -sum_j V_j F_ij r_ij r_ij^T, G_i = sum_j V_j F_ij r_ij (nh_j - nh_i)^T;
     # both ends of a pair get the same outer products, weighted by the other's volume

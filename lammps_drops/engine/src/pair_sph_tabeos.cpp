@@ -51,6 +51,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   tension_conserve = 0;
   tension_surface = 0;
   tension_own_side = 0;
+  tension_smooth = 0;
   reinit_every = 0;
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
@@ -447,6 +448,12 @@ void PairSPHTabEOS::settings(int narg, char **arg)
         tension_own_side = (strcmp(arg[iarg], "ownside") == 0) ? 1 : 2;
         iarg++;
       }
+      // smoothnormals: the curvature from the same-side Shepard-smoothed colour gradient (surface_smooth_normals)
+      if (iarg < narg && strcmp(arg[iarg], "smoothnormals") == 0) {
+        if (!tension_layer) error->all(FLERR, "pair_style sph/tabeos: tension ... smoothnormals needs the layer model");
+        tension_smooth = 1;
+        iarg++;
+      }
     } else if (kw == "reinit") {
       need(2, "reinit");
       reinit_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -584,6 +591,9 @@ int PairSPHTabEOS::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_f
   } else if (comm_mode == COMM_NHAT) {
     for (int ii = 0; ii < n; ii++)
       for (int k = 0; k < 3; k++) buf[m++] = nhat[list_[ii]][k];
+  } else if (comm_mode == COMM_CGRAD) {
+    for (int ii = 0; ii < n; ii++)
+      for (int k = 0; k < 3; k++) buf[m++] = cgrad[list_[ii]][k];
   } else if (comm_mode == COMM_VISC) {
     for (int ii = 0; ii < n; ii++)
       for (int k = 0; k < 9; k++) buf[m++] = visc_tau[list_[ii]][k];
@@ -622,6 +632,9 @@ void PairSPHTabEOS::unpack_forward_comm(int n, int first, double *buf)
   } else if (comm_mode == COMM_NHAT) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 3; k++) nhat[i][k] = buf[m++];
+  } else if (comm_mode == COMM_CGRAD) {
+    for (int i = first; i < last; i++)
+      for (int k = 0; k < 3; k++) cgrad[i][k] = buf[m++];
   } else if (comm_mode == COMM_VISC) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 9; k++) visc_tau[i][k] = buf[m++];
@@ -666,6 +679,8 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
     } else if (comm_mode == REV_KBAR) {
       buf[m++] = kbar_sum[i][0];
       buf[m++] = kbar_sum[i][1];
+    } else if (comm_mode == REV_NSMOOTH) {
+      for (int k = 0; k < 3; k++) buf[m++] = gmat[i][k];
     } else if (comm_mode == REV_MLS) {
       for (int k = 0; k < MLS_NSUM; k++) buf[m++] = mls_sum[i][k];
     } else if (comm_mode == REV_XSPH) {
@@ -700,6 +715,8 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
     } else if (comm_mode == REV_KBAR) {
       kbar_sum[j][0] += buf[m++];
       kbar_sum[j][1] += buf[m++];
+    } else if (comm_mode == REV_NSMOOTH) {
+      for (int k = 0; k < 3; k++) gmat[j][k] += buf[m++];
     } else if (comm_mode == REV_MLS) {
       for (int k = 0; k < MLS_NSUM; k++) mls_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_XSPH) {

@@ -65,6 +65,8 @@ class PairSPHTabEOS : public Pair {
   int tension_surface;     // layer model: 1: each source's curvature referred to the surface (keyword surface)
   int tension_own_side;    // left out of the curvature: 1 pairs with opposed unit normals (keyword ownside),
                           // 2 those that also face each other across liquid (sheetfaces)
+  int tension_smooth;      // layer model: 1: the curvature's unit normals from the same-side Shepard sum of
+                          // the colour gradient (keyword smoothnormals)
   int reinit_every;        // summation re-initialisation interval in steps (0 = off)
   int reinit_mode;         // REINIT_SUM (paper Eq. 5), REINIT_SHEPARD, REINIT_MLS (paper Eq. 6)
   double xsph_eps;         // XSPH (paper Eq. 7) coefficient eps' (0 = off)
@@ -166,6 +168,7 @@ class PairSPHTabEOS : public Pair {
   template <int KERNEL> void viscous_stress_k();
   void surface_terms();    // normals (summed by the pair loop), curvature, force
   void surface_normals();
+  template <int KERNEL> void surface_smooth_normals();
   template <int KERNEL> void surface_curvature();
   template <int KERNEL> void surface_curvature_layer();
   template <int KERNEL> void surface_moments();

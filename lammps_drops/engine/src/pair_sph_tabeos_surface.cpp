@@ -23,6 +23,7 @@ void PairSPHTabEOS::surface_terms()
     if (tension_surface && depth_table.empty()) this->build_depth_table<decltype(k)::value>();
     if (tension_layer) this->surface_moments<decltype(k)::value>();
     this->surface_normals();
+    if (tension_smooth) this->surface_smooth_normals<decltype(k)::value>();
     this->surface_curvature<decltype(k)::value>();
     if (tension_layer) this->surface_curvature_layer<decltype(k)::value>();
   });
@@ -134,6 +135,50 @@ void PairSPHTabEOS::surface_normals()
                                                         LAYER_SURFACE_RAMP));
       curv_has[i] = t * t * (3.0 - 2.0 * t);
     }
+  }
+  comm_mode = COMM_NHAT;
+  comm->forward_comm(this, 3);
+}
+
+// smoothnormals: nh_i = m_i / |m_i| where i's own normal is reliable, m_i = sum_j V_j W_ij n_j over
+// j = i and the neighbours whose unit normal is reliable and less than 90 degrees from nh_i (a
+// sheet's other face is not averaged in); the raw normals of a disordered surface layer carry noise
+// whose mean shrinks with depth, which biases the curvature upward (docs/equations.md).  The sums
+// go into gmat's first three columns, which surface_curvature zeroes before its own use; the force
+// keeps the raw colour gradient cgrad
+template <int KERNEL> void PairSPHTabEOS::surface_smooth_normals()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const PairEOS *pe = peos.data();
+  comm_mode = COMM_CGRAD;
+  comm->forward_comm(this, 3);
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < 3; k++) gmat[i][k] = 0.0;
+  each_pair<KERNEL>([](int, int) { return true; },
+            [&](int i, int j, int, int, const PairGeom &g) {
+              // same side: both reliable (an unreliable nhat is 0) and less than 90 degrees apart
+              if (!(nhat[i][0] * nhat[j][0] + nhat[i][1] * nhat[j][1] + nhat[i][2] * nhat[j][2] > 0.0)) return;
+              const double w = g.W;
+              const double wj = pe[j].vol * w;
+              for (int k = 0; k < 3; k++) gmat[i][k] += wj * cgrad[j][k];
+              if (g.to_j) {
+                const double wi = pe[i].vol * w;
+                for (int k = 0; k < 3; k++) gmat[j][k] += wi * cgrad[i][k];
+              }
+            });
+  comm_mode = REV_NSMOOTH;
+  if (force->newton_pair) comm->reverse_comm(this, 3);
+  const int *type = atom->type;
+  for (int i = 0; i < nlocal; i++) {
+    if (nhat[i][0] == 0.0 && nhat[i][1] == 0.0 && nhat[i][2] == 0.0) continue;    // not reliable: stays 0
+    const int t = type[i];
+    const double w0 = pe[i].vol * kernel_w_s<KERNEL>(0.0, inv_cut[t][t]);
+    double m[3];
+    for (int k = 0; k < 3; k++) m[k] = gmat[i][k] + w0 * cgrad[i][k];
+    const double mag = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    if (mag > 0.0)
+      for (int k = 0; k < 3; k++) nhat[i][k] = m[k] / mag;
   }
   comm_mode = COMM_NHAT;
   comm->forward_comm(this, 3);
