@@ -29,10 +29,11 @@ away), nh_i = m_i / |m_i| where N_i = 1: the raw nh_i of a disordered surface la
 whose mean shrinks with depth, and the divergence of that shrinking mean is a positive
 curvature bias of order (noise)^2 / h, larger at finer resolution for the same disorder in
 spacings (a ball of 16 spacings' radius jittered by 0.1 spacings: +20-23 % with the raw normals,
-+1.5-2 % smoothed).  The
-force keeps the raw n_i.  With ``layer`` (the
-model "layer", docs/equations.md), the curvature is carried to every particle as a Shepard average
-over the particles that have one, each weighted by how much it is at a free surface:
++1.5-2 % smoothed).  The force keeps the raw n_i.
+
+With ``layer`` (the model "layer", docs/equations.md), the curvature is carried to every particle
+as a Shepard average over the particles that have one, each weighted by how much it is at a free
+surface:
 K_i = S((0.75 - lambda_min_i) / 0.1) where kappa_i was computed, else 0, S the smoothstep on [0, 1]
 and lambda_min_i that of the full moment matrix -sum_j V_j F_ij r_ij r_ij^T (about 1 in the liquid,
 0.5 at a free surface; a disordered interior has colour gradients too, but no free surface):
