@@ -199,6 +199,15 @@ def test_the_water_csf_does_the_work_a_spreading_discs_area_takes(seed):
     assert ratios[False] > 1.15
 
 
+def _jittered_ball():
+    """sc points of spacing 1 um within 3.6 um of the origin, each moved by up to 0.15 um per axis (seed 3)."""
+    from lammps_drops.geometry.lattice import lattice_points
+
+    x = lattice_points("sc", 1.0, 5.0)
+    x = x[np.linalg.norm(x, axis=1) <= 3.6]
+    return x + np.random.default_rng(3).uniform(-0.15, 0.15, x.shape)
+
+
 def _jittered_sphere_curvature(radius, jitter, smooth):
     """The |n|-weighted mean curvature (1/um) over the particles that get one, on an hcp ball of spacing
     1 um (Wendland at 3.5), each point moved by a normal deviate of ``jitter`` um per axis (seed 1)."""
@@ -235,13 +244,7 @@ def test_smooth_normals_in_both_engines(tmp_path):
     """LAMMPS (keyword smoothnormals) and the reference agree to round-off on a jittered ball
     (Wendland at 3.5 spacings, the water scheme's curvature and sheet rule), where smoothing the
     normals changes the force by 5.2 % of its largest value (measured; bound 1 %)."""
-    from lammps_drops.geometry.lattice import lattice_points
-
-    rng = np.random.default_rng(3)
-    x = lattice_points("sc", 1.0, 5.0)
-    x = x[np.linalg.norm(x, axis=1) <= 3.6]
-    x = x + rng.uniform(-0.15, 0.15, x.shape)
-    p = _at_rest(x)
+    p = _at_rest(_jittered_ball())
     opt = PairOptions(support_um=3.5, kernel="wendland", tension=72.0, tension_model="layer", tension_conserve=2,
                       tension_surface=True, tension_sheet_faces=True, tension_smooth_normals=True,
                       rho_min=0.5, rho_max=1.5)
@@ -331,14 +334,9 @@ def test_surface_referred_curvature_in_both_engines_and_on_a_relaxed_drop(tmp_pa
     (level) and 1.099 (surface) x 2/R_V (on the settled drops of the capillary study 1.119 and 1.043);
     the bound halfway between."""
     from lammps_drops.geometry.drops import carve_drop
-    from lammps_drops.geometry.lattice import lattice_points
     from lammps_drops.geometry.packing import relax_ball
 
-    rng = np.random.default_rng(3)
-    x = lattice_points("sc", 1.0, 5.0)
-    x = x[np.linalg.norm(x, axis=1) <= 3.6]
-    x = x + rng.uniform(-0.15, 0.15, x.shape)
-    p = _at_rest(x)
+    p = _at_rest(_jittered_ball())
     opt = PairOptions(support_um=3.5, kernel="wendland", tension=72.0, tension_model="layer", tension_conserve=2,
                       tension_surface=True, rho_min=0.5, rho_max=1.5)
     lam = cv.lammps_state(p, opt, make_eos("paper"), tmp_path)
