@@ -354,6 +354,27 @@ def test_a_section_with_no_run_gets_one_line_and_no_empty_table():
     assert "| We | U (m/s) |" not in text and "| B | outcome |" not in text
 
 
+def test_smooth_normals_runs_are_their_own_runs_and_their_report_says_so():
+    """--smooth-normals: the runs carry numerics.tension_smooth_normals, their names end in -sn and
+    their hashes differ, so they never reuse (or are reused as) the preset's runs; the preset's
+    names and hashes stay; the report's header names the option, and a report written elsewhere
+    points to the study's record of what was tried instead of repeating it."""
+    mod = load_study("collisions")
+    raw = mod.scenario(37.1, 1.0, 32, None, "water", 0.005)
+    smooth = mod.scenario(37.1, 1.0, 32, None, "water", 0.005, 0.0, True)
+    assert raw.name == "headon-r1-we37.1-ppd32-oh0.0068-a0.005" and not raw.numerics.tension_smooth_normals
+    assert smooth.name == raw.name + "-sn" and smooth.numerics.tension_smooth_normals
+    assert smooth.content_hash() != raw.content_hash()
+    assert mod.scenario(40.0, 1.0, 16, 6.0, None, None, 0.3, True).name == "offc-r1-we40-b0.3-ppd16-sn-t6"
+    res = {"args": "--smooth-normals", "commit": "abc1234", "date": "2026-12-24", "wall_s": 0.0, "ppds": [16.0],
+           "thresholds": [], "offcentre": [], "checks": [], "oh": "water", "alpha": 0.005}
+    plain = mod.report(res)
+    assert "tension_smooth_normals" not in plain.split("## ")[0] and mod.TRIED[0] in plain
+    marked = mod.report(dict(res, smooth_normals=True, history=False))
+    assert "numerics.tension_smooth_normals (--smooth-normals" in marked.split("## ")[0]
+    assert mod.TRIED[0] not in marked and "validation/collisions/REPORT.md (What was tried)" in marked
+
+
 def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
     """The recorded rows are reused by scenario hash (--reuse-recorded): a change to the preset or to
     the study's scenario() that altered an equal-drop run's scenario would silently drop its row.
@@ -367,7 +388,8 @@ def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
         for r in t["runs"]:
             if r["ratio"] != 1.0:
                 continue
-            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"])
+            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"],
+                              res.get("smooth_normals", False))
             assert sc.content_hash() == r["hash"], sc.name
             rows += 1
     assert rows >= 20    # the report's Delta 1 tables: 5 head on and 25 off centre on 2026-12-22
@@ -380,7 +402,8 @@ def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
             r = e["fine"]
             if r is None or r["ratio"] != 1.0:
                 continue
-            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"])
+            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"],
+                              res.get("smooth_normals", False))
             assert sc.content_hash() == r["hash"], sc.name
             rows += 1
     assert rows >= 33    # and the 32-across checks at We 23.5 and 29.5 on 2026-12-22, 37.1 on 2026-12-24

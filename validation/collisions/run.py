@@ -9,6 +9,8 @@ and the off-centre stretching-separation boundary.
     python validation/collisions/run.py --parts offcentre --offcentre-we 40   # one stretching boundary
     python validation/collisions/run.py --ppd 16 --check-ppd 24   # each bracket's ends again at 24 across
     python validation/collisions/run.py --parts offcentre --offcentre-capillary-times 3 6   # off centre, twice as long too
+    python validation/collisions/run.py --ppd 16 --smooth-normals --out validation/collisions/smooth-normals
+                                                          # the same study, the curvature from smoothed normals
 
 For each size ratio Delta = d_s/d_l the study brackets the Weber number We = rho U^2 d_s / sigma
 at which a head-on collision of two water drops stops coalescing and separates, by bisection
@@ -113,13 +115,16 @@ def water_oh(ratio: float) -> float:
 
 
 def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | None = None,
-             oh: str | float | None = None, alpha: float | None = None, b: float = 0.0):
+             oh: str | float | None = None, alpha: float | None = None, b: float = 0.0,
+             smooth_normals: bool = False):
     """The binary preset's run at ``we`` and impact parameter ``b`` (0: head on); ``oh``: None
     (water's viscosity, the artificial one on top), "water" (the effective Oh water's own, the
     artificial viscosity counted in it) or a number (collision.oh); ``alpha``: the artificial
     viscosity (None: the preset's); ``end_capillary_times``: how long the run lasts, in capillary
-    times of the larger drop, as the preset's (None: the preset's, BINARY_CAPILLARY_TIMES).  The run's name carries
-    each of the three where it is set, so that runs of other settings are kept beside each other."""
+    times of the larger drop, as the preset's (None: the preset's, BINARY_CAPILLARY_TIMES);
+    ``smooth_normals``: the CSF curvature from smoothed normals (numerics.tension_smooth_normals,
+    off in the preset).  The run's name carries each of these where it is set ("-sn" for the
+    last), so that runs of other settings are kept beside each other."""
     tag = ""
     over = {"numerics.mach_limit": MACH_LIMIT}
     if oh is not None:
@@ -128,6 +133,9 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     if alpha is not None:
         over["numerics.alpha"] = float(alpha)
         tag += f"-a{alpha:g}"
+    if smooth_normals:
+        over["numerics.tension_smooth_normals"] = True
+        tag += "-sn"
     if end_capillary_times is not None:
         tag += f"-t{end_capillary_times:g}"
     kind = "headon" if b == 0 else "offc"
@@ -185,19 +193,20 @@ def heat_budget(folder: Path, summary: dict) -> dict:
 
 def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_only: bool,
             end_capillary_times: float | None, oh=None, alpha=None, b: float = 0.0,
-            recorded: dict | None = None) -> dict | None:
+            recorded: dict | None = None, smooth_normals: bool = False) -> dict | None:
     """The table row of one run (made, or reused from ``work``); None where --reuse-only finds it
     not run.  ``recorded`` (:func:`read_record`): rows of an earlier report by scenario hash; a
     run with no finished folder in ``work`` whose scenario hash is one of them is that row,
-    marked ``recorded``, instead of being run again."""
-    sc = scenario(we, ratio, ppd, end_capillary_times, oh, alpha, b)
+    marked ``recorded``, instead of being run again.  ``smooth_normals``: as :func:`scenario`'s
+    (main() binds it for the whole study, as it binds ``recorded``)."""
+    sc = scenario(we, ratio, ppd, end_capillary_times, oh, alpha, b, smooth_normals)
     folder = work / sc.name
     row = (recorded or {}).get(sc.content_hash())
     if row is not None and finished_run(sc, folder) is None:
         log.info("%s: taken from the record (run at commit %s; its folder is not in %s)", sc.name, row["commit"], work)
         return dict(row, recorded=True)
     # a longer run continues the preset's (the same point to BINARY_CAPILLARY_TIMES) where that one has finished
-    shorter = (work / scenario(we, ratio, ppd, None, oh, alpha, b).name
+    shorter = (work / scenario(we, ratio, ppd, None, oh, alpha, b, smooth_normals).name
                if end_capillary_times is not None and end_capillary_times > BINARY_CAPILLARY_TIMES else None)
     try:
         s = run_and_analyze(sc, folder, ranks, reuse_only, extend_from=shorter)
@@ -1151,6 +1160,14 @@ def _by_duration(res: dict) -> list[str]:
     return L + [""]
 
 
+def _smooth_words(res: dict) -> str:
+    """The header's words on the curvature's normals (--smooth-normals), if smoothed."""
+    if not res.get("smooth_normals"):
+        return ""
+    return ("; the curvature from the same-side Shepard average of the colour gradient, numerics.tension_smooth_normals "
+            "(--smooth-normals; docs/equations.md, 'Smoothed normals'), not the preset's raw unit normals")
+
+
 def report(res: dict) -> str:
     runs = [r for t in res["thresholds"] + res.get("offcentre", []) for r in t["runs"]]
     runs += [e["fine"] for c in res.get("checks", []) for e in c["ends"] if e["fine"]]
@@ -1163,7 +1180,7 @@ def report(res: dict) -> str:
          "Collisions of two water drops, head on (B = 0) and off centre, the larger 300 um across: Tait water "
          "with a reduced sound speed (10 x the relative speed, `auto`), " + _viscosity_words(res) + ", 0.072 N/m (CSF, its net force and "
          "torque removed; since 2026-12-21 a sheet's two faces each their own curvature, "
-         "numerics.tension_sheet_faces), "
+         "numerics.tension_sheet_faces" + _smooth_words(res) + "), "
          "particle shifting A = 2, relaxed drop packings, the tension the liquid carries limited to "
          "the impact's dynamic pressure rho U^2 (numerics.pressure_floor_kpa `auto`, docs/equations.md \"Tension limit\"; "
          "the `binary` preset, presets.WATER_NUMERICS).  Outcome at the end of each run (head on three capillary times "
@@ -1272,7 +1289,9 @@ def report(res: dict) -> str:
         L += ["![regime map](figures/regime-map.png)", ""]
     for name in res.get("snapshots", []):
         L += [f"![{name}](figures/{name})", ""]
-    L += TRIED
+    L += TRIED if res.get("history", True) else [
+        "## What was tried", "", "Scratch runs and what they showed are recorded in the study's own report, "
+        "validation/collisions/REPORT.md (What was tried).", ""]
     return "\n".join(L)
 
 
@@ -1311,6 +1330,9 @@ def main(argv=None) -> int:
                    "each drop size, the artificial viscosity counted in it) or a number; default: water's viscosity "
                    "with the artificial viscosity on top")
     p.add_argument("--alpha", type=float, default=None, help=f"artificial viscosity (default the preset's, {BINARY_ALPHA:g})")
+    p.add_argument("--smooth-normals", action="store_true", help="the CSF curvature from smoothed normals "
+                   "(numerics.tension_smooth_normals; the runs' names end in -sn); with --out elsewhere, e.g. "
+                   "validation/collisions/smooth-normals, its report stands beside the preset's")
     args = p.parse_args(argv)
     if args.oh not in (None, "water"):
         try:
@@ -1350,10 +1372,12 @@ def main(argv=None) -> int:
     for ppd in ppds + check_ppds:
         for ratio, we, b, e in checks:
             try:
-                scenario(we, ratio, ppd, e, args.oh, args.alpha, b)
+                scenario(we, ratio, ppd, e, args.oh, args.alpha, b, args.smooth_normals)
             except ScenarioError as exc:
                 p.error(f"--oh / --alpha at Delta {ratio:g}, {ppd:g} across, We {we:.3g}: {exc}")
-    res["oh"], res["alpha"] = args.oh, args.alpha
+    res["oh"], res["alpha"], res["smooth_normals"] = args.oh, args.alpha, args.smooth_normals
+    # the record of what was tried belongs to the study's own report; another --out points to it
+    res["history"] = args.out.resolve() == HERE.resolve()
     record = {}
     if args.reuse_recorded and (args.out / "results.json").is_file():
         try:
@@ -1361,7 +1385,7 @@ def main(argv=None) -> int:
         except ScenarioError as exc:
             p.error(str(exc))
         log.info("%d recorded runs in %s", len(record), args.out / "results.json")
-    run = functools.partial(one_run, recorded=record)
+    run = functools.partial(one_run, recorded=record, smooth_normals=args.smooth_normals)
     args.work.mkdir(parents=True, exist_ok=True)
     for ppd in ppds:
         for ratio in ratios:
