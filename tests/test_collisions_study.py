@@ -375,6 +375,24 @@ def test_smooth_normals_runs_are_their_own_runs_and_their_report_says_so():
     assert mod.TRIED[0] not in marked and "validation/collisions/REPORT.md (What was tried)" in marked
 
 
+def test_every_recorded_smooth_normals_row_keeps_its_scenario_hash():
+    """The same for the study made again with --smooth-normals (validation/collisions/smooth-normals):
+    its results.json says so, and each row's hash is the one this code gives that point with it."""
+    mod = load_study("collisions")
+    res = json.loads((Path(__file__).resolve().parents[1] / "validation" / "collisions" / "smooth-normals"
+                      / "results.json").read_text())
+    assert res["smooth_normals"] is True
+    rows = 0
+    for t in res["thresholds"] + res["offcentre"]:
+        times = mod._times(t)
+        end = None if times == mod.BINARY_CAPILLARY_TIMES else times
+        for r in t["runs"]:
+            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"], True)
+            assert sc.name.endswith("-sn") and sc.content_hash() == r["hash"], sc.name
+            rows += 1
+    assert rows >= 5    # the head-on Delta 1 bisection at 16 across, 2026-12-24
+
+
 def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
     """The recorded rows are reused by scenario hash (--reuse-recorded): a change to the preset or to
     the study's scenario() that altered an equal-drop run's scenario would silently drop its row.
