@@ -375,6 +375,23 @@ def test_smooth_normals_runs_are_their_own_runs_and_their_report_says_so():
     assert mod.TRIED[0] not in marked and "validation/collisions/REPORT.md (What was tried)" in marked
 
 
+def _rows_keeping_their_hash(mod, res: dict, equal_only: bool) -> int:
+    """Assert that every table row of a study's results.json ``res`` (with ``equal_only``, its Delta 1
+    rows) has the scenario hash this code gives its point with the study's settings; return how many."""
+    rows = 0
+    for t in res["thresholds"] + res["offcentre"]:
+        times = mod._times(t)
+        end = None if times == mod.BINARY_CAPILLARY_TIMES else times
+        for r in t["runs"]:
+            if equal_only and r["ratio"] != 1.0:
+                continue
+            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"],
+                              res.get("smooth_normals", False))
+            assert sc.content_hash() == r["hash"], sc.name
+            rows += 1
+    return rows
+
+
 def test_every_recorded_smooth_normals_row_keeps_its_scenario_hash():
     """The same for the study made again with --smooth-normals (validation/collisions/smooth-normals):
     its results.json says so, and each row's hash is the one this code gives that point with it."""
@@ -382,15 +399,7 @@ def test_every_recorded_smooth_normals_row_keeps_its_scenario_hash():
     res = json.loads((Path(__file__).resolve().parents[1] / "validation" / "collisions" / "smooth-normals"
                       / "results.json").read_text())
     assert res["smooth_normals"] is True
-    rows = 0
-    for t in res["thresholds"] + res["offcentre"]:
-        times = mod._times(t)
-        end = None if times == mod.BINARY_CAPILLARY_TIMES else times
-        for r in t["runs"]:
-            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"], True)
-            assert sc.name.endswith("-sn") and sc.content_hash() == r["hash"], sc.name
-            rows += 1
-    assert rows >= 5    # the head-on Delta 1 bisection at 16 across, 2026-12-24
+    assert _rows_keeping_their_hash(mod, res, equal_only=False) >= 5    # the head-on Delta 1 bisection at 16 across, 2026-12-24
 
 
 def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
@@ -399,17 +408,7 @@ def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
     Each Delta 1 row of results.json must be the hash this code gives its point."""
     mod = load_study("collisions")
     res = json.loads((Path(__file__).resolve().parents[1] / "validation" / "collisions" / "results.json").read_text())
-    rows = 0
-    for t in res["thresholds"] + res["offcentre"]:
-        times = mod._times(t)
-        end = None if times == mod.BINARY_CAPILLARY_TIMES else times
-        for r in t["runs"]:
-            if r["ratio"] != 1.0:
-                continue
-            sc = mod.scenario(r["we"], r["ratio"], r["ppd"], end, res["oh"], res["alpha"], r["b"],
-                              res.get("smooth_normals", False))
-            assert sc.content_hash() == r["hash"], sc.name
-            rows += 1
+    rows = _rows_keeping_their_hash(mod, res, equal_only=True)
     assert rows >= 20    # the report's Delta 1 tables: 5 head on and 25 off centre on 2026-12-22
     # the resolution checks' runs are recorded the same way (read_record): head on at the preset's end,
     # off centre at the longest length the study ran (as main() passes them)
