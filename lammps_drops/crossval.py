@@ -93,8 +93,10 @@ def _sorted(lmp, name):
 
 
 def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, steps: int = 0,
-                 dt_us: float = 1e-4, skin_um: float = 0.3) -> dict:
-    """f, drho, desph, x, v, rho, esph sorted by atom id after ``steps`` steps (0: one evaluation)."""
+                 dt_us: float = 1e-4, skin_um: float = 0.3, heat: bool = False) -> dict:
+    """f, drho, desph, x, v, rho, esph sorted by atom id after ``steps`` steps (0: one evaluation);
+    with ``heat`` also the last evaluation's desph split by term (fix pair ... heat 1: (n, 4), the
+    columns pressure work, artificial viscosity, viscous stress, artificial stress)."""
     from .engine.datafile import system_commands, write_data_file
     from .engine.session import open_lammps, run_commands
 
@@ -108,6 +110,8 @@ def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, s
     xsph = "fix xsph all pair 1 sph/tabeos xsph 0\n" if opt.xsph_eps else ""
     if opt.shift_coeff:
         xsph += "fix shift all pair 1 sph/tabeos shift 0 surface 0\n"
+    if heat:
+        xsph += "fix heat all pair 1 sph/tabeos heat 1\n"
     lmp = open_lammps()
     try:
         run_commands(lmp, system_commands(data) + pair_style_line(opt, str(table)) + f"""
@@ -131,6 +135,11 @@ run {steps}
             ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
             sh = np.array(lmp.numpy.extract_fix("shift", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)[np.argsort(ids)]
             out["shift"], out["surface"] = sh[:, :3], sh[:, 3]
+        if heat:
+            from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+
+            ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
+            out["heat"] = np.array(lmp.numpy.extract_fix("heat", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)[np.argsort(ids)]
         return out
     finally:
         lmp.close()

@@ -74,6 +74,9 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   rho_ref = c_ref = 0.0;
 
   nmax = 0;
+  heat_flag = 0;
+  heat_nmax = 0;
+  heat = nullptr;
   pressure = rho_sum = vol_sum = curv = curv_has = colour = nullptr;
   cgrad = nhat = bmat = gmat = kbar_sum = visc_sum = visc_tau = xsph_dv = mls_sum = nullptr;
   shift_sum = shift_normal = shift_dr = shift_inv_wdp = nullptr;
@@ -94,6 +97,7 @@ PairSPHTabEOS::~PairSPHTabEOS()
     memory->destroy(shift_inv_wdp);
   }
   memory->destroy(pressure);
+  memory->destroy(heat);
   memory->destroy(rho_sum);
   memory->destroy(vol_sum);
   memory->destroy(cgrad);
@@ -236,8 +240,19 @@ void PairSPHTabEOS::compute(int eflag, int vflag)
   // one-type runs take the loop compiled for their set of terms; the others the loop that
   // tests each term's switch at run time
   const int feat = one_type ? features() : FEAT_RUNTIME;
+  const bool heat_now = heat_flag != 0;
+  if (heat_now) {    // the split of desph by term, on the steps fix pair asks for it (before viscous_stress adds to it)
+    if (heat_nmax < atom->nmax) {
+      heat_nmax = atom->nmax;
+      memory->destroy(heat);
+      memory->create(heat, heat_nmax, HEAT_NCOL, "sph/tabeos:heat");
+    }
+    for (int i = 0; i < nall; i++)
+      for (int k = 0; k < HEAT_NCOL; k++) heat[i][k] = 0.0;
+  }
   run_pair_loop(feat);    // with surface tension it also sums the colour gradient
   if (mu_newton > 0.0) viscous_stress();
+  if (heat_now) heat_by_term();
   if (tension_sigma > 0.0) surface_terms();
   if (xsph_eps > 0.0) xsph_velocity();
   if (shift_coeff > 0.0) shift_positions();
@@ -689,6 +704,8 @@ int PairSPHTabEOS::pack_reverse_comm(int n, int first, double *buf)
       for (int k = 0; k < SHIFT_NSUM; k++) buf[m++] = shift_sum[i][k];
     } else if (comm_mode == REV_COVER) {
       buf[m++] = shift_covered[i];
+    } else if (comm_mode == REV_HEAT) {
+      for (int k = 0; k < HEAT_NCOL; k++) buf[m++] = heat[i][k];
     } else {
       buf[m++] = rho_sum[i];
       buf[m++] = vol_sum[i];
@@ -725,6 +742,8 @@ void PairSPHTabEOS::unpack_reverse_comm(int n, int *list_, double *buf)
       for (int k = 0; k < SHIFT_NSUM; k++) shift_sum[j][k] += buf[m++];
     } else if (comm_mode == REV_COVER) {
       shift_covered[j] += buf[m++];
+    } else if (comm_mode == REV_HEAT) {
+      for (int k = 0; k < HEAT_NCOL; k++) heat[j][k] += buf[m++];
     } else {
       rho_sum[j] += buf[m++];
       vol_sum[j] += buf[m++];
@@ -752,6 +771,18 @@ void *PairSPHTabEOS::extract_peratom(const char *name, int &ncol)
     ncol = 0;
     return (void *) surface_flag;
   }
+  if (strcmp(name, "heat") == 0) {    // fix ID all pair N sph/tabeos heat 1: desph by term (HEAT_NCOL columns)
+    ncol = HEAT_NCOL;
+    return (void *) heat;
+  }
+  return nullptr;
+}
+
+// fix pair's trigger for "heat": set on the steps it collects, cleared after
+void *PairSPHTabEOS::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "heat_flag") == 0) return (void *) &heat_flag;
   return nullptr;
 }
 

@@ -33,6 +33,7 @@ class PairSPHTabEOS : public Pair {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   void *extract_peratom(const char *, int &) override;
+  void *extract(const char *, int &) override;
   double memory_usage() override;
 
   enum { KERNEL_CUBIC = 0, KERNEL_LUCY = 1, KERNEL_WENDLAND = 2 };
@@ -123,6 +124,14 @@ class PairSPHTabEOS : public Pair {
   bigint mls_fallbacks;   // atoms re-initialised by Shepard since the start, MLS ill-conditioned
   bigint mls_warned_at;   // the count at the last warning (warned again when it doubles)
   int comm_mode;
+  // the heating by term (fix pair ... sph/tabeos heat 1): on a step fix pair triggers (heat_flag), each
+  // atom's desph split into HEAT_NCOL columns, pressure work, artificial viscosity, viscous stress
+  // (Morris's term and the rest of the newtonian stress), artificial stress (pg um^2/us^3 a particle)
+  int heat_flag;
+  int heat_nmax;
+  double **heat;
+  void heat_by_term();                        // the columns (the newtonian remainder viscous_stress adds), reverse comm
+  template <int KERNEL> void heat_terms();
 
   struct TableValues {
     double pref, dpref, gam, dgam, eref, deref;    // P_ref, Gamma, e_ref and their d/drho

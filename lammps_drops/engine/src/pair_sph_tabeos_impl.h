@@ -23,11 +23,13 @@ namespace TabEOS {
 // REV_MLS (moment matrix and mass moments of the MLS re-initialisation), REV_XSPH (its correction),
 // COMM_CURV (curvature and its flag) and REV_KBAR (the sums of its Shepard average), surface model layer,
 // REV_VISC (the velocity-gradient sums) and COMM_VISC (T/rho^2) of the newtonian viscous stress,
-// COMM_CGRAD (colour gradient) and REV_NSMOOTH (its same-side Shepard sum) of smoothnormals
+// COMM_CGRAD (colour gradient) and REV_NSMOOTH (its same-side Shepard sum) of smoothnormals,
+// REV_HEAT (the heating by term, when fix pair asks for it)
 enum { COMM_SETUP = 0, COMM_RHO = 1, COMM_NHAT = 2, REV_DENSITY = 3, REV_NORMAL = 4, REV_CURV = 5,
        REV_MLS = 6, REV_XSPH = 7, REV_SHIFT = 8, COMM_SHIFT = 9, REV_COVER = 10,
        COMM_CURV = 11, REV_KBAR = 12, REV_VISC = 13, COMM_VISC = 14, REV_BFULL = 15,
-       COMM_CGRAD = 16, REV_NSMOOTH = 17 };
+       COMM_CGRAD = 16, REV_NSMOOTH = 17, REV_HEAT = 18 };
+constexpr int HEAT_NCOL = 4;                // heating by term: pressure, artificial viscosity, viscous stress, artificial stress
 constexpr int VISC_NSUM = 15;               // newtonian: B (6) and the velocity-difference moment D (9)
 constexpr double VISC_MIN_DET = 1e-3;        // det(B) / tr(B)^3 below this: the uncorrected gradient
 constexpr int SHIFT_NSUM = 12;               // shifting gradient (3), colour gradient (3), B (6)

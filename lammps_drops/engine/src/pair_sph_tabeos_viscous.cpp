@@ -86,6 +86,7 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
 
   double **f = atom->f;
   double *desph = atom->desph;
+  const bool heat_split = heat_flag != 0;    // the viscous-stress column of the heating by term
   each_pair<KERNEL>([&](int, int) { return true; },
             [&](int i, int j, int, int, const PairGeom &g) {
               const double F = g.F, dx = g.dx, dy = g.dy, dz = g.dz;
@@ -102,11 +103,13 @@ template <int KERNEL> void PairSPHTabEOS::viscous_stress_k()
               f[i][1] += fy;
               f[i][2] += fz;
               desph[i] += dE;
+              if (heat_split) heat[i][2] += dE;
               if (to_j) {
                 f[j][0] -= fx;
                 f[j][1] -= fy;
                 f[j][2] -= fz;
                 desph[j] += dE;
+                if (heat_split) heat[j][2] += dE;
               }
             });
 }
