@@ -606,7 +606,11 @@ class Collision:
 class RunControl:
     """End time (us), dump, thermo and restart-file intervals (us), output folder, MPI ranks, and
     the significant digits of floats in the trajectory dump (10: compact; 17: every bit of a double).
-    Restart files (restart.STEP) are written every restart_interval_us (default: a tenth of the run)."""
+    Restart files (restart.STEP) are written every restart_interval_us (default: a tenth of the run).
+    ``heat_by_term`` (sph/tabeos only; an output, not physics, so not in the scenario hash): the dump
+    also carries each particle's heating split by term, averaged over the dump interval ending at that
+    frame (pg um^2/us^3, the energy unit per us: columns q_pressure, q_av, q_viscous, q_astress, which
+    sum to desph; docs/equations.md "Heating by term"); it costs a pass over the pairs every step."""
 
     end_time_us: float = 0.1
     dump_interval_us: float | None = None
@@ -615,6 +619,7 @@ class RunControl:
     ranks: int = 1
     dump_digits: int = 10
     restart_interval_us: float | None = None
+    heat_by_term: bool = False
 
     def _validate(self, path: str, name: str) -> "RunControl":
         end = _num(f"{path}.end_time_us", self.end_time_us, gt=0)
@@ -629,7 +634,9 @@ class RunControl:
         digits = _num(f"{path}.dump_digits", self.dump_digits, ge=6, le=17, integer=True)
         restart = end / 10 if self.restart_interval_us is None else _num(
             f"{path}.restart_interval_us", self.restart_interval_us, gt=0)
-        return RunControl(end, dump, thermo, out, ranks, digits, restart)
+        if not isinstance(self.heat_by_term, bool):
+            _fail(f"{path}.heat_by_term", self.heat_by_term, "must be true or false")
+        return RunControl(end, dump, thermo, out, ranks, digits, restart, self.heat_by_term)
 
 
 @dataclass(frozen=True)
@@ -710,6 +717,8 @@ class Scenario:
             _fail("numerics.pressure_floor_kpa", num.pressure_floor_kpa,
                   f"needs pair_style tabeos and eos tait or paper (a pressure of the density alone), "
                   f"not {num.pair_style} with {mat.eos}")
+        if run.heat_by_term and num.pair_style != "tabeos":
+            _fail("run.heat_by_term", True, f"needs numerics.pair_style = tabeos (the split is the plugin's), not {num.pair_style}")
         if num.pair_style == "sph/taitwater" and mat.viscosity_mpas:
             _fail("material.viscosity_mpas", mat.viscosity_mpas, "must be 0 with sph/taitwater (use sph/taitwater/morris)")
         object.__setattr__(self, "_sound_auto", mat.sound_speed_mps == "auto")
@@ -1048,6 +1057,7 @@ class Scenario:
         d["run"].pop("ranks", None)
         d["run"].pop("dump_digits", None)  # output precision, not physics
         d["run"].pop("restart_interval_us", None)
+        d["run"].pop("heat_by_term", None)  # a diagnostic output: the trajectory is the same
         d["numerics"].pop("courant_limit", None)  # a check that stops a run, not a change to it
         d["numerics"].pop("mach_limit", None)
         for drop in d.get("drops", []):

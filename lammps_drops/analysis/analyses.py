@@ -216,17 +216,31 @@ class EnergyBudget(_RunAnalysis):
 
     The dumps carry no pair energy; ``pair_energy`` = (times_us, values) from the thermo
     output (its PotEng column) is interpolated linearly to the frame times (exact where a
-    frame falls on a thermo step).  Without it (no surface tension) the pair energy is 0."""
+    frame falls on a thermo step).  Without it (no surface tension) the pair energy is 0.
+
+    Where the dump carries the heating by term (run.heat_by_term), also the heat each term has
+    made since the first frame, ``pressure_heat``, ``av_heat``, ``viscous_heat``, ``astress_heat``
+    (pg um^2/us^2): a frame's columns are the rates averaged over the interval since the frame
+    before, so each frame adds them times that interval.  Their sum follows ``internal`` to the
+    trapezoid's end effects (of one step's heating); a run resumed between two dumps has zeros
+    in the first frame after the resume (fix ave/atom starts a whole window), so that interval's
+    heat is missing from the sums."""
 
     def __init__(self, universe, pair_energy=None, **kwargs):
         super().__init__(universe, **kwargs)
         self._pair = None if pair_energy is None else (np.asarray(pair_energy[0], float),
                                                        np.asarray(pair_energy[1], float))
 
+    #: the dump's heating columns and the results they add up to
+    HEAT = (("q_pressure", "pressure_heat"), ("q_av", "av_heat"), ("q_viscous", "viscous_heat"),
+            ("q_astress", "astress_heat"))
+
     def _prepare(self):
         self._prepare_times()
         for k in ("kinetic", "internal", "pair", "total", "max_speed_mps"):
             self.results[k] = np.zeros(self.n_frames)
+        self._heat = None  # known at the first frame
+        self._t_prev = None
 
     def _single_frame(self):
         self._record_time()
@@ -239,6 +253,18 @@ class EnergyBudget(_RunAnalysis):
         if self._pair is not None:
             r.pair[i] = float(np.interp(self._ts.time, *self._pair))
         r.total[i] = r.kinetic[i] + r.internal[i] + r.pair[i]
+        if self._heat is None:
+            self._heat = all(col in self._ts.data for col, _ in self.HEAT)
+            if self._heat:
+                for _, name in self.HEAT:
+                    r[name] = np.zeros(self.n_frames)
+        if self._heat:
+            t = float(self._ts.time)
+            for col, name in self.HEAT:
+                before = r[name][i - 1] if i > 0 else 0.0
+                gained = 0.0 if self._t_prev is None else float(np.sum(self._ts.data[col])) * (t - self._t_prev)
+                r[name][i] = before + gained
+            self._t_prev = t
 
     def _conclude(self):
         e0 = self.results.total[0]

@@ -143,6 +143,9 @@ def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = F
         "mean_speed_contact_mps": finite(vz.results.contact_mean_mps[-1]),
         "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
         "energy_drift_rel": float(en.results.drift_rel[-1]),
+        # run.heat_by_term: the heat each term made from the first frame to the last (pg um^2/us^2)
+        **({"heat_by_term": {name.removesuffix("_heat"): float(en.results[name][-1]) for _, name in en.HEAT}}
+           if "pressure_heat" in en.results else {}),
         # the fastest particle over the reference sound speed: the weak-compressibility check
         "max_speed_mps": v_top,
         "mach_max": v_top / c_ref,

@@ -26,7 +26,8 @@ from ..io import atomic_path, atomic_write_text
 #: unit of a result, from the end of its name
 _SUFFIX_UNITS = {"_um": "um", "_us": "us", "_mps": "m/s (= um/us)", "_pg": "pg", "_um2": "um^2",
                  "kinetic": "pg um^2/us^2 (1e-15 J)", "internal": "pg um^2/us^2 (1e-15 J)",
-                 "total": "pg um^2/us^2 (1e-15 J)", "pair": "pg um^2/us^2 (1e-15 J)"}
+                 "total": "pg um^2/us^2 (1e-15 J)", "pair": "pg um^2/us^2 (1e-15 J)",
+                 "_heat": "pg um^2/us^2 (1e-15 J)"}
 
 
 def unit_of(name: str) -> str:

@@ -22,6 +22,18 @@ from ..errors import TrajectoryError
 DATA_ATOM_STYLE = "id type rho esph cv x y z"
 EXTRA_COLUMNS = ["mol", "rho", "esph", "e", "p"]
 EXACT_COLUMNS = ["x", "y", "z", "vx", "vy", "vz"]
+#: run.heat_by_term's columns: each particle's heating by term, averaged over the dump interval
+#: ending at the frame (pg um^2/us^3): pressure work, artificial viscosity, viscous stress, artificial stress
+HEAT_COLUMNS = ["q_pressure", "q_av", "q_viscous", "q_astress"]
+
+
+def dump_columns(path: str | Path) -> list[str]:
+    """The per-atom columns a dump's first frame names (its ITEM: ATOMS line)."""
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("ITEM: ATOMS"):
+                return line.split()[2:]
+    raise TrajectoryError(f"{path}: no ITEM: ATOMS line (not a LAMMPS dump?)")
 
 
 def _dt_us(run_dir: Path) -> float:
@@ -99,6 +111,8 @@ def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact
     if not traj.is_file():
         raise TrajectoryError(f"{run_dir}: no {trajectory}; run the folder first")
     cols = EXTRA_COLUMNS + (EXACT_COLUMNS if exact else [])
+    if set(HEAT_COLUMNS) <= set(dump_columns(traj)):
+        cols = cols + HEAT_COLUMNS
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # MDAnalysis warns about guessed attributes
         u = mda.Universe(str(run_dir / "particles.data"), str(traj), format=_cached_dump_reader(),
@@ -121,6 +135,8 @@ class Frame:
     esph: np.ndarray
     e: np.ndarray
     p: np.ndarray
+    #: (n, 4), HEAT_COLUMNS, where the run dumped them (run.heat_by_term), else None
+    heat: np.ndarray | None = None
 
 
 def frames(run_dir: str | Path, trajectory: str = "traj.lammpstrj"):
@@ -131,4 +147,5 @@ def frames(run_dir: str | Path, trajectory: str = "traj.lammpstrj"):
         yield Frame(step=int(d["step"]), time_us=float(ts.time),
                     x=np.column_stack([d["x"], d["y"], d["z"]]), v=np.column_stack([d["vx"], d["vy"], d["vz"]]),
                     mol=np.asarray(d["mol"]).astype(np.int64), rho=np.asarray(d["rho"], float),
-                    esph=np.asarray(d["esph"], float), e=np.asarray(d["e"], float), p=np.asarray(d["p"], float))
+                    esph=np.asarray(d["esph"], float), e=np.asarray(d["e"], float), p=np.asarray(d["p"], float),
+                    heat=np.column_stack([np.asarray(d[c], float) for c in HEAT_COLUMNS]) if HEAT_COLUMNS[0] in d else None)

@@ -85,6 +85,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "c0": repr(getattr(eos, "c0_ref", eos.c0)),
         "seed": 12345,
         "dump_digits": scenario.run.dump_digits,
+        "heat_by_term": scenario.run.heat_by_term,
         "courant_limit": repr(num.courant_limit),
         "mach_limit": repr(num.mach_limit),
         "cavitation": repr(rho_cav) if rho_cav else 0,
