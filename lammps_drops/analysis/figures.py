@@ -200,8 +200,17 @@ def time_series(path, contact, fragments, energy, title: str, support_um: float 
     if np.any(e.pair != 0):
         ax.plot(e.time_us, e.pair, label="surface (sigma A)")
     ax.plot(e.time_us, e.total, "k--", label=f"total (drift {e.drift_rel[-1]:.1e})")
+    if "pressure_heat" in e:  # run.heat_by_term: the internal energy's parts, each since the first frame
+        for name, words in (("pressure_heat", "pressure work"), ("av_heat", "artificial viscosity"),
+                            ("viscous_heat", "viscous stress"), ("astress_heat", "artificial stress")):
+            ax.plot(e.time_us, e[name], ":", color="C1", lw=1.2 if name == "pressure_heat" else 0.8,
+                    marker={"pressure_heat": "", "av_heat": "^", "viscous_heat": "o", "astress_heat": "x"}[name],
+                    ms=3, label=f"internal: {words}")
     ax.set(xlabel="time (us)", ylabel="energy (pg um$^2$/us$^2$ = 1e-15 J)", title="energy budget")
-    ax.legend(fontsize=8)
+    if "pressure_heat" in e:  # eight entries: below the panel, where they hide no curve
+        ax.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.16))
+    else:
+        ax.legend(fontsize=8)
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle(title)
