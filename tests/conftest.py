@@ -63,12 +63,12 @@ def run_study_tiny(study: str, tmp_path) -> tuple[str, dict]:
     return (tmp_path / "out" / "REPORT.md").read_text(), json.loads((tmp_path / "out" / "results.json").read_text())
 
 
-def load_study(study: str):
-    """validation/<study>/run.py as a module (the studies are scripts, not part of the package)."""
+def load_study(study: str, script: str = "run"):
+    """validation/<study>/<script>.py as a module (the studies are scripts, not part of the package)."""
     import importlib.util
 
-    path = Path(__file__).resolve().parents[1] / "validation" / study / "run.py"
-    spec = importlib.util.spec_from_file_location(f"{study}_study", path)
+    path = Path(__file__).resolve().parents[1] / "validation" / study / f"{script}.py"
+    spec = importlib.util.spec_from_file_location(f"{study}_{script}", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod

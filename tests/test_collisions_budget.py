@@ -1,0 +1,30 @@
+"""validation/collisions/budget.py's tiny mode: the heat-by-term runs, their level-set areas and the
+budget's sums (its physics is in validation/collisions/BUDGET.md)."""
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from conftest import load_study
+
+
+@pytest.mark.slow
+def test_budget_tiny_mode_measures_the_drops_and_closes_the_heat(tmp_path):
+    mod = load_study("collisions", "budget")
+    assert mod.main(["--tiny", "--work", str(tmp_path / "work"), "--out", str(tmp_path / "out")]) == 0
+    res = json.loads((tmp_path / "out" / "budget.json").read_text())
+    assert "We 29.5, 16 particles across" in (tmp_path / "out" / "BUDGET.md").read_text()
+    spheres_um2 = 2 * 4 * math.pi * 150.0**2  # two 300 um drops
+    for run in res["runs"]:
+        rows = run["budget"]["rows"]
+        # the level set of a kernel-smoothed sphere lies inside it, by more the wider the kernel:
+        # -3.8 % at 12 across, -4.4 % at 16 (support 3.5 spacings); a wrong kernel or volume is off by far more
+        assert -0.06 < rows[0]["area_um2"] / spheres_um2 - 1 < 0.0, run["ppd"]
+        # the frames' heat adds up to the dump's own change of IE but for the rectangle rule's ends
+        # against the integrator's trapezoid, one step's heating of the run's few hundred: 1 %
+        heat = sum(sum(r["heat"]) for r in rows)
+        d_ie = rows[-1]["ie_dump"] - rows[0]["ie_dump"]
+        assert d_ie > 0 and abs(heat - d_ie) < 0.01 * d_ie, run["ppd"]
+        assert all(r["heat"][1] >= 0 for r in rows)  # artificial viscosity only heats

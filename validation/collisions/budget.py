@@ -1,0 +1,212 @@
+#!/usr/bin/env python
+"""Where a head-on collision's energy goes, at two resolutions: the heat by term and the surface
+force's work against the true surface area.
+
+    python validation/collisions/budget.py                  # We 29.5, 16 and 32 across, to 460 us (about 35 min)
+    python validation/collisions/budget.py --tiny           # two minutes: checks the script, not the physics
+
+Each run is the collisions study's head-on point (validation/collisions/run.py's scenario: equal
+300 um drops, water's effective Oh, artificial viscosity 0.005, smoothed normals) with
+run.heat_by_term on, so that its dump carries each particle's heating by term (docs/equations.md
+"Heating by term").  The budget is read in two phases: from the start to the widest spread (the
+frame of the largest surface area) and from there to the recoil (the frame of the largest kinetic
+energy after it).  For each it gives the heat of each term, that of the particles within a third
+of the disc's radius of the axis (the disc's radius the 99th percentile of the particles'
+distances from it), and the surface force's work set against the surface energy the phase
+gains or gives up.
+
+The area is the true one as far as a grid can tell: the 0.5 level set of the colour field
+sum_j (m_j/rho_j) W(|x - x_j|) (the runs' own Wendland kernel and support) on a grid of the same
+spacing for every resolution (half the finest run's particle spacing), by marching cubes
+(scikit-image: a level set's area is a job its mesh does better than a count of voxels, which was
+off by 1-6 % against it here).  The surface force's work is the change of KE + IE: the pair terms
+(pressure, viscosities, artificial stress) move energy between the two and the particle shift
+moves neither, so KE + IE changes only by the CSF's work.  A surface force that conserves energy
+with the true area does sigma dA of work as the area changes: the ratio below is 1 for it.
+
+Regenerates BUDGET.md and budget.json beside this file (or in --out); runs live in --work
+(default runs/collisions-budget, not in git) and are reused.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(HERE))
+
+from lammps_drops.analysis.trajectory import frames  # noqa: E402
+from lammps_drops.io import atomic_write_text, read_thermo_csv  # noqa: E402
+from lammps_drops.presets import WATER_SURFACE_TENSION_NPM  # noqa: E402
+from lammps_drops.study import run_and_analyze  # noqa: E402
+from lammps_drops.units import convert  # noqa: E402
+
+import run as study  # noqa: E402  (validation/collisions/run.py: the study's scenario)
+
+log = logging.getLogger("collisions.budget")
+TERMS = ("pressure", "av", "viscous", "astress")
+TERM_WORDS = {"pressure": "pressure work", "av": "artificial viscosity", "viscous": "viscous stress",
+              "astress": "artificial stress"}
+#: the colour field's level that marks the surface (a flat free surface's colour in the continuum)
+SURFACE_LEVEL = 0.5
+
+
+def budget_scenario(we: float, ppd: float, end_us: float):
+    """The study's head-on point (smoothed normals, water's Oh, alpha 0.005) to ``end_us``, heat by term on."""
+    sc = study.scenario(we, 1.0, ppd, None, "water", 0.005, 0.0, True)
+    return sc.with_overrides({"run.end_time_us": float(end_us), "run.heat_by_term": True})
+
+
+def wendland(q: np.ndarray, support_um: float) -> np.ndarray:
+    """The Wendland C2 kernel in 3-D (1/um^3), q = r / support < 1."""
+    return np.where(q < 1.0, (1.0 - q) ** 4 * (1.0 + 4.0 * q), 0.0) * 21.0 / (2.0 * np.pi * support_um**3)
+
+
+def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, support_um: float, grid_um: float) -> float:
+    """Area (um^2) of the colour field's SURFACE_LEVEL set, sum_j V_j W, on a grid of ``grid_um``."""
+    from skimage.measure import marching_cubes, mesh_surface_area
+
+    lo = x_um.min(axis=0) - support_um - 2 * grid_um
+    n = np.ceil((x_um.max(axis=0) + support_um + 2 * grid_um - lo) / grid_um).astype(int) + 1
+    colour = np.zeros(int(np.prod(n)))
+    base = np.floor((x_um - lo) / grid_um).astype(int)
+    reach = int(np.ceil(support_um / grid_um)) + 1
+    offsets = np.arange(-reach, reach + 1)
+    for ox in offsets:  # every particle's kernel splatted onto the grid, one (x, y) column of offsets at a time
+        for oy in offsets:
+            cell = base[:, None, :] + np.stack(np.broadcast_arrays(ox, oy, offsets), axis=-1)[None, :, :]
+            w = wendland(np.linalg.norm(lo + cell * grid_um - x_um[:, None, :], axis=-1) / support_um, support_um)
+            w *= vol_um3[:, None]
+            keep = w > 0
+            flat = np.ravel_multi_index(tuple(cell[keep].T), tuple(n))
+            colour += np.bincount(flat, weights=w[keep], minlength=colour.size)
+    verts, faces, _, _ = marching_cubes(colour.reshape(n), SURFACE_LEVEL, spacing=(grid_um,) * 3)
+    return float(mesh_surface_area(verts, faces))
+
+
+def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
+    """The per-frame series of one finished heat-by-term run, and its two phases."""
+    man = json.loads((folder / "manifest.json").read_text())
+    mass = float(man["mass_pg"])
+    support = 3.5 * float(man["spacing_um"])
+    sc_text = (folder / "scenario.toml").read_text()
+    if "heat_by_term = true" not in sc_text:
+        raise SystemExit(f"{folder}: not a run.heat_by_term run")
+    rows_th = read_thermo_csv(folder / "thermo.csv")
+    th = {k: np.array([r[k] for r in rows_th]) for k in ("Time", "KinEng", "c_ie", "PotEng")}
+    t_th = th["Time"]
+    ke0 = float(th["KinEng"][0])
+    rows, prev_t = [], None
+    for f in frames(folder):
+        t = f.time_us
+        rperp = np.hypot(f.x[:, 1], f.x[:, 2])  # the impact is along x
+        centre = rperp < np.percentile(rperp, 99.0) / 3.0
+        q = np.zeros((len(TERMS),)) if prev_t is None else f.heat.sum(axis=0) * (t - prev_t)
+        qc = np.zeros((len(TERMS),)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
+        area = level_set_area_um2(f.x, mass / f.rho, support, grid_um)
+        rows.append({"t_us": t, "ke": float(np.interp(t, t_th, th["KinEng"])) / ke0,
+                     "ie": float(np.interp(t, t_th, th["c_ie"])) / ke0, "ie_dump": float(f.esph.sum()) / ke0,
+                     "area_um2": area,
+                     "sigma_a_discrete": float(np.interp(t, t_th, th["PotEng"])) / ke0,
+                     "sigma_a_level": sigma * area / ke0,
+                     "heat": (q / ke0).tolist(), "heat_centre": (qc / ke0).tolist()})
+        prev_t = t
+        log.info("%s: %.1f us, area %.4g um^2", folder.name, t, area)
+    # the widest spread: the largest area after the merging's first minimum of it (two drops' areas
+    # fall as they merge, then the disc's grows); the recoil: the largest KE after that
+    area = np.array([r["sigma_a_level"] for r in rows])
+    merged = next((k for k in range(len(area) - 1) if area[k] <= area[k + 1]), len(area) - 1)
+    widest = merged + int(np.argmax(area[merged:]))
+    recoil = widest + int(np.argmax([r["ke"] for r in rows[widest:]]))
+    phases = {}
+    for name, a, b in (("spreading", 0, widest), ("retraction", widest, recoil)):
+        if b <= a:
+            phases[name] = None
+            continue
+        part = rows[a + 1:b + 1]
+        d_mech = (rows[b]["ke"] + rows[b]["ie"]) - (rows[a]["ke"] + rows[a]["ie"])
+        d_surf = rows[b]["sigma_a_level"] - rows[a]["sigma_a_level"]
+        phases[name] = {"from_us": rows[a]["t_us"], "to_us": rows[b]["t_us"],
+                        "heat": dict(zip(TERMS, np.sum([r["heat"] for r in part], axis=0).tolist())),
+                        "heat_centre": dict(zip(TERMS, np.sum([r["heat_centre"] for r in part], axis=0).tolist())),
+                        "csf_work": d_mech, "sigma_da_level": d_surf,
+                        "sigma_da_discrete": rows[b]["sigma_a_discrete"] - rows[a]["sigma_a_discrete"],
+                        # the CSF's work per unit of the surface energy the phase exchanges: 1 conserves energy
+                        "ratio": (-d_mech / d_surf) if d_surf > 0 else (d_mech / -d_surf) if d_surf < 0 else None,
+                        "ke_end": rows[b]["ke"]}
+    return {"rows": rows, "widest": widest, "recoil": recoil, "phases": phases, "ke0": ke0,
+            "particles": int(man["particles"])}
+
+
+def report(res: dict) -> str:
+    L = ["# Where a head-on collision's energy goes: heat by term and the surface force's work", "",
+         f"Generated by `python validation/collisions/budget.py{' ' + res['argv'] if res['argv'] else ''}`; "
+         "runs: validation/collisions/budget.py's "
+         f"docstring says what each is and how the area is measured (grid {res['grid_um']:.4g} um for every run).  "
+         "Energies are shares of the impact's kinetic energy KE0.  'CSF work / sigma dA' is the surface force's "
+         "work (the change of KE + IE) per unit of the surface energy sigma A the phase gains (spreading: what the "
+         "force takes) or gives up (retraction: what it returns), A the colour field's level-set area: 1 for a "
+         "force that conserves energy.", ""]
+    for r in res["runs"]:
+        b = r["budget"]
+        L += [f"## We {res['we']:g}, {r['ppd']:g} particles across ({b['particles']} particles), "
+              f"physical viscosity {r['viscosity_mpas']['physical']:.3g} mPa s, artificial (counted) "
+              f"{r['viscosity_mpas']['artificial']:.3g}", ""]
+        L += ["| phase | from-to (us) | " + " | ".join(f"heat: {TERM_WORDS[t]} (centre)" for t in TERMS)
+              + " | CSF work / sigma dA | sigma dA (level set; discrete) | KE at its end |",
+              "|---|---|" + "---|" * len(TERMS) + "---|---|---|"]
+        for name in ("spreading", "retraction"):
+            p = b["phases"].get(name)
+            if p is None:
+                L.append(f"| {name} | not in the run | " + " | ".join("-" for _ in TERMS) + " | - | - | - |")
+                continue
+            ratio = "-" if p["ratio"] is None else f"{p['ratio']:.2f}"
+            L.append(f"| {name} | {p['from_us']:.0f}-{p['to_us']:.0f} | "
+                     + " | ".join(f"{p['heat'][t]:.3f} ({p['heat_centre'][t]:.3f})" for t in TERMS)
+                     + f" | {ratio} | {p['sigma_da_level']:+.3f}; {p['sigma_da_discrete']:+.3f} | {p['ke_end']:.3f} |")
+        L.append("")
+    return "\n".join(L) + "\n"
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--we", type=float, default=29.5)
+    p.add_argument("--ppd", type=float, nargs="+", default=[16.0, 32.0])
+    p.add_argument("--end-us", type=float, default=460.0)
+    p.add_argument("--ranks", type=int, default=2)
+    p.add_argument("--tiny", action="store_true", help="12 and 16 across to 30 us on 1 rank")
+    p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-budget")
+    p.add_argument("--out", type=Path, default=HERE)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    shown = " ".join(argv if argv is not None else sys.argv[1:])
+    if args.tiny:
+        args.ppd, args.end_us, args.ranks = [12.0, 16.0], 30.0, 1
+    sigma = convert(WATER_SURFACE_TENSION_NPM, "surface_tension", "pg/us^2", "N/m")
+    runs = []
+    for ppd in args.ppd:
+        sc = budget_scenario(args.we, ppd, args.end_us)
+        runs.append((ppd, sc, args.work / f"{sc.name}-to{args.end_us:g}us"))
+    # half the finest spacing (tiny: the finest spacing, eight times fewer cells to splat)
+    grid = min(sc.numerics.spacing_um for _, sc, _ in runs) / (1.0 if args.tiny else 2.0)
+    res = {"argv": shown, "we": args.we, "end_us": args.end_us, "grid_um": grid, "runs": []}
+    for ppd, sc, folder in runs:
+        summary = run_and_analyze(sc, folder, args.ranks, figures_too=False)
+        res["runs"].append({"ppd": ppd, "folder": str(folder.relative_to(ROOT)) if folder.is_relative_to(ROOT) else str(folder),
+                            "scenario_hash": sc.content_hash(), "regime": summary.get("regime"),
+                            "viscosity_mpas": summary["viscosity_mpas"], "budget": run_budget(folder, sigma, grid)})
+    args.out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(args.out / "BUDGET.md", report(res))
+    atomic_write_text(args.out / "budget.json", json.dumps(res, indent=1, default=float) + "\n")
+    log.info("wrote %s", args.out / "BUDGET.md")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
