@@ -16,7 +16,7 @@ distances from it), and the surface force's work set against the surface energy 
 gains or gives up.
 
 The area is the true one as far as a grid can tell: the 0.5 level set of the colour field
-sum_j (m_j/rho_j) W(|x - x_j|) (the runs' own Wendland kernel and support) on a grid of the same
+sum_j (m_j/rho_j) W(|x - x_j|) (each run's own kernel and support) on a grid of the same
 spacing for every resolution (half the finest run's particle spacing), by marching cubes
 (scikit-image: a level set's area is a job its mesh does better than a count of voxels, which was
 off by 1-6 % against it here).  The surface force's work is the change of KE + IE: the pair terms
@@ -44,6 +44,8 @@ sys.path.insert(0, str(HERE))
 from lammps_drops.analysis.trajectory import frames  # noqa: E402
 from lammps_drops.io import atomic_write_text, read_thermo_csv  # noqa: E402
 from lammps_drops.presets import WATER_SURFACE_TENSION_NPM  # noqa: E402
+from lammps_drops.reference import make_kernel  # noqa: E402
+from lammps_drops.scenario import Scenario  # noqa: E402
 from lammps_drops.study import run_and_analyze  # noqa: E402
 from lammps_drops.units import convert  # noqa: E402
 
@@ -63,13 +65,9 @@ def budget_scenario(we: float, ppd: float, end_us: float):
     return sc.with_overrides({"run.end_time_us": float(end_us), "run.heat_by_term": True})
 
 
-def wendland(q: np.ndarray, support_um: float) -> np.ndarray:
-    """The Wendland C2 kernel in 3-D (1/um^3), q = r / support < 1."""
-    return np.where(q < 1.0, (1.0 - q) ** 4 * (1.0 + 4.0 * q), 0.0) * 21.0 / (2.0 * np.pi * support_um**3)
-
-
-def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, support_um: float, grid_um: float) -> float:
-    """Area (um^2) of the colour field's SURFACE_LEVEL set, sum_j V_j W, on a grid of ``grid_um``."""
+def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, kernel, support_um: float, grid_um: float) -> float:
+    """Area (um^2) of the colour field's SURFACE_LEVEL set, sum_j V_j W (``kernel``, the reference
+    solver's, with the run's support), on a grid of ``grid_um``."""
     from skimage.measure import marching_cubes, mesh_surface_area
 
     lo = x_um.min(axis=0) - support_um - 2 * grid_um
@@ -81,8 +79,8 @@ def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, support_um: float,
     for ox in offsets:  # every particle's kernel splatted onto the grid, one (x, y) column of offsets at a time
         for oy in offsets:
             cell = base[:, None, :] + np.stack(np.broadcast_arrays(ox, oy, offsets), axis=-1)[None, :, :]
-            w = wendland(np.linalg.norm(lo + cell * grid_um - x_um[:, None, :], axis=-1) / support_um, support_um)
-            w *= vol_um3[:, None]
+            r = np.linalg.norm(lo + cell * grid_um - x_um[:, None, :], axis=-1)
+            w = np.where(r < support_um, kernel.w(r, support_um), 0.0) * vol_um3[:, None]
             keep = w > 0
             flat = np.ravel_multi_index(tuple(cell[keep].T), tuple(n))
             colour += np.bincount(flat, weights=w[keep], minlength=colour.size)
@@ -94,10 +92,10 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
     """The per-frame series of one finished heat-by-term run, and its two phases."""
     man = json.loads((folder / "manifest.json").read_text())
     mass = float(man["mass_pg"])
-    support = 3.5 * float(man["spacing_um"])
-    sc_text = (folder / "scenario.toml").read_text()
-    if "heat_by_term = true" not in sc_text:
+    sc = Scenario.load(folder / "scenario.toml")
+    if not sc.run.heat_by_term:
         raise SystemExit(f"{folder}: not a run.heat_by_term run")
+    kernel, support = make_kernel(sc.numerics.kernel), sc.numerics.support_um
     rows_th = read_thermo_csv(folder / "thermo.csv")
     th = {k: np.array([r[k] for r in rows_th]) for k in ("Time", "KinEng", "c_ie", "PotEng")}
     t_th = th["Time"]
@@ -109,7 +107,7 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
         centre = rperp < np.percentile(rperp, 99.0) / 3.0
         q = np.zeros((len(TERMS),)) if prev_t is None else f.heat.sum(axis=0) * (t - prev_t)
         qc = np.zeros((len(TERMS),)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
-        area = level_set_area_um2(f.x, mass / f.rho, support, grid_um)
+        area = level_set_area_um2(f.x, mass / f.rho, kernel, support, grid_um)
         rows.append({"t_us": t, "ke": float(np.interp(t, t_th, th["KinEng"])) / ke0,
                      "ie": float(np.interp(t, t_th, th["c_ie"])) / ke0, "ie_dump": float(f.esph.sum()) / ke0,
                      "area_um2": area,

@@ -47,8 +47,7 @@ template <int KERNEL> void PairSPHTabEOS::heat_terms()
               if (do_av) {
                 const double hs = hsmooth[itype][jtype];
                 const double rsq = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
-                const double muij = hs * std::min(dvdr, 0.0) / (rsq + 0.01 * hs * hs);
-                q[1] = e_per_term * (-alpha * (ai.c + aj.c) * muij + 2.0 * beta * muij * muij) / (ai.rho + aj.rho);
+                q[1] = e_per_term * monaghan_pi(dvdr, rsq, hs, 0.01 * hs * hs, ai.c + aj.c, ai.rho + aj.rho, alpha, beta);
               }
               if (two_mu != 0.0)
                 q[2] = -0.5 * two_mu * pe[i].vol * pe[j].vol * g.F * (dvx * dvx + dvy * dvy + dvz * dvz);

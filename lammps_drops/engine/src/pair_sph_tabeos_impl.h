@@ -138,6 +138,15 @@ template <int KERNEL> inline double kernel_w_s(double s, double iH)
   return w;
 }
 
+// Monaghan's (1992) Pi_ij of one pair, eps = 0.01 h^2: mu_ij = 0 for dv.dr >= 0, which adds exactly 0
+// (the pair loop's pass 2 and the heating by term form it alike)
+inline __attribute__((always_inline)) double monaghan_pi(double dvdr, double rsq, double hs, double eps, double csum,
+                                                         double rhosum, double alpha, double beta)
+{
+  const double muij = hs * std::min(dvdr, 0.0) / (rsq + eps);
+  return (-alpha * csum * muij + 2.0 * beta * muij * muij) / rhosum;
+}
+
 // pass 2 of the pair loop over n neighbour slots of one atom: F = (dW/dr)/r and W, and
 // with av the Monaghan (1992) artificial viscosity term of approaching pairs (mu_ij = 0
 // for dv.dr >= 0, which adds exactly 0).  Plain arrays and no branches: it vectorises.
@@ -155,10 +164,7 @@ kernel_block(int n, const double *__restrict rsq, const double *__restrict dvdr,
     return;
   }
   const double eps = 0.01 * hs * hs;
-  for (int k = 0; k < n; k++) {
-    const double muij = hs * std::min(dvdr[k], 0.0) / (rsq[k] + eps);
-    avterm[k] = (-alpha * csum[k] * muij + 2.0 * beta * muij * muij) / rhosum[k];
-  }
+  for (int k = 0; k < n; k++) avterm[k] = monaghan_pi(dvdr[k], rsq[k], hs, eps, csum[k], rhosum[k], alpha, beta);
 }
 // call f(std::integral_constant<int, KERNEL>{}) for the run-time kernel: one switch for every
 // pass compiled per kernel
