@@ -3,7 +3,8 @@
 force's work against the true surface area.
 
     python validation/collisions/budget.py                  # We 29.5, 16 and 32 across, to 460 us (about 35 min)
-    python validation/collisions/budget.py --tiny           # two minutes: checks the script, not the physics
+    python validation/collisions/budget.py --tiny           # a minute: checks the script, not the physics
+    python validation/collisions/budget.py --raw-normals --out validation/collisions/budget-raw-normals
 
 Each run is the collisions study's head-on point (validation/collisions/run.py's scenario: equal
 300 um drops, water's effective Oh, artificial viscosity 0.005, smoothed normals) with
@@ -59,9 +60,10 @@ TERM_WORDS = {"pressure": "pressure work", "av": "artificial viscosity", "viscou
 SURFACE_LEVEL = 0.5
 
 
-def budget_scenario(we: float, ppd: float, end_us: float):
-    """The study's head-on point (smoothed normals, water's Oh, alpha 0.005) to ``end_us``, heat by term on."""
-    sc = study.scenario(we, 1.0, ppd, None, "water", 0.005, 0.0, True)
+def budget_scenario(we: float, ppd: float, end_us: float, smooth_normals: bool = True):
+    """The study's head-on point (water's Oh, alpha 0.005, smoothed normals unless told) to ``end_us``,
+    heat by term on."""
+    sc = study.scenario(we, 1.0, ppd, None, "water", 0.005, 0.0, smooth_normals)
     return sc.with_overrides({"run.end_time_us": float(end_us), "run.heat_by_term": True})
 
 
@@ -154,6 +156,7 @@ def report(res: dict) -> str:
     for r in res["runs"]:
         b = r["budget"]
         L += [f"## We {res['we']:g}, {r['ppd']:g} particles across ({b['particles']} particles), "
+              f"{res.get('normals', 'smoothed')} normals, "
               f"physical viscosity {r['viscosity_mpas']['physical']:.3g} mPa s, artificial (counted) "
               f"{r['viscosity_mpas']['artificial']:.3g}", ""]
         L += ["| phase | from-to (us) | " + " | ".join(f"heat: {TERM_WORDS[t]} (centre)" for t in TERMS)
@@ -179,6 +182,8 @@ def main(argv=None) -> int:
     p.add_argument("--end-us", type=float, default=460.0)
     p.add_argument("--ranks", type=int, default=2)
     p.add_argument("--tiny", action="store_true", help="12 and 16 across to 30 us on 1 rank")
+    p.add_argument("--raw-normals", action="store_true", help="the curvature from the raw normals (the preset's; "
+                   "the default here is the smoothed normals of validation/collisions/smooth-normals)")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-budget")
     p.add_argument("--out", type=Path, default=HERE)
     args = p.parse_args(argv)
@@ -189,11 +194,12 @@ def main(argv=None) -> int:
     sigma = convert(WATER_SURFACE_TENSION_NPM, "surface_tension", "pg/us^2", "N/m")
     runs = []
     for ppd in args.ppd:
-        sc = budget_scenario(args.we, ppd, args.end_us)
+        sc = budget_scenario(args.we, ppd, args.end_us, not args.raw_normals)
         runs.append((ppd, sc, args.work / f"{sc.name}-to{args.end_us:g}us"))
     # half the finest spacing (tiny: the finest spacing, eight times fewer cells to splat)
     grid = min(sc.numerics.spacing_um for _, sc, _ in runs) / (1.0 if args.tiny else 2.0)
-    res = {"argv": shown, "we": args.we, "end_us": args.end_us, "grid_um": grid, "runs": []}
+    res = {"argv": shown, "we": args.we, "end_us": args.end_us, "grid_um": grid, "runs": [],
+           "normals": "raw" if args.raw_normals else "smoothed"}
     for ppd, sc, folder in runs:
         summary = run_and_analyze(sc, folder, args.ranks, figures_too=False)
         res["runs"].append({"ppd": ppd, "folder": str(folder.relative_to(ROOT)) if folder.is_relative_to(ROOT) else str(folder),
