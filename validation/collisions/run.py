@@ -1232,9 +1232,12 @@ TRIED = [
     "(0.591): a quarter of what drives the recoil, 0.15 KE0, goes nowhere at 32 across.  The recoil's kinetic "
     "energy peaks at 0.48 and 0.36 KE0.  What holds the 32-across drop together, then, is first the surface "
     "force's energy error in the retraction, which grows with resolution (0.98 to 0.75), then the heat its "
-    "thinner, faster flow makes; both point at a surface force that conserves energy by construction (the "
-    "negative gradient of the surface energy the plugin already reports, sigma lambda sum_i V_i |n_i|), not at "
-    "another knob of the CSF.", ""]
+    "thinner, faster flow makes.  With the raw normals (the preset's; validation/collisions/budget-raw-normals/"
+    "BUDGET.md) the CSF takes 1.66 and 2.52 times the surface energy gained while the disc spreads (smoothed: "
+    "1.53 and 1.59) and returns 0.85 and 0.78 of it in the retraction, the recoil peaking at 0.41 and 0.30 KE0: "
+    "the smoothing mends the spreading and, at 16 across, the retraction, but not the 32-across retraction.  "
+    "Both point at a surface force that conserves energy by construction (the negative gradient of the surface "
+    "energy the plugin already reports, sigma lambda sum_i V_i |n_i|), not at another knob of the CSF.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
