@@ -92,6 +92,14 @@ def _sorted(lmp, name):
     return np.array(lmp.numpy.extract_atom(name), dtype=float)[np.argsort(ids)]
 
 
+def _fix_sorted(lmp, fix_id):
+    """A fix's per-atom array (fix pair's columns, owned atoms) sorted by atom id."""
+    from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+
+    ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
+    return np.array(lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)[np.argsort(ids)]
+
+
 def lammps_state(particles: ParticleSet, opt: PairOptions, eos, workdir: Path, steps: int = 0,
                  dt_us: float = 1e-4, skin_um: float = 0.3, heat: bool = False) -> dict:
     """f, drho, desph, x, v, rho, esph sorted by atom id after ``steps`` steps (0: one evaluation);
@@ -124,22 +132,12 @@ run {steps}
         out = {k: _sorted(lmp, k) for k in ("f", "drho", "desph", "x", "v", "rho", "esph")}
         out["pe"] = float(lmp.get_thermo("pe"))
         if opt.xsph_eps:
-            from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
-
-            ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
-            dv = np.array(lmp.numpy.extract_fix("xsph", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)
-            out["xsph"] = dv[np.argsort(ids)]
+            out["xsph"] = _fix_sorted(lmp, "xsph")
         if opt.shift_coeff:
-            from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
-
-            ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
-            sh = np.array(lmp.numpy.extract_fix("shift", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)[np.argsort(ids)]
+            sh = _fix_sorted(lmp, "shift")
             out["shift"], out["surface"] = sh[:, :3], sh[:, 3]
         if heat:
-            from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
-
-            ids = np.array(lmp.numpy.extract_atom("id"), dtype=np.int64)
-            out["heat"] = np.array(lmp.numpy.extract_fix("heat", LMP_STYLE_ATOM, LMP_TYPE_ARRAY), dtype=float)[np.argsort(ids)]
+            out["heat"] = _fix_sorted(lmp, "heat")
         return out
     finally:
         lmp.close()

@@ -12,6 +12,7 @@ import itertools
 import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 
+from ..io.dump import HEAT_TERMS
 from .clusters import CLUSTER_CUTOFF_SPACINGS, FrameLabels, clusters
 from .contact import CONTACT_CUTOFF_SPACINGS, contact_section, drop_bodies, zones
 
@@ -232,8 +233,7 @@ class EnergyBudget(_RunAnalysis):
                                                        np.asarray(pair_energy[1], float))
 
     #: the dump's heating columns and the results they add up to
-    HEAT = (("q_pressure", "pressure_heat"), ("q_av", "av_heat"), ("q_viscous", "viscous_heat"),
-            ("q_astress", "astress_heat"))
+    HEAT = tuple((f"q_{term}", f"{term}_heat") for term, _ in HEAT_TERMS)
 
     def _prepare(self):
         self._prepare_times()

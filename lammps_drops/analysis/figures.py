@@ -15,6 +15,7 @@ import io
 import numpy as np
 
 from ..io import atomic_write_bytes
+from ..io.dump import HEAT_TERMS
 
 DROP_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
 
@@ -201,10 +202,8 @@ def time_series(path, contact, fragments, energy, title: str, support_um: float 
         ax.plot(e.time_us, e.pair, label="surface (sigma A)")
     ax.plot(e.time_us, e.total, "k--", label=f"total (drift {e.drift_rel[-1]:.1e})")
     if "pressure_heat" in e:  # run.heat_by_term: the internal energy's parts, each since the first frame
-        for name, words in (("pressure_heat", "pressure work"), ("av_heat", "artificial viscosity"),
-                            ("viscous_heat", "viscous stress"), ("astress_heat", "artificial stress")):
-            ax.plot(e.time_us, e[name], ":", color="C1", lw=1.2 if name == "pressure_heat" else 0.8,
-                    marker={"pressure_heat": "", "av_heat": "^", "viscous_heat": "o", "astress_heat": "x"}[name],
+        for (term, words), marker in zip(HEAT_TERMS, ("", "^", "o", "x")):
+            ax.plot(e.time_us, e[f"{term}_heat"], ":", color="C1", lw=0.8 if marker else 1.2, marker=marker,
                     ms=3, label=f"internal: {words}")
     ax.set(xlabel="time (us)", ylabel="energy (pg um$^2$/us$^2$ = 1e-15 J)", title="energy budget")
     if "pressure_heat" in e:  # eight entries: below the panel, where they hide no curve

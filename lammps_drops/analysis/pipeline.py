@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import TrajectoryError
 from ..io import read_thermo_csv
+from ..io.dump import HEAT_TERMS
 from ..rundir import read_manifest, update_manifest
 from ..scenario import Scenario
 from . import figures
@@ -144,7 +145,7 @@ def analyze(run_dir: str | Path, figures_too: bool = True, movie: bool | str = F
         "mean_speed_interior_mps": finite(vz.results.interior_mean_mps[-1]),
         "energy_drift_rel": float(en.results.drift_rel[-1]),
         # run.heat_by_term: the heat each term made from the first frame to the last (pg um^2/us^2)
-        **({"heat_by_term": {name.removesuffix("_heat"): float(en.results[name][-1]) for _, name in en.HEAT}}
+        **({"heat_by_term": {term: float(en.results[f"{term}_heat"][-1]) for term, _ in HEAT_TERMS}}
            if "pressure_heat" in en.results else {}),
         # the fastest particle over the reference sound speed: the weak-compressibility check
         "max_speed_mps": v_top,

@@ -18,13 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import TrajectoryError
+from ..io.dump import HEAT_COLUMNS  # run.heat_by_term's columns, averaged over the dump interval ending at a frame
 
 DATA_ATOM_STYLE = "id type rho esph cv x y z"
 EXTRA_COLUMNS = ["mol", "rho", "esph", "e", "p"]
 EXACT_COLUMNS = ["x", "y", "z", "vx", "vy", "vz"]
-#: run.heat_by_term's columns: each particle's heating by term, averaged over the dump interval
-#: ending at the frame (pg um^2/us^3): pressure work, artificial viscosity, viscous stress, artificial stress
-HEAT_COLUMNS = ["q_pressure", "q_av", "q_viscous", "q_astress"]
 
 
 def dump_columns(path: str | Path) -> list[str]:
@@ -112,7 +110,7 @@ def open_universe(run_dir: str | Path, trajectory: str = "traj.lammpstrj", exact
         raise TrajectoryError(f"{run_dir}: no {trajectory}; run the folder first")
     cols = EXTRA_COLUMNS + (EXACT_COLUMNS if exact else [])
     if set(HEAT_COLUMNS) <= set(dump_columns(traj)):
-        cols = cols + HEAT_COLUMNS
+        cols = cols + list(HEAT_COLUMNS)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # MDAnalysis warns about guessed attributes
         u = mda.Universe(str(run_dir / "particles.data"), str(traj), format=_cached_dump_reader(),

@@ -13,6 +13,7 @@ import jinja2
 
 from .. import __version__
 from ..geometry import ParticleSet
+from ..io.dump import HEAT_COLUMNS
 from ..scenario import Scenario
 
 DECK_TEMPLATE = "drops.lmp.j2"
@@ -85,7 +86,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "c0": repr(getattr(eos, "c0_ref", eos.c0)),
         "seed": 12345,
         "dump_digits": scenario.run.dump_digits,
-        "heat_by_term": scenario.run.heat_by_term,
+        "heat_columns": list(HEAT_COLUMNS) if scenario.run.heat_by_term else [],
         "courant_limit": repr(num.courant_limit),
         "mach_limit": repr(num.mach_limit),
         "cavitation": repr(rho_cav) if rho_cav else 0,

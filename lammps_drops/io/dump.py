@@ -16,6 +16,12 @@ import numpy as np
 
 TRAJ_COLUMNS = ("id", "mol", "x", "y", "z", "vx", "vy", "vz", "rho", "esph", "e", "p")
 FINAL_COLUMNS = ("id", "mol", "x", "y", "z", "vx", "vy", "vz", "rho", "esph")
+#: run.heat_by_term: the plugin's heating by term, in the order of its columns (fix pair ... heat 1),
+#: with the words figures and reports use; the dump's columns are q_<term> (pg um^2/us^3), the
+#: analysis's sums <term>_heat (pg um^2/us^2)
+HEAT_TERMS = (("pressure", "pressure work"), ("av", "artificial viscosity"), ("viscous", "viscous stress"),
+              ("astress", "artificial stress"))
+HEAT_COLUMNS = tuple(f"q_{term}" for term, _ in HEAT_TERMS)
 
 
 def format_frame(step: int, box: np.ndarray, columns: dict, names=TRAJ_COLUMNS, fmt: str = "%.10g") -> str:
