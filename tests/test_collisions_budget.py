@@ -25,6 +25,6 @@ def test_budget_tiny_mode_measures_the_drops_and_closes_the_heat(tmp_path):
         # the frames' heat adds up to the dump's own change of IE but for the rectangle rule's ends
         # against the integrator's trapezoid, one step's heating of the run's few hundred: 1 %
         heat = sum(sum(r["heat"]) for r in rows)
-        d_ie = rows[-1]["ie_dump"] - rows[0]["ie_dump"]
+        d_ie = rows[-1]["ie"] - rows[0]["ie"]
         assert d_ie > 0 and abs(heat - d_ie) < 0.01 * d_ie, run["ppd"]
         assert all(r["heat"][1] >= 0 for r in rows)  # artificial viscosity only heats

@@ -20,7 +20,8 @@ The area is the true one as far as a grid can tell: the 0.5 level set of the col
 sum_j (m_j/rho_j) W(|x - x_j|) (each run's own kernel and support) on a grid of the same
 spacing for every resolution (half the finest run's particle spacing), by marching cubes
 (scikit-image: a level set's area is a job its mesh does better than a count of voxels, which was
-off by 1-6 % against it here).  The surface force's work is the change of KE + IE: the pair terms
+off by 1-6 % against it here).  KE, IE, the discrete surface energy and the heat by term are the run's analysis
+(results.h5, analysis/energy).  The surface force's work is the change of KE + IE: the pair terms
 (pressure, viscosities, artificial stress) move energy between the two and the particle shift
 moves neither, so KE + IE changes only by the CSF's work.  A surface force that conserves energy
 with the true area does sigma dA of work as the area changes: the ratio below is 1 for it.
@@ -42,8 +43,10 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(HERE))
 
+from lammps_drops.analysis.pipeline import analyze  # noqa: E402
 from lammps_drops.analysis.trajectory import frames  # noqa: E402
-from lammps_drops.io import atomic_write_text, read_thermo_csv  # noqa: E402
+from lammps_drops.io import atomic_write_text  # noqa: E402
+from lammps_drops.io.dump import HEAT_TERMS  # noqa: E402
 from lammps_drops.presets import WATER_SURFACE_TENSION_NPM  # noqa: E402
 from lammps_drops.reference import make_kernel  # noqa: E402
 from lammps_drops.scenario import Scenario  # noqa: E402
@@ -53,9 +56,8 @@ from lammps_drops.units import convert  # noqa: E402
 import run as study  # noqa: E402  (validation/collisions/run.py: the study's scenario)
 
 log = logging.getLogger("collisions.budget")
-TERMS = ("pressure", "av", "viscous", "astress")
-TERM_WORDS = {"pressure": "pressure work", "av": "artificial viscosity", "viscous": "viscous stress",
-              "astress": "artificial stress"}
+TERMS = tuple(term for term, _ in HEAT_TERMS)
+TERM_WORDS = dict(HEAT_TERMS)
 #: the colour field's level that marks the surface (a flat free surface's colour in the continuum)
 SURFACE_LEVEL = 0.5
 
@@ -91,31 +93,37 @@ def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, kernel, support_um
 
 
 def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
-    """The per-frame series of one finished heat-by-term run, and its two phases."""
+    """The per-frame series of one finished, analysed heat-by-term run, and its two phases: KE, IE,
+    the discrete surface energy and the heat by term are the analysis's (results.h5, analysis/energy);
+    the frames give the centre's share of the heat and the level-set area."""
+    import h5py
+
     man = json.loads((folder / "manifest.json").read_text())
     mass = float(man["mass_pg"])
     sc = Scenario.load(folder / "scenario.toml")
     if not sc.run.heat_by_term:
         raise SystemExit(f"{folder}: not a run.heat_by_term run")
     kernel, support = make_kernel(sc.numerics.kernel), sc.numerics.support_um
-    rows_th = read_thermo_csv(folder / "thermo.csv")
-    th = {k: np.array([r[k] for r in rows_th]) for k in ("Time", "KinEng", "c_ie", "PotEng")}
-    t_th = th["Time"]
-    ke0 = float(th["KinEng"][0])
+    with h5py.File(folder / "results.h5", "r") as h5:
+        analysed = f"analysis/energy/{TERMS[0]}_heat" in h5
+    if not analysed:  # analysed before the analysis summed the heat by term
+        analyze(folder, figures_too=False)
+    with h5py.File(folder / "results.h5", "r") as h5:
+        en = {k: h5[f"analysis/energy/{k}"][()] for k in ("time_us", "kinetic", "internal", "pair")}
+        cum = np.column_stack([h5[f"analysis/energy/{term}_heat"][()] for term in TERMS])
+    ke0 = float(en["kinetic"][0])
+    heat = np.vstack([np.zeros(len(TERMS)), np.diff(cum, axis=0)])  # each frame's heat since the frame before
     rows, prev_t = [], None
-    for f in frames(folder):
+    for k, f in enumerate(frames(folder)):
         t = f.time_us
         rperp = np.hypot(f.x[:, 1], f.x[:, 2])  # the impact is along x
         centre = rperp < np.percentile(rperp, 99.0) / 3.0
-        q = np.zeros((len(TERMS),)) if prev_t is None else f.heat.sum(axis=0) * (t - prev_t)
-        qc = np.zeros((len(TERMS),)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
+        qc = np.zeros(len(TERMS)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
         area = level_set_area_um2(f.x, mass / f.rho, kernel, support, grid_um)
-        rows.append({"t_us": t, "ke": float(np.interp(t, t_th, th["KinEng"])) / ke0,
-                     "ie": float(np.interp(t, t_th, th["c_ie"])) / ke0, "ie_dump": float(f.esph.sum()) / ke0,
-                     "area_um2": area,
-                     "sigma_a_discrete": float(np.interp(t, t_th, th["PotEng"])) / ke0,
+        rows.append({"t_us": t, "ke": float(en["kinetic"][k]) / ke0, "ie": float(en["internal"][k]) / ke0,
+                     "area_um2": area, "sigma_a_discrete": float(en["pair"][k]) / ke0,
                      "sigma_a_level": sigma * area / ke0,
-                     "heat": (q / ke0).tolist(), "heat_centre": (qc / ke0).tolist()})
+                     "heat": (heat[k] / ke0).tolist(), "heat_centre": (qc / ke0).tolist()})
         prev_t = t
         log.info("%s: %.1f us, area %.4g um^2", folder.name, t, area)
     # the widest spread: the largest area after the merging's first minimum of it (two drops' areas
@@ -137,8 +145,9 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
                         "heat_centre": dict(zip(TERMS, np.sum([r["heat_centre"] for r in part], axis=0).tolist())),
                         "csf_work": d_mech, "sigma_da_level": d_surf,
                         "sigma_da_discrete": rows[b]["sigma_a_discrete"] - rows[a]["sigma_a_discrete"],
-                        # the CSF's work per unit of the surface energy the phase exchanges: 1 conserves energy
-                        "ratio": (-d_mech / d_surf) if d_surf > 0 else (d_mech / -d_surf) if d_surf < 0 else None,
+                        # the CSF's work per unit of the surface energy the phase exchanges (taken while
+                        # it gains, returned while it gives up): 1 conserves energy
+                        "ratio": -d_mech / d_surf if d_surf else None,
                         "ke_end": rows[b]["ke"]}
     return {"rows": rows, "widest": widest, "recoil": recoil, "phases": phases, "ke0": ke0,
             "particles": int(man["particles"])}
