@@ -1237,7 +1237,36 @@ TRIED = [
     "1.53 and 1.59) and returns 0.85 and 0.78 of it in the retraction, the recoil peaking at 0.41 and 0.30 KE0: "
     "the smoothing mends the spreading and, at 16 across, the retraction, but not the 32-across retraction.  "
     "Both point at a surface force that conserves energy by construction (the negative gradient of the surface "
-    "energy the plugin already reports, sigma lambda sum_i V_i |n_i|), not at another knob of the CSF.", ""]
+    "energy the plugin already reports, sigma lambda sum_i V_i |n_i|), not at another knob of the CSF.",
+    "2026-12-25 (a tenth session): two surface forces that conserve KE + IE + their surface energy by "
+    "construction, both built in the plugin and the reference solver, both failed, and neither is on main (the "
+    "git branch experiment/energy-surface-forces keeps them, with the runs' reports).  First the gradient of "
+    "the surface energy sigma lambda_v sum_i V_i phi(|g_i|) (g the colour gradient, phi a smooth ramp that "
+    "counts |g| h >= 0.2 in full, so that the disordered interior's |g| h of about 0.04 is not area: a relaxed "
+    "ball's plain sum is 0.975 and 1.112 of 4 pi R^2 at 16 and 32 across, the ramped one 0.961 and 1.014).  "
+    "With V = m / rho0 it is a function of the positions, but it falls as the liquid expands, and a resting "
+    "10 um drop's pressure came out 0.13 of 2 sigma / R; with V = m / rho and the volumes' rates from the "
+    "continuity equation the force gains a central pair part, an isotropic tension of about sigma / h in the "
+    "surface layer, and its power is -dE_s/dt to 1.4e-9 (finite differences), the two engines agreeing to "
+    "1e-15.  KE + IE + E_s then holds to 3e-3 over 2 us on an oscillating drop, but the particles pair up "
+    "under that tension (an 8 um drop at 12 across: median nearest neighbour 0.055 um from 0.666 um, E_s down "
+    "30 %; Monaghan's artificial stress on it, in the reference solver, halved the pairing, no more), a "
+    "resting drop's pressure is 1.7-2.1 x 2 sigma / R in shells of +-50 kPa, and the head-on collision at "
+    "We 29.5, 16 across, falls apart (level-set area 5.4e5 to 9.1e5 um^2 without particle shifting; with it, "
+    "1.1 KE0 of pressure-work heat by the widest spread).  Then a pair force with a potential, s V_i V_j "
+    "cos(3 pi r / 2H) (Tartakovsky & Meakin 2005's form: repulsive inside H/3, so pairs do not collapse), s "
+    "from a flat surface's continuum energy, its bulk cohesion (-7.056 sigma / H) balanced by a background "
+    "pressure: KE + IE + pe holds to 2.1e-4 on an oscillating drop (the CSF: 6.8e-3), but a resting drop's "
+    "pressure is 0.41 and 0.61 of 2 sigma / R at 16 and 24 per diameter (the continuum background "
+    "over-compensates the discrete cohesion), and an l = 2 drop does not oscillate: its packing bears shear "
+    "like a soft solid (d creeps from 0.04 to 0.004 at 16 per diameter and stays at 0.013 at 24, over three "
+    "Rayleigh periods).  In the head-on collision (budget.py --tension-model pairwise --shifting 0 on the "
+    "branch) its energy follows 0.50 and 0.31 of the level-set area's change at 16 and 32 across, so the disc "
+    "spreads wider (sigma dA +0.55 and +0.67 KE0 against the CSF's +0.30) and recoils with 0.25 and 0.11 KE0 "
+    "(CSF 0.48 and 0.36); particle shifting, which moves particles without work, added 0.53 KE0 of energy by "
+    "373 us.  So conserving energy is not enough: each discrete energy also has to stay an area of a liquid "
+    "under the flow's disorder, which neither did; the CSF stays, and its retraction deficit at 32 across is "
+    "still the open lead.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
