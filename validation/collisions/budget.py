@@ -5,6 +5,7 @@ force's work against the true surface area.
     python validation/collisions/budget.py                  # We 29.5, 16 and 32 across, to 460 us (about 35 min)
     python validation/collisions/budget.py --tiny           # a minute: checks the script, not the physics
     python validation/collisions/budget.py --raw-normals --out validation/collisions/budget-raw-normals
+    python validation/collisions/budget.py --set numerics.tension_curvature=level --out DIR   # any override
 
 Each run is the collisions study's head-on point (validation/collisions/run.py's scenario: equal
 300 um drops, water's effective Oh, artificial viscosity 0.005, smoothed normals) with
@@ -34,6 +35,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import re
 import sys
 from pathlib import Path
 
@@ -49,7 +51,7 @@ from lammps_drops.io import atomic_write_text  # noqa: E402
 from lammps_drops.io.dump import HEAT_TERMS  # noqa: E402
 from lammps_drops.presets import WATER_SURFACE_TENSION_NPM  # noqa: E402
 from lammps_drops.reference import make_kernel  # noqa: E402
-from lammps_drops.scenario import Scenario  # noqa: E402
+from lammps_drops.scenario import Scenario, parse_override  # noqa: E402
 from lammps_drops.study import run_and_analyze  # noqa: E402
 from lammps_drops.units import convert  # noqa: E402
 
@@ -62,11 +64,17 @@ TERM_WORDS = dict(HEAT_TERMS)
 SURFACE_LEVEL = 0.5
 
 
-def budget_scenario(we: float, ppd: float, end_us: float, smooth_normals: bool = True):
+def budget_scenario(we: float, ppd: float, end_us: float, smooth_normals: bool = True, overrides: list[str] = ()):
     """The study's head-on point (water's Oh, alpha 0.005, smoothed normals unless told) to ``end_us``,
-    heat by term on."""
+    heat by term on; ``overrides``: --set KEY=VALUE words applied last, which also name the runs (the
+    study's own keep theirs)."""
     sc = study.scenario(we, 1.0, ppd, None, "water", 0.005, 0.0, smooth_normals)
-    return sc.with_overrides({"run.end_time_us": float(end_us), "run.heat_by_term": True})
+    sc = sc.with_overrides({"run.end_time_us": float(end_us), "run.heat_by_term": True})
+    if not overrides:
+        return sc
+    pairs = [parse_override(o) for o in overrides]
+    tag = "-".join(f"{key.rsplit('.', 1)[-1]}-{value}" for key, value in pairs)
+    return sc.with_overrides({**dict(pairs), "name": f"{sc.name}-{re.sub(r'[^A-Za-z0-9_.-]', '', tag)}"})
 
 
 def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, kernel, support_um: float, grid_um: float) -> float:
@@ -166,6 +174,8 @@ def report(res: dict) -> str:
         b = r["budget"]
         L += [f"## We {res['we']:g}, {r['ppd']:g} particles across ({b['particles']} particles), "
               f"{res.get('normals', 'smoothed')} normals, "
+              + "".join(f"{o}, " for o in res.get("overrides", []))
+              +
               f"physical viscosity {r['viscosity_mpas']['physical']:.3g} mPa s, artificial (counted) "
               f"{r['viscosity_mpas']['artificial']:.3g}", ""]
         L += ["| phase | from-to (us) | " + " | ".join(f"heat: {TERM_WORDS[t]} (centre)" for t in TERMS)
@@ -193,6 +203,9 @@ def main(argv=None) -> int:
     p.add_argument("--tiny", action="store_true", help="12 and 16 across to 30 us on 1 rank")
     p.add_argument("--raw-normals", action="store_true", help="the curvature from the raw normals (the preset's; "
                    "the default here is the smoothed normals of validation/collisions/smooth-normals)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="overrides",
+                   help="a scenario override for every run (as lammps-drops new --set), e.g. "
+                   "numerics.tension_curvature=level; the runs' names carry it")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "collisions-budget")
     p.add_argument("--out", type=Path, default=HERE)
     args = p.parse_args(argv)
@@ -203,12 +216,12 @@ def main(argv=None) -> int:
     sigma = convert(WATER_SURFACE_TENSION_NPM, "surface_tension", "pg/us^2", "N/m")
     runs = []
     for ppd in args.ppd:
-        sc = budget_scenario(args.we, ppd, args.end_us, not args.raw_normals)
+        sc = budget_scenario(args.we, ppd, args.end_us, not args.raw_normals, args.overrides)
         runs.append((ppd, sc, args.work / f"{sc.name}-to{args.end_us:g}us"))
     # half the finest spacing (tiny: the finest spacing, eight times fewer cells to splat)
     grid = min(sc.numerics.spacing_um for _, sc, _ in runs) / (1.0 if args.tiny else 2.0)
     res = {"argv": shown, "we": args.we, "end_us": args.end_us, "grid_um": grid, "runs": [],
-           "normals": "raw" if args.raw_normals else "smoothed"}
+           "normals": "raw" if args.raw_normals else "smoothed", "overrides": args.overrides}
     for ppd, sc, folder in runs:
         summary = run_and_analyze(sc, folder, args.ranks, figures_too=False)
         res["runs"].append({"ppd": ppd, "folder": str(folder.relative_to(ROOT)) if folder.is_relative_to(ROOT) else str(folder),
