@@ -172,10 +172,8 @@ def report(res: dict) -> str:
          "force that conserves energy.", ""]
     for r in res["runs"]:
         b = r["budget"]
-        L += [f"## We {res['we']:g}, {r['ppd']:g} particles across ({b['particles']} particles), "
-              f"{res.get('normals', 'smoothed')} normals, "
-              + "".join(f"{o}, " for o in res.get("overrides", []))
-              +
+        setting = ", ".join([f"{res.get('normals', 'smoothed')} normals"] + list(res.get("overrides", [])))
+        L += [f"## We {res['we']:g}, {r['ppd']:g} particles across ({b['particles']} particles), {setting}, "
               f"physical viscosity {r['viscosity_mpas']['physical']:.3g} mPa s, artificial (counted) "
               f"{r['viscosity_mpas']['artificial']:.3g}", ""]
         L += ["| phase | from-to (us) | " + " | ".join(f"heat: {TERM_WORDS[t]} (centre)" for t in TERMS)
