@@ -1266,7 +1266,11 @@ TRIED = [
     "(CSF 0.48 and 0.36); particle shifting, which moves particles without work, added 0.53 KE0 of energy by "
     "373 us.  So conserving energy is not enough: each discrete energy also has to stay an area of a liquid "
     "under the flow's disorder, which neither did; the CSF stays, and its retraction deficit at 32 across is "
-    "still the open lead.", ""]
+    "still the open lead.  It is not the curvature's referral to the surface: with each level set's own "
+    "curvature (budget.py --set numerics.tension_curvature=level, validation/collisions/budget-level/BUDGET.md) "
+    "the CSF returns 1.01 and 0.74 of the surface energy given up in the retraction at 16 and 32 across (with the "
+    "referral 0.98 and 0.75), takes 3.59 and 2.93 times what the spreading gains (1.53 and 1.59), and the recoil "
+    "peaks at 0.36 and 0.28 KE0 (0.48 and 0.36).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
