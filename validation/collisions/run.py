@@ -1270,7 +1270,10 @@ TRIED = [
     "curvature (budget.py --set numerics.tension_curvature=level, validation/collisions/budget-level/BUDGET.md) "
     "the CSF returns 1.01 and 0.74 of the surface energy given up in the retraction at 16 and 32 across (with the "
     "referral 0.98 and 0.75), takes 3.59 and 2.93 times what the spreading gains (1.53 and 1.59), and the recoil "
-    "peaks at 0.36 and 0.28 KE0 (0.48 and 0.36).", ""]
+    "peaks at 0.36 and 0.28 KE0 (0.48 and 0.36).  Nor is it the sheet rule: with every pair in the curvature "
+    "(--set numerics.tension_sheet_faces=false, validation/collisions/budget-allpairs/BUDGET.md) the retraction "
+    "returns 0.52 and 0.70, the recoil 0.26 and 0.31 KE0: the rule mends the 16-across retraction (0.52 to "
+    "0.98) and barely the 32-across one (0.70 to 0.75).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
