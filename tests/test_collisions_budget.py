@@ -28,3 +28,18 @@ def test_budget_tiny_mode_measures_the_drops_and_closes_the_heat(tmp_path):
         d_ie = rows[-1]["ie"] - rows[0]["ie"]
         assert d_ie > 0 and abs(heat - d_ie) < 0.01 * d_ie, run["ppd"]
         assert all(r["heat"][1] >= 0 for r in rows)  # artificial viscosity only heats
+
+
+def test_set_overrides_reach_the_scenario_and_name_its_runs():
+    """budget.py --set: each override is applied to the study's point and named in the run's name, so
+    that two settings never share a run folder; without one the point is the study's own (its runs reused)."""
+    mod = load_study("collisions", "budget")
+    plain = mod.budget_scenario(29.5, 16.0, 460.0)
+    level = mod.budget_scenario(29.5, 16.0, 460.0, overrides=["numerics.tension_curvature=level"])
+    pairs = mod.budget_scenario(29.5, 16.0, 460.0, overrides=["numerics.tension_sheet_faces=false"])
+    assert plain.name == mod.study.scenario(29.5, 1.0, 16.0, None, "water", 0.005, 0.0, True).name
+    assert level.numerics.tension_curvature == "level" and plain.numerics.tension_curvature == "surface"
+    assert pairs.numerics.tension_sheet_faces is False and plain.numerics.tension_sheet_faces is True
+    assert len({plain.name, level.name, pairs.name}) == 3
+    assert level.name == plain.name + "-tension_curvature-level"
+    assert level.content_hash() != plain.content_hash()
