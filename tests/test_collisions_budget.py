@@ -28,6 +28,10 @@ def test_budget_tiny_mode_measures_the_drops_and_closes_the_heat(tmp_path):
         d_ie = rows[-1]["ie"] - rows[0]["ie"]
         assert d_ie > 0 and abs(heat - d_ie) < 0.01 * d_ie, run["ppd"]
         assert all(r["heat"][1] >= 0 for r in rows)  # artificial viscosity only heats
+        # the centre's thickness at the start: a cylinder about the impact axis through both drops, its mean
+        # chord 0.993 of two diameters (radius a sixth of theirs); it holds a few columns of the packing:
+        # +2.6 % measured at 12 and 16 across, bound 6 %
+        assert rows[0]["centre_thickness_um"] == pytest.approx(2 * 300.0, rel=0.06), run["ppd"]
 
 
 def test_set_overrides_reach_the_scenario_and_name_its_runs():

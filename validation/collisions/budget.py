@@ -15,7 +15,10 @@ frame of the largest surface area) and from there to the recoil (the frame of th
 energy after it).  For each it gives the heat of each term, that of the particles within a third
 of the disc's radius of the axis (the disc's radius the 99th percentile of the particles'
 distances from it), and the surface force's work set against the surface energy the phase
-gains or gives up.
+gains or gives up.  Under each table, the mean thickness of the disc's centre (the particles' volume
+within a sixth of the disc's radius of the axis over that circle's area) at the widest spread and at
+its thinnest while the disc pulls back: a sheet thinner than the kernel's support (3.5 spacings)
+holds less of its surface energy in the surface force than its area (validation/collisions/SHEET.md).
 
 The area is the true one as far as a grid can tell: the 0.5 level set of the colour field
 sum_j (m_j/rho_j) W(|x - x_j|) (each run's own kernel and support) on a grid of the same
@@ -37,6 +40,7 @@ import json
 import logging
 import re
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -62,6 +66,8 @@ TERMS = tuple(term for term, _ in HEAT_TERMS)
 TERM_WORDS = dict(HEAT_TERMS)
 #: the colour field's level that marks the surface (a flat free surface's colour in the continuum)
 SURFACE_LEVEL = 0.5
+#: the disc's centre for its thickness: within this share of the disc's radius of the axis
+FILM_RADIUS_SHARE = 1.0 / 6.0
 
 
 def budget_scenario(we: float, ppd: float, end_us: float, smooth_normals: bool = True, overrides: list[str] = ()):
@@ -125,10 +131,16 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
     for k, f in enumerate(frames(folder)):
         t = f.time_us
         rperp = np.hypot(f.x[:, 1], f.x[:, 2])  # the impact is along x
-        centre = rperp < np.percentile(rperp, 99.0) / 3.0
+        radius = np.percentile(rperp, 99.0)  # the disc's
+        centre = rperp < radius / 3.0
         qc = np.zeros(len(TERMS)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
         area = level_set_area_um2(f.x, mass / f.rho, kernel, support, grid_um)
+        # the centre's mean thickness: the volume within FILM_RADIUS_SHARE of the disc's radius of the axis
+        # over that circle's area (the disc's own thickness once it has spread beyond the circle)
+        film = rperp < FILM_RADIUS_SHARE * radius
+        film_um = float(np.sum(mass / f.rho[film]) / (np.pi * (FILM_RADIUS_SHARE * radius) ** 2))
         rows.append({"t_us": t, "ke": float(en["kinetic"][k]) / ke0, "ie": float(en["internal"][k]) / ke0,
+                     "centre_thickness_um": film_um,
                      "area_um2": area, "sigma_a_discrete": float(en["pair"][k]) / ke0,
                      "sigma_a_level": sigma * area / ke0,
                      "heat": (heat[k] / ke0).tolist(), "heat_centre": (qc / ke0).tolist()})
@@ -158,7 +170,7 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
                         "ratio": -d_mech / d_surf if d_surf else None,
                         "ke_end": rows[b]["ke"]}
     return {"rows": rows, "widest": widest, "recoil": recoil, "phases": phases, "ke0": ke0,
-            "particles": int(man["particles"])}
+            "particles": int(man["particles"]), "spacing_um": float(man["spacing_um"])}
 
 
 def report(res: dict) -> str:
@@ -189,7 +201,23 @@ def report(res: dict) -> str:
                      + " | ".join(f"{p['heat'][t]:.3f} ({p['heat_centre'][t]:.3f})" for t in TERMS)
                      + f" | {ratio} | {p['sigma_da_level']:+.3f}; {p['sigma_da_discrete']:+.3f} | {p['ke_end']:.3f} |")
         L.append("")
+        L += _film_line(b)
     return "\n".join(L) + "\n"
+
+
+def _film_line(b: dict) -> list[str]:
+    """The centre's thickness at the widest spread and at its thinnest after it (runs budgeted since 2026-12-25)."""
+    rows = b["rows"]
+    if "centre_thickness_um" not in rows[0] or b["recoil"] <= b["widest"]:
+        return []
+    dx = b["spacing_um"]
+    w = rows[b["widest"]]
+    thin = min(rows[b["widest"]:b["recoil"] + 1], key=lambda r: r["centre_thickness_um"])
+    share = Fraction(FILM_RADIUS_SHARE).limit_denominator(12)
+    return [f"The disc's centre (within {share} of its radius of the axis), its mean thickness: "
+            f"{w['centre_thickness_um']:.3g} um ({w['centre_thickness_um'] / dx:.2f} spacings) at the widest spread, "
+            f"{thin['centre_thickness_um']:.3g} um ({thin['centre_thickness_um'] / dx:.2f} spacings) at its thinnest, "
+            f"{thin['t_us']:.0f} us.", ""]
 
 
 def main(argv=None) -> int:
