@@ -116,7 +116,7 @@ def rim_model(thickness_um: float, rho0: float, sigma: float, radius_um: float, 
     dt = (t_us[-1] - t_us[0]) / 20000 if len(t_us) > 1 else 1.0
     R, P, t, out = radius_um - edge_um, 0.0, 0.0, []
     for want in t_us:
-        while t < want - 1e-12:  # RK2 (midpoint), steps a thousandth of the sheet's run
+        while t < want - 1e-12:  # RK2 (midpoint), steps of a twenty-thousandth of the span asked for
             h = min(dt, want - t)
             dR1, dP1, _ = rhs(R, P)
             dR2, dP2, _ = rhs(R + 0.5 * h * dR1, P + 0.5 * h * dP1)
@@ -173,7 +173,7 @@ def measure(run: dict) -> dict:
     late = t >= FIT_FROM * t[-1]
     speed = -np.polyfit(t[late], edge[late], 1)[0]
     model_speed = -np.polyfit(t[late], model["edge_um"][late], 1)[0]
-    freed = 2 * sigma * math.pi * (R0**2 - edge[-1] ** 2)  # two faces of the circle the edge has left
+    freed = 2 * sigma * math.pi * (edge[0] ** 2 - edge[-1] ** 2)  # two faces of the ring the edge has left
     last = run["rows"][-1]
     return {"layers": run["layers"], "thickness_um": e, "thickness_over_support": e / run["support_um"],
             "particles": run["particles"], "culick_mps": culick, "speed_mps": float(speed),
