@@ -81,11 +81,8 @@ def sheet_state(layers: int, spacing_um: float, rho0: float, radius_um: float = 
                  mol=np.ones(n, dtype=np.int64), ids=np.arange(1, n + 1))
 
 
-def flat_sheet_share(layers: int, ppd: float, radius_um: float = 150.0, overrides: list[str] = ()) -> float:
-    """The surface force's own area of a flat sheet at rest, lambda sum_i V_i |n_i| over the particles more
-    than a support and a spacing from its edge, per unit of the two faces they cover: 1 where the
-    force holds a sheet's surface energy in full (a thick sheet), less where the sheet is thinner
-    than the kernel and its colour never reaches the liquid's (its tension is then that share of sigma)."""
+def _flat_sheet_csf(layers: int, ppd: float, radius_um: float, overrides: list[str]):
+    """A flat sheet at rest (sheet_state) with the collision's numerics, and its CSF (reference solver)."""
     from lammps_drops.reference import PairList, make_kernel, tension
 
     sc = budget.budget_scenario(29.5, ppd, 460.0, overrides=overrides)
@@ -93,9 +90,35 @@ def flat_sheet_share(layers: int, ppd: float, radius_um: float = 150.0, override
     state = sheet_state(layers, dx, sc.eos().rho0, radius_um)
     pairs = PairList(opt.support_um, 0.0)
     pairs.build(state.x)
-    _, _, diag = tension.csf_at(state.x, state.rho, state.mass, pairs, make_kernel(opt.kernel), opt.support_um, opt.tension,
-                                model=opt.tension_model, surface_curvature=opt.tension_surface,
-                                sheet_faces=opt.tension_sheet_faces, smooth_normals=opt.tension_smooth_normals)
+    force, _, diag = tension.csf_at(state.x, state.rho, state.mass, pairs, make_kernel(opt.kernel), opt.support_um,
+                                    opt.tension, model=opt.tension_model, conserve=opt.tension_conserve,
+                                    surface_curvature=opt.tension_surface, own_side=opt.tension_own_side,
+                                    sheet_faces=opt.tension_sheet_faces, smooth_normals=opt.tension_smooth_normals)
+    return state, opt, dx, force, diag
+
+
+def edge_pull(layers: int, ppd: float, radius_um: float = SHEET_RADIUS_UM, overrides: list[str] = ()) -> dict:
+    """The surface force's pull on a flat sheet's cut edge at rest: minus its radial sum over the particles
+    within three supports of the edge, per unit of the edge's length, over 2 sigma (what the two faces
+    pull with), and the continuum's, 1 + pi e / (4 R): a circular edge, half the sheet thick in
+    radius, is a torus whose own tension adds pi sigma (e/2) / R per length."""
+    state, opt, _, force, _ = _flat_sheet_csf(layers, ppd, radius_um, overrides)
+    r = np.hypot(state.x[:, 0], state.x[:, 1])
+    radial = np.einsum("ij,ij->i", force[:, :2], state.x[:, :2] / r[:, None])
+    near = r > radius_um - 3 * opt.support_um
+    e = layers * float(state.mass[0] / state.rho[0]) ** (1.0 / 3.0)
+    return {"pull": float(-radial[near].sum() / (2 * math.pi * radius_um) / (2 * opt.tension)),
+            "continuum": 1.0 + math.pi * e / (4 * radius_um)}
+
+
+def flat_sheet_share(layers: int, ppd: float, radius_um: float = 150.0, overrides: list[str] = ()) -> float:
+    """The surface force's own area of a flat sheet at rest, lambda sum_i V_i |n_i| over the particles more
+    than a support and a spacing from its edge, per unit of the two faces they cover: 1 where the
+    force holds a sheet's surface energy in full (a thick sheet), less where the sheet is thinner
+    than the kernel and its colour never reaches the liquid's (its tension is then that share of sigma)."""
+    from lammps_drops.reference import tension
+
+    state, opt, dx, _, diag = _flat_sheet_csf(layers, ppd, radius_um, overrides)
     inner_um = radius_um - opt.support_um - dx
     inner = np.hypot(state.x[:, 0], state.x[:, 1]) < inner_um
     vol = state.mass / state.rho
@@ -235,11 +258,17 @@ def report(res: dict) -> str:
           "The surface force's own area of a flat sheet at rest (lambda sum_i V_i |n_i| away from the edge, the "
           "area its energy sigma A counts) per unit of the sheet's two faces, by the sheet's thickness: the share "
           "of sigma that the force's sheet carries, and the Culick speed that tension gives, as a share of the "
-          "true one (its square root).", "",
-          "| layers | thickness (um; / support) | area / two faces | Culick speed with it / true |", "|---|---|---|---|"]
-    for n, share in res["flat"]:
+          "true one (its square root); and the force's pull on the cut edge of such a sheet "
+          f"{res['radius_um']:g} um in radius (minus its radial sum within three supports of the edge, per length), over "
+          "2 sigma, beside the continuum's (the two faces' 2 sigma and the circular edge's own hoop tension).", "",
+          "| layers | thickness (um; / support) | area / two faces | Culick speed with it / true | edge pull / 2 sigma "
+          "| continuum's |", "|---|---|---|---|---|---|"]
+    for row in res["flat"]:
+        n, share = row[0], row[1]
         e = n * res["spacing_um"]
-        L.append(f"| {n} | {e:.3g}; {e / res['support_um']:.2f} | {share:.3f} | {math.sqrt(max(share, 0.0)):.2f} |")
+        pull = row[2] if len(row) > 2 else {"pull": float("nan"), "continuum": float("nan")}
+        L.append(f"| {n} | {e:.3g}; {e / res['support_um']:.2f} | {share:.3f} | {math.sqrt(max(share, 0.0)):.2f} | "
+                 f"{pull['pull']:.2f} | {pull['continuum']:.2f} |")
     L.append("")
     return "\n".join(L) + "\n"
 
@@ -267,7 +296,8 @@ def main(argv=None) -> int:
     res = {"argv": " ".join(argv if argv is not None else sys.argv[1:]), "ppd": a.ppd, "end_us": a.end_us,
            "radius_um": a.radius_um, "spacing_um": sc.numerics.spacing_um, "support_um": sc.numerics.support_um,
            "overrides": a.overrides, "results": results,
-           "flat": [(n, flat_sheet_share(n, a.ppd, overrides=a.overrides)) for n in FLAT_LAYERS]}
+           "flat": [(n, flat_sheet_share(n, a.ppd, overrides=a.overrides),
+                     edge_pull(n, a.ppd, a.radius_um, overrides=a.overrides)) for n in FLAT_LAYERS]}
     a.out.mkdir(parents=True, exist_ok=True)
     figure(results, a.out / "figures")
     atomic_write_text(a.out / "sheet.json", json.dumps(res, indent=1) + "\n")
