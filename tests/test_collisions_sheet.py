@@ -50,7 +50,7 @@ def test_sheet_tiny_mode_writes_the_tables(tmp_path):
     share = {row[0]: row[1] for row in res["flat"]}
     # a single layer's colour gradient cancels by symmetry (but for the 2 % jitter); a thick sheet's
     # two faces are each a half-space, which lambda = 2 is calibrated on: 0.970 measured at 8 layers,
-    # 16 across (the sheet's inner part only 66 um across); bound 5 %
+    # 16 across (the sheet's inner part only 66 um in radius); bound 5 %
     assert share[1] < 0.05
     assert share[8] == pytest.approx(1.0, abs=0.05)
     assert share[1] < share[2] < share[3] < share[4]
@@ -60,7 +60,8 @@ def test_a_thick_sheets_cut_edge_is_pulled_with_two_sigma_and_its_hoop():
     """The CSF on the cut edge of a flat sheet 6 layers thick (1.7 supports) at the collisions study's 32-across
     numerics, at rest: its pull per length is the continuum's, the two faces' 2 sigma and the circular edge's
     hoop tension (1.18 x 2 sigma here): 0.99 of it measured (the thinner sheets' shortfall, 0.69 at 2 layers,
-    is SHEET.md's finding, not asserted); bound 5 %, the surface-referred curvature's error on a rounded edge."""
+    is SHEET.md's finding, not asserted); bound 5 %: the surface-referred curvature reads a resting drop's
+    pressure 3-4 % above 2 sigma / R (docs/equations.md), and the cut edge is no smoother."""
     mod = load_study("collisions", "sheet")
     pull = mod.edge_pull(6, 32.0)
     assert pull["continuum"] == pytest.approx(1.0 + math.pi * 6 * 9.375 / (4 * 250.0))
