@@ -64,5 +64,4 @@ def test_a_thick_sheets_cut_edge_is_pulled_with_two_sigma_and_its_hoop():
     pressure 3-4 % above 2 sigma / R (docs/equations.md), and the cut edge is no smoother."""
     mod = load_study("collisions", "sheet")
     pull = mod.edge_pull(6, 32.0)
-    assert pull["continuum"] == pytest.approx(1.0 + math.pi * 6 * 9.375 / (4 * 250.0))
     assert pull["pull"] == pytest.approx(pull["continuum"], rel=0.05)

@@ -50,7 +50,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(HERE))
 
 from lammps_drops.io import atomic_write_text  # noqa: E402
-from lammps_drops.reference import PairOptions, Solver, State  # noqa: E402
+from lammps_drops.reference import PairList, PairOptions, Solver, State, make_kernel, tension  # noqa: E402
 
 import budget  # noqa: E402  (validation/collisions/budget.py: the study's head-on point)
 
@@ -65,6 +65,14 @@ EDGE_PERCENTILE = 99.5
 FIT_FROM = 0.5
 #: the flat sheets whose share of the surface energy the report tabulates (layers)
 FLAT_LAYERS = (1, 2, 3, 4, 5, 6, 8)
+#: the collision whose numerics the sheets take (budget.py's head-on point: We, its run's end in us)
+COLLISION_WE, COLLISION_END_US = 29.5, 460.0
+
+
+def collision_scenario(ppd: float, overrides: list[str] = ()):
+    """The collisions study's head-on point at ``ppd`` across (budget.budget_scenario), whose numerics,
+    EOS and time step every sheet takes."""
+    return budget.budget_scenario(COLLISION_WE, ppd, COLLISION_END_US, overrides=overrides)
 
 
 def sheet_state(layers: int, spacing_um: float, rho0: float, radius_um: float = SHEET_RADIUS_UM,
@@ -83,9 +91,7 @@ def sheet_state(layers: int, spacing_um: float, rho0: float, radius_um: float = 
 
 def _flat_sheet_csf(layers: int, ppd: float, radius_um: float, overrides: list[str]):
     """A flat sheet at rest (sheet_state) with the collision's numerics, and its CSF (reference solver)."""
-    from lammps_drops.reference import PairList, make_kernel, tension
-
-    sc = budget.budget_scenario(29.5, ppd, 460.0, overrides=overrides)
+    sc = collision_scenario(ppd, overrides)
     opt, dx = PairOptions.from_scenario(sc), sc.numerics.spacing_um
     state = sheet_state(layers, dx, sc.eos().rho0, radius_um)
     pairs = PairList(opt.support_um, 0.0)
@@ -102,11 +108,11 @@ def edge_pull(layers: int, ppd: float, radius_um: float = SHEET_RADIUS_UM, overr
     within three supports of the edge, per unit of the edge's length, over 2 sigma (what the two faces
     pull with), and the continuum's, 1 + pi e / (4 R): a circular edge, half the sheet thick in
     radius, is a torus whose own tension adds pi sigma (e/2) / R per length."""
-    state, opt, _, force, _ = _flat_sheet_csf(layers, ppd, radius_um, overrides)
+    state, opt, dx, force, _ = _flat_sheet_csf(layers, ppd, radius_um, overrides)
     r = np.hypot(state.x[:, 0], state.x[:, 1])
     radial = np.einsum("ij,ij->i", force[:, :2], state.x[:, :2] / r[:, None])
     near = r > radius_um - 3 * opt.support_um
-    e = layers * float(state.mass[0] / state.rho[0]) ** (1.0 / 3.0)
+    e = layers * dx
     return {"pull": float(-radial[near].sum() / (2 * math.pi * radius_um) / (2 * opt.tension)),
             "continuum": 1.0 + math.pi * e / (4 * radius_um)}
 
@@ -116,8 +122,6 @@ def flat_sheet_share(layers: int, ppd: float, radius_um: float = 150.0, override
     than a support and a spacing from its edge, per unit of the two faces they cover: 1 where the
     force holds a sheet's surface energy in full (a thick sheet), less where the sheet is thinner
     than the kernel and its colour never reaches the liquid's (its tension is then that share of sigma)."""
-    from lammps_drops.reference import tension
-
     state, opt, dx, _, diag = _flat_sheet_csf(layers, ppd, radius_um, overrides)
     inner_um = radius_um - opt.support_um - dx
     inner = np.hypot(state.x[:, 0], state.x[:, 1]) < inner_um
@@ -136,10 +140,10 @@ def rim_model(thickness_um: float, rho0: float, sigma: float, radius_um: float, 
         a = math.sqrt(M / (2 * math.pi**2 * rho0 * R))
         return -P / M, 4 * math.pi * sigma * R + 2 * math.pi**2 * sigma * a, a
 
-    dt = (t_us[-1] - t_us[0]) / 20000 if len(t_us) > 1 else 1.0
+    dt = float(t_us[-1]) / 20000  # the integration runs from rest at t = 0
     R, P, t, out = radius_um - edge_um, 0.0, 0.0, []
     for want in t_us:
-        while t < want - 1e-12:  # RK2 (midpoint), steps of a twenty-thousandth of the span asked for
+        while t < want - 1e-12:  # RK2 (midpoint), steps of a twenty-thousandth of the last time asked for
             h = min(dt, want - t)
             dR1, dP1, _ = rhs(R, P)
             dR2, dP2, _ = rhs(R + 0.5 * h * dR1, P + 0.5 * h * dP1)
@@ -155,7 +159,7 @@ def run_sheet(layers: int, ppd: float, end_us: float, work: Path, radius_um: flo
     """One sheet's series (reused from ``work`` when there): the edge's radius, KE, IE and the CSF's
     surface energy sigma A at every ``every_us``; ``overrides`` (--set KEY=VALUE words) change the
     collision's numerics (the run's name carries the scenario's hash)."""
-    sc = budget.budget_scenario(29.5, ppd, 460.0, overrides=overrides)
+    sc = collision_scenario(ppd, overrides)
     num = sc.numerics
     name = f"sheet-n{layers}-ppd{ppd:g}-r{radius_um:g}-to{end_us:g}us-{sc.content_hash()[:10]}"
     path = work / f"{name}.json"
@@ -263,10 +267,8 @@ def report(res: dict) -> str:
           "2 sigma, beside the continuum's (the two faces' 2 sigma and the circular edge's own hoop tension).", "",
           "| layers | thickness (um; / support) | area / two faces | Culick speed with it / true | edge pull / 2 sigma "
           "| continuum's |", "|---|---|---|---|---|---|"]
-    for row in res["flat"]:
-        n, share = row[0], row[1]
+    for n, share, pull in res["flat"]:
         e = n * res["spacing_um"]
-        pull = row[2] if len(row) > 2 else {"pull": float("nan"), "continuum": float("nan")}
         L.append(f"| {n} | {e:.3g}; {e / res['support_um']:.2f} | {share:.3f} | {math.sqrt(max(share, 0.0)):.2f} | "
                  f"{pull['pull']:.2f} | {pull['continuum']:.2f} |")
     L.append("")
@@ -292,7 +294,7 @@ def main(argv=None) -> int:
     if bad or not (a.end_us > 0 and a.radius_um > 0 and a.ppd > 0):
         p.error(f"--layers must be >= 1 (got {bad}); --end-us, --radius-um and --ppd > 0")
     results = [measure(run_sheet(n, a.ppd, a.end_us, a.work, a.radius_um, overrides=a.overrides)) for n in a.layers]
-    sc = budget.budget_scenario(29.5, a.ppd, 460.0, overrides=a.overrides)
+    sc = collision_scenario(a.ppd, a.overrides)
     res = {"argv": " ".join(argv if argv is not None else sys.argv[1:]), "ppd": a.ppd, "end_us": a.end_us,
            "radius_um": a.radius_um, "spacing_um": sc.numerics.spacing_um, "support_um": sc.numerics.support_um,
            "overrides": a.overrides, "results": results,
