@@ -40,7 +40,6 @@ import json
 import logging
 import re
 import sys
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -66,8 +65,8 @@ TERMS = tuple(term for term, _ in HEAT_TERMS)
 TERM_WORDS = dict(HEAT_TERMS)
 #: the colour field's level that marks the surface (a flat free surface's colour in the continuum)
 SURFACE_LEVEL = 0.5
-#: the disc's centre for its thickness: within this share of the disc's radius of the axis
-FILM_RADIUS_SHARE = 1.0 / 6.0
+#: the disc's centre for its thickness: within 1 / this of the disc's radius of the axis
+FILM_RADIUS_DIVISOR = 6
 
 
 def budget_scenario(we: float, ppd: float, end_us: float, smooth_normals: bool = True, overrides: list[str] = ()):
@@ -134,11 +133,12 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
         radius = np.percentile(rperp, 99.0)  # the disc's
         centre = rperp < radius / 3.0
         qc = np.zeros(len(TERMS)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
-        area = level_set_area_um2(f.x, mass / f.rho, kernel, support, grid_um)
-        # the centre's mean thickness: the volume within FILM_RADIUS_SHARE of the disc's radius of the axis
-        # over that circle's area (the disc's own thickness once it has spread beyond the circle)
-        film = rperp < FILM_RADIUS_SHARE * radius
-        film_um = float(np.sum(mass / f.rho[film]) / (np.pi * (FILM_RADIUS_SHARE * radius) ** 2))
+        vol = mass / f.rho
+        area = level_set_area_um2(f.x, vol, kernel, support, grid_um)
+        # the centre's mean thickness: the volume within 1/FILM_RADIUS_DIVISOR of the disc's radius of the
+        # axis over that circle's area (the disc's own thickness once it has spread beyond the circle)
+        film_r = radius / FILM_RADIUS_DIVISOR
+        film_um = float(vol[rperp < film_r].sum() / (np.pi * film_r**2))
         rows.append({"t_us": t, "ke": float(en["kinetic"][k]) / ke0, "ie": float(en["internal"][k]) / ke0,
                      "centre_thickness_um": film_um,
                      "area_um2": area, "sigma_a_discrete": float(en["pair"][k]) / ke0,
@@ -213,8 +213,7 @@ def _film_line(b: dict) -> list[str]:
     dx = b["spacing_um"]
     w = rows[b["widest"]]
     thin = min(rows[b["widest"]:b["recoil"] + 1], key=lambda r: r["centre_thickness_um"])
-    share = Fraction(FILM_RADIUS_SHARE).limit_denominator(12)
-    return [f"The disc's centre (within {share} of its radius of the axis), its mean thickness: "
+    return [f"The disc's centre (within 1/{FILM_RADIUS_DIVISOR} of its radius of the axis), its mean thickness: "
             f"{w['centre_thickness_um']:.3g} um ({w['centre_thickness_um'] / dx:.2f} spacings) at the widest spread, "
             f"{thin['centre_thickness_um']:.3g} um ({thin['centre_thickness_um'] / dx:.2f} spacings) at its thinnest, "
             f"{thin['t_us']:.0f} us.", ""]
