@@ -47,3 +47,30 @@ def test_set_overrides_reach_the_scenario_and_name_its_runs():
     assert len({plain.name, level.name, pairs.name}) == 3
     assert level.name == plain.name + "-tension_curvature-level"
     assert level.content_hash() != plain.content_hash()
+
+
+def test_axis_cover_sees_a_hole_in_a_disc():
+    """The share of a circle about the impact axis (x) that the level set covers: a flat disc of 4 layers
+    across x (thicker than the support, 3.5 spacings, so its colour reaches 1) covers all of it, the same
+    disc with a hole of radius a punched about the axis covers 1 - (a'/R)^2 of a circle of radius R, a'
+    the hole's level-set radius; that lies within a spacing of a (a cut edge's level set stands about
+    half a spacing from its last particles), and the test bounds it so."""
+    import numpy as np
+
+    from lammps_drops.reference import make_kernel
+
+    mod = load_study("collisions", "budget")
+    dx, support = 10.0, 35.0
+    kernel = make_kernel("wendland")
+    g = np.arange(-20, 21) * dx
+    X, Y, Z = np.meshgrid((np.arange(4) - 1.5) * dx, g, g, indexing="ij")
+    pts = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+    rperp = np.hypot(pts[:, 1], pts[:, 2])
+    disc = pts[rperp < 180.0]
+    radius, hole = 100.0, 50.0
+    whole = mod.axis_cover(*mod.colour_grid(disc, np.full(len(disc), dx**3), kernel, support, dx / 2), dx / 2, radius)
+    assert whole == 1.0
+    holed_pts = disc[np.hypot(disc[:, 1], disc[:, 2]) > hole]
+    colour, lo = mod.colour_grid(holed_pts, np.full(len(holed_pts), dx**3), kernel, support, dx / 2)
+    cover = mod.axis_cover(colour, lo, dx / 2, radius)
+    assert 1 - ((hole + dx) / radius) ** 2 < cover < 1 - ((hole - dx) / radius) ** 2

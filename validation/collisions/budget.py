@@ -48,6 +48,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(HERE))
 
+from lammps_drops.analysis.figures import save_png  # noqa: E402
 from lammps_drops.analysis.pipeline import analyze  # noqa: E402
 from lammps_drops.analysis.trajectory import frames  # noqa: E402
 from lammps_drops.io import atomic_write_text  # noqa: E402
@@ -82,11 +83,9 @@ def budget_scenario(we: float, ppd: float, end_us: float, smooth_normals: bool =
     return sc.with_overrides({**dict(pairs), "name": f"{sc.name}-{re.sub(r'[^A-Za-z0-9_.-]', '', tag)}"})
 
 
-def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, kernel, support_um: float, grid_um: float) -> float:
-    """Area (um^2) of the colour field's SURFACE_LEVEL set, sum_j V_j W (``kernel``, the reference
-    solver's, with the run's support), on a grid of ``grid_um``."""
-    from skimage.measure import marching_cubes, mesh_surface_area
-
+def colour_grid(x_um: np.ndarray, vol_um3: np.ndarray, kernel, support_um: float, grid_um: float):
+    """The colour field sum_j V_j W (``kernel``, the reference solver's, with the run's support) on a
+    grid of ``grid_um``: the values, shape (nx, ny, nz), and the grid's origin (um)."""
     lo = x_um.min(axis=0) - support_um - 2 * grid_um
     n = np.ceil((x_um.max(axis=0) + support_um + 2 * grid_um - lo) / grid_um).astype(int) + 1
     colour = np.zeros(int(np.prod(n)))
@@ -101,8 +100,27 @@ def level_set_area_um2(x_um: np.ndarray, vol_um3: np.ndarray, kernel, support_um
             keep = w > 0
             flat = np.ravel_multi_index(tuple(cell[keep].T), tuple(n))
             colour += np.bincount(flat, weights=w[keep], minlength=colour.size)
-    verts, faces, _, _ = marching_cubes(colour.reshape(n), SURFACE_LEVEL, spacing=(grid_um,) * 3)
+    return colour.reshape(n), lo
+
+
+def level_set_area_um2(colour: np.ndarray, grid_um: float) -> float:
+    """Area (um^2) of a colour grid's (colour_grid) SURFACE_LEVEL set, by marching cubes."""
+    from skimage.measure import marching_cubes, mesh_surface_area
+
+    verts, faces, _, _ = marching_cubes(colour, SURFACE_LEVEL, spacing=(grid_um,) * 3)
     return float(mesh_surface_area(verts, faces))
+
+
+def axis_cover(colour: np.ndarray, lo_um: np.ndarray, grid_um: float, radius_um: float) -> float:
+    """The share of the circle of ``radius_um`` about the x axis (the impact's) that the liquid's level set
+    covers: of the colour grid's columns along x whose centres lie within it, those whose largest colour
+    reaches SURFACE_LEVEL (1 for a whole disc, less where the disc has holes)."""
+    y = lo_um[1] + grid_um * np.arange(colour.shape[1])
+    z = lo_um[2] + grid_um * np.arange(colour.shape[2])
+    inside = np.hypot(y[:, None], z[None, :]) < radius_um
+    if not inside.any():
+        return float("nan")
+    return float(np.mean(colour.max(axis=0)[inside] >= SURFACE_LEVEL))
 
 
 def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
@@ -134,13 +152,15 @@ def run_budget(folder: Path, sigma: float, grid_um: float) -> dict:
         centre = rperp < radius / 3.0
         qc = np.zeros(len(TERMS)) if prev_t is None else f.heat[centre].sum(axis=0) * (t - prev_t)
         vol = mass / f.rho
-        area = level_set_area_um2(f.x, vol, kernel, support, grid_um)
+        colour, lo = colour_grid(f.x, vol, kernel, support, grid_um)
+        area = level_set_area_um2(colour, grid_um)
         # the centre's mean thickness: the volume within 1/FILM_RADIUS_DIVISOR of the disc's radius of the
-        # axis over that circle's area (the disc's own thickness once it has spread beyond the circle)
+        # axis over that circle's area (the disc's own thickness once it has spread beyond the circle),
+        # and the share of that circle the level set covers (below 1 where the film has holes)
         film_r = radius / FILM_RADIUS_DIVISOR
         film_um = float(vol[rperp < film_r].sum() / (np.pi * film_r**2))
         rows.append({"t_us": t, "ke": float(en["kinetic"][k]) / ke0, "ie": float(en["internal"][k]) / ke0,
-                     "centre_thickness_um": film_um,
+                     "centre_thickness_um": film_um, "centre_cover": axis_cover(colour, lo, grid_um, film_r),
                      "area_um2": area, "sigma_a_discrete": float(en["pair"][k]) / ke0,
                      "sigma_a_level": sigma * area / ke0,
                      "heat": (heat[k] / ke0).tolist(), "heat_centre": (qc / ke0).tolist()})
@@ -202,21 +222,99 @@ def report(res: dict) -> str:
                      + f" | {ratio} | {p['sigma_da_level']:+.3f}; {p['sigma_da_discrete']:+.3f} | {p['ke_end']:.3f} |")
         L.append("")
         L += _film_line(b)
+    L += _film_history(res)
     return "\n".join(L) + "\n"
 
 
 def _film_line(b: dict) -> list[str]:
-    """The centre's thickness at the widest spread and at its thinnest after it (runs budgeted since 2026-12-25)."""
+    """The centre's thickness at the widest spread and at its thinnest after it, and the least share of the
+    centre the level set covers after the widest spread (runs budgeted since 2026-12-25; the cover since the
+    26th)."""
     rows = b["rows"]
     if "centre_thickness_um" not in rows[0] or b["recoil"] <= b["widest"]:
         return []
     dx = b["spacing_um"]
     w = rows[b["widest"]]
     thin = min(rows[b["widest"]:b["recoil"] + 1], key=lambda r: r["centre_thickness_um"])
-    return [f"The disc's centre (within 1/{FILM_RADIUS_DIVISOR} of its radius of the axis), its mean thickness: "
+    line = (f"The disc's centre (within 1/{FILM_RADIUS_DIVISOR} of its radius of the axis), its mean thickness: "
             f"{w['centre_thickness_um']:.3g} um ({w['centre_thickness_um'] / dx:.2f} spacings) at the widest spread, "
             f"{thin['centre_thickness_um']:.3g} um ({thin['centre_thickness_um'] / dx:.2f} spacings) at its thinnest, "
-            f"{thin['t_us']:.0f} us.", ""]
+            f"{thin['t_us']:.0f} us.")
+    if "centre_cover" in rows[0]:
+        after = rows[b["widest"]:]
+        least = min(after, key=lambda r: r["centre_cover"])
+        holed = [r["t_us"] for r in after if r["centre_cover"] < 1.0]
+        line += (f"  After the widest spread the level set covers as little as {least['centre_cover']:.2f} of that "
+                 f"circle ({least['t_us']:.0f} us) and less than all of it from {holed[0]:.0f} to {holed[-1]:.0f} us."
+                 if holed else "  The level set covers the whole of that circle in every frame after the widest spread.")
+    return [line, ""]
+
+
+def _film_history(res: dict) -> list[str]:
+    """The centre's thickness and level-set cover frame by frame, the runs side by side (frames matched to
+    within 2 us); empty for budgets made before the cover was recorded."""
+    runs = [r for r in res["runs"] if "centre_cover" in r["budget"]["rows"][0]]
+    if not runs:
+        return []
+    times = sorted({round(row["t_us"]) for r in runs for row in r["budget"]["rows"]})
+    merged = []  # the frame times, one per dump, however the runs' own times differ in their last digits
+    for t in times:
+        if not merged or t - merged[-1] > 2:
+            merged.append(t)
+    head = " | ".join(f"{r['ppd']:g} across: thickness um (spacings), cover" for r in runs)
+    L = ["## The disc's centre, frame by frame", "",
+         f"The mean thickness of the disc within 1/{FILM_RADIUS_DIVISOR} of its radius of the axis (as above), and "
+         "the share of that circle the colour field's level set covers (its grid's columns along the impact whose "
+         "largest colour reaches the level): below 1 where the film between the rims has holes in it.  "
+         "figures/budget-film.png plots both.", "",
+         f"| t (us) | {head} |", "|---|" + "---|" * len(runs)]
+    for t in merged:
+        cells = []
+        for r in runs:
+            row = next((x for x in r["budget"]["rows"] if abs(x["t_us"] - t) <= 2), None)
+            dx = r["budget"]["spacing_um"]
+            cells.append("-" if row is None else f"{row['centre_thickness_um']:.3g} ({row['centre_thickness_um'] / dx:.2f}), "
+                         f"{row['centre_cover']:.2f}")
+        L.append(f"| {t} | " + " | ".join(cells) + " |")
+    return L + [""]
+
+
+def film_figure(res: dict, path: Path) -> bool:
+    """The centre's thickness (um) and level-set cover against time, a line per run; False (and no file)
+    for budgets made before the cover was recorded."""
+    runs = [r for r in res["runs"] if "centre_cover" in r["budget"]["rows"][0]]
+    if not runs:
+        return False
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, r in enumerate(runs):
+        rows, dx = r["budget"]["rows"], r["budget"]["spacing_um"]
+        t = [x["t_us"] for x in rows]
+        label = f"{r['ppd']:g} across (spacing {dx:.3g} um)"
+        ax.plot(t, [x["centre_thickness_um"] for x in rows], "o-", ms=3, color=f"C{k}", label=label)
+        ax.axhline(dx, color=f"C{k}", ls=":", lw=1)
+        bx.plot(t, [x["centre_cover"] for x in rows], "o-", ms=3, color=f"C{k}", label=label)
+        for axis in (ax, bx):
+            axis.axvline(rows[r["budget"]["widest"]]["t_us"], color=f"C{k}", ls="--", lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlabel("time (us)")
+    ax.set_ylabel("mean thickness of the disc's centre (um)")
+    ax.set_title("dotted: one particle spacing", fontsize=9)
+    bx.set_xlabel("time (us)")
+    bx.set_ylabel("share of the centre the level set covers")
+    bx.set_ylim(-0.03, 1.05)
+    bx.set_title(f"centre: within 1/{FILM_RADIUS_DIVISOR} of the disc's radius of the axis; dashed: the widest spread",
+                 fontsize=9)
+    ax.legend(fontsize=8)
+    fig.suptitle(f"Head-on collision, We {res['we']:g}: the film between the rims", fontsize=10)
+    fig.tight_layout()
+    save_png(fig, path)
+    plt.close(fig)
+    return True
 
 
 def main(argv=None) -> int:
@@ -253,6 +351,7 @@ def main(argv=None) -> int:
                             "scenario_hash": sc.content_hash(), "regime": summary.get("regime"),
                             "viscosity_mpas": summary["viscosity_mpas"], "budget": run_budget(folder, sigma, grid)})
     args.out.mkdir(parents=True, exist_ok=True)
+    film_figure(res, args.out / "figures" / "budget-film.png")
     atomic_write_text(args.out / "BUDGET.md", report(res))
     atomic_write_text(args.out / "budget.json", json.dumps(res, indent=1, default=float) + "\n")
     log.info("wrote %s", args.out / "BUDGET.md")
