@@ -82,6 +82,7 @@ def pair_style_line(opt: PairOptions, table: str) -> str:
         words += ["xsph", repr(opt.xsph_eps)]
     if opt.shift_coeff:
         words += ["shift", repr(opt.shift_coeff), repr(opt.shift_uref_mps), repr(opt.shift_threshold), repr(opt.shift_dp_um)]
+        words += ["sheet"] if opt.shift_sheet_normal else []
     if opt.cavitation_rho:
         words += ["cavitation", repr(opt.cavitation_rho)]
     return " ".join(words) + f"\npair_coeff 1 1 {opt.support_um!r}\n"

@@ -384,6 +384,12 @@ class Numerics:
     correction), only along the surface where the smallest eigenvalue of the kernel's moment matrix
     is below ``surface_threshold`` (1 inside the liquid, about 0.5 at a free surface);
     positions only, so mass and momentum are unchanged.
+    ``shift_sheet_normal``: False (default) takes the surface's normal for that projection from the
+    colour gradient everywhere; True, where the liquid is thinner than the kernel in one direction
+    (the moment matrix's smallest eigenvalue below 0.35, about 0.5 at a thick body's surface), from
+    the matrix's deficient directions instead (docs/equations.md): across a film one or two
+    particles thick the colour gradient has no part across the film, and its in-plane remnant made
+    the projection push the film's particles out of its plane (a 32-across collision's centre).
     ``viscosity_form``: how sph/tabeos discretises the physical viscosity (docs/equations.md):
     "morris" (default; Morris et al. 1997, mu times a Laplacian of v: at a free surface it heats an
     irrotational flow at half the rate 2 mu e:e, so an oscillating drop decays at half Lamb's rate)
@@ -459,6 +465,7 @@ class Numerics:
     xsph_eps: float = 0.0
     shifting: float = 0.0
     surface_threshold: float = 0.95
+    shift_sheet_normal: bool = False
     tension_model: str = "layer"
     tension_net_force: str = "remove_torque"
     tension_curvature: str = "level"
@@ -494,6 +501,7 @@ class Numerics:
         d["xsph_eps"] = _num(f"{path}.xsph_eps", self.xsph_eps, ge=0, le=2.0)
         d["shifting"] = _num(f"{path}.shifting", self.shifting, ge=0, le=20.0)
         d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
+        d["shift_sheet_normal"] = _flag(f"{path}.shift_sheet_normal", self.shift_sheet_normal)
         d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
         d["tension_net_force"] = _choice(f"{path}.tension_net_force", self.tension_net_force, TENSION_NET_FORCES)
         d["tension_curvature"] = _choice(f"{path}.tension_curvature", self.tension_curvature, TENSION_CURVATURES)
@@ -1067,9 +1075,12 @@ class Scenario:
             d["numerics"].pop("packing", None)  # absent before it existed
         if not d["numerics"].get("xsph_eps"):
             d["numerics"].pop("xsph_eps", None)  # absent before it existed
+        if not d["numerics"].get("shift_sheet_normal"):
+            d["numerics"].pop("shift_sheet_normal", None)  # absent before it existed
         if not d["numerics"].get("shifting"):
             d["numerics"].pop("shifting", None)
             d["numerics"].pop("surface_threshold", None)
+            d["numerics"].pop("shift_sheet_normal", None)
         if d["numerics"].get("pressure_floor_kpa") is not None:
             # the integrator's cavitation density came with it a commit later: runs made before had none
             d["numerics"]["cavitation"] = True

@@ -72,3 +72,14 @@ def test_water_deck_names_its_surface_tension_choices():
     s = s.with_overrides({"numerics.tension_own_side": True})
     line = _pair_style_line(s)
     assert " layer conserve_torque ownside reinit " in line
+
+
+def test_the_sheet_normal_follows_the_shift_words():
+    """numerics.shift_sheet_normal adds 'sheet' after shift's four numbers (where the plugin parses it,
+    tests/test_shifting.py); without it the line is as before."""
+    s = preset("water-coalescence").with_overrides({"numerics.particles": 8000, "run.end_time_us": 0.05})
+    words = _pair_style_line(s).split()
+    k = words.index("shift")
+    assert words[k + 5] != "sheet"
+    words = _pair_style_line(s.with_overrides({"numerics.shift_sheet_normal": True})).split()
+    assert words[words.index("shift") + 5] == "sheet"

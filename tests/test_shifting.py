@@ -55,8 +55,9 @@ run {steps}
         lmp.close()
 
 
-def _reference(p, dt=1e-4):
-    opt = PairOptions(support_um=H, shift_coeff=2.0, shift_uref_mps=30.0, shift_threshold=0.95, shift_dp_um=1.0)
+def _reference(p, dt=1e-4, sheet=False):
+    opt = PairOptions(support_um=H, shift_coeff=2.0, shift_uref_mps=30.0, shift_threshold=0.95, shift_dp_um=1.0,
+                      shift_sheet_normal=sheet)
     pairs = PairList(H, 0.3)
     pairs.build(p.x_um)
     return Rates(opt, make_eos("paper")).shift(p.x_um, p.rho, np.full(len(p), p.mass_pg), pairs, dt)
@@ -121,3 +122,56 @@ def test_shifting_keeps_momentum_and_regularises_a_disordered_drop(tmp_path):
     # and the drop keeps its size: no particle pushed out of the surface
     r_on, r0 = np.linalg.norm(out["on"]["x"], axis=1).max(), np.linalg.norm(p.x_um, axis=1).max()
     assert r_on < r0 + 0.5 * SPACING
+
+
+def _film(layers, jitter=0.1, seed=4, radius=8.0):
+    """A flat disc ``layers`` square-lattice layers thick across z, jittered in all three directions."""
+    g = np.arange(-radius, radius + 0.5) * SPACING
+    gx, gy = np.meshgrid(g, g, indexing="ij")
+    keep = np.hypot(gx, gy) <= radius
+    x = np.vstack([np.c_[gx[keep], gy[keep], np.full(keep.sum(), (k - (layers - 1) / 2) * SPACING)]
+                   for k in range(layers)])
+    x = x + np.random.default_rng(seed).uniform(-jitter, jitter, x.shape) * SPACING
+    n = len(x)
+    return ParticleSet(x_um=x, v_mps=np.zeros((n, 3)), drop=np.zeros(n, dtype=np.int64), mass_pg=SPACING**3,
+                       rho=np.ones(n), e=np.zeros(n), spacing_um=SPACING)
+
+
+def test_the_sheet_normal_keeps_a_films_shift_in_its_plane(tmp_path):
+    """shift ... sheet: across a film one particle thick the colour gradient has no part across the
+    film (by symmetry), so the default projection removes an in-plane remnant and leaves a part of the
+    shift across the film; with B's deficient direction the shift stays in the plane.  Both engines
+    agree to round-off."""
+    p = _film(1)
+    inner = np.hypot(p.x_um[:, 0], p.x_um[:, 1]) < 8.0 - H - 1.0  # whole in-plane neighbourhoods
+    out = {}
+    for label, sheet in (("plain", False), ("sheet", True)):
+        (tmp_path / label).mkdir()
+        lam = _lammps(tmp_path / label, p, shift="shift 2.0 30.0 0.95 1.0" + (" sheet" if sheet else ""))
+        dr, flags = _reference(p, sheet=sheet)
+        np.testing.assert_allclose(lam["shift"], dr, rtol=0, atol=1e-13 * np.max(np.abs(dr)))
+        np.testing.assert_array_equal(lam["surface"], flags)
+        length = np.linalg.norm(dr[inner], axis=1)
+        out[label] = np.median(np.abs(dr[inner, 2]) / np.maximum(length, 1e-300))
+    # the share of each inner particle's shift that is across the film (z), median.  Measured, seeds
+    # 4-6: plain 0.23-0.34, sheet 0.012-0.013 (B's eigenvector tilts with the jitter of 0.1 spacings;
+    # lambda_min 0.003-0.013 there); bounds with room both ways
+    assert out["plain"] > 0.15, out
+    assert out["sheet"] < 0.03, out
+
+
+def test_the_sheet_normal_leaves_a_thick_bodys_shift_as_it_was(tmp_path):
+    """Where every eigenvalue of B is above SHEET_LAMBDA_HI (a drop's surface: about 0.5 and up) the
+    sheet projection is the colour gradient's, to the last bit."""
+    from lammps_drops.reference.shifting import SHEET_LAMBDA_HI, free_surface
+    from lammps_drops.reference.kernels import make_kernel
+
+    p = _ball(jitter=0.1, seed=3)
+    pairs = PairList(H, 0.0)
+    pairs.build(p.x_um)
+    lam = free_surface(p.x_um, np.full(len(p), p.mass_pg) / p.rho, pairs, make_kernel("cubic"), H, 0.95, 1.0)[3]
+    thick = lam > SHEET_LAMBDA_HI
+    plain, _ = _reference(p)
+    sheet, _ = _reference(p, sheet=True)
+    assert thick.mean() > 0.9  # most of the ball; its sharpest corners may fall below
+    np.testing.assert_array_equal(plain[thick], sheet[thick])

@@ -82,6 +82,7 @@ def deck_variables(scenario: Scenario, particles: ParticleSet, resume_from: str 
         "shifting": repr(num.shifting) if num.shifting else 0,
         "shift_uref": repr(scenario.largest_expected_speed_mps()),
         "surface_threshold": repr(num.surface_threshold),
+        "shift_sheet": num.shift_sheet_normal,
         "rho0": repr(eos.rho0),
         "c0": repr(getattr(eos, "c0_ref", eos.c0)),
         "seed": 12345,

@@ -33,6 +33,8 @@ class PairOptions:
     reinit_every, reinit_mode   density re-initialisation every N steps, sum | shepard | mls
     xsph_eps         XSPH coefficient eps' of the paper's Eq. 7 (``xsph``; 0 = off)
     shift_coeff, shift_uref_mps, shift_threshold, shift_dp_um   particle shifting (``shift``; A 0 = off)
+    shift_sheet_normal  where the liquid is thinner than the kernel, the projection's normal from the
+                     moment matrix's deficient directions (``shift ... sheet``)
     cavitation_rho   the continuity equation does not lower a density below this (``cavitation``,
                      pg/um^3; 0 = off): the tension limit's (eos.TensionLimitedEOS.cavitation_density)
     rho_min, rho_max the EOS table range (pg/um^3); a density outside stops the run, as in LAMMPS
@@ -63,6 +65,7 @@ class PairOptions:
     shift_uref_mps: float = 1.0
     shift_threshold: float = 0.95
     shift_dp_um: float = 1.0
+    shift_sheet_normal: bool = False
     cavitation_rho: float = 0.0
     rho_min: float = 0.0
     rho_max: float = float("inf")
@@ -117,7 +120,8 @@ class PairOptions:
                        tension_smooth_normals=num.tension_smooth_normals, reinit_every=num.reinit_every,
                        reinit_mode=num.reinit_mode, xsph_eps=num.xsph_eps, shift_coeff=num.shifting,
                        shift_uref_mps=scenario.largest_expected_speed_mps(), shift_threshold=num.surface_threshold,
-                       shift_dp_um=num.spacing_um, cavitation_rho=scenario.cavitation_density() or 0.0, **table)
+                       shift_dp_um=num.spacing_um, shift_sheet_normal=num.shift_sheet_normal,
+                       cavitation_rho=scenario.cavitation_density() or 0.0, **table)
         if num.pair_style == "sph/taitwater":
             # LAMMPS's style: Lucy kernel, Tait EOS, artificial viscosity with the constant c0, nothing else
             return cls(support_um=num.support_um, kernel="lucy", alpha=num.alpha,

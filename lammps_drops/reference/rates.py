@@ -72,7 +72,7 @@ class Rates:
 
         o = self.opt
         return shift(x, rho, mass, pairs, self.kernel, self.H, self.h, o.shift_coeff, o.shift_uref_mps, dt_us,
-                     o.shift_threshold, o.shift_dp_um, geom=geom)
+                     o.shift_threshold, o.shift_dp_um, geom=geom, sheet_normal=o.shift_sheet_normal)
 
     def xsph_correction(self, x, vest, rho, mass, pairs: PairList, geom=None) -> np.ndarray:
         """The paper's Eq. 7 (um/us): dv_i = (eps'/2) sum_j m_j/rho_ij (v_j - v_i) W_ij with

@@ -9,6 +9,11 @@
     neighbours lie exactly 45 degrees from an axis-aligned normal, and round-off would decide)
     dr_i = -A h U dt g_i less w(lambda_i) times its part along n_i, w = smoothstep from 0 at THRESHOLD
     to 1 at THRESHOLD - RAMP (continuous in lambda: no round-off decides a shift); |dr_i| <= 0.1 dp
+    ``sheet``: the part removed is w(lambda_i) [(1 - s_i) n_i n_i^T + S(B_i)] dr_i instead, S(B_i) =
+    sum_k s(lambda_k) e_k e_k^T over B_i's eigenpairs, s = smoothstep from 0 at SHEET_LAMBDA_HI to 1 at
+    SHEET_LAMBDA_LO, s_i = s(lambda_i): where the liquid is thinner than the kernel in one direction
+    (or two) the deficient directions of B, not the colour gradient, are the ones across the surface
+    (a matrix function of B: continuous where eigenvalues meet; never more than dr_i removed)
 """
 from __future__ import annotations
 
@@ -20,11 +25,28 @@ TENSILE_R = 0.2
 MAX_FRACTION = 0.1
 RAMP = 0.1
 SCAN_COS = float(np.cos(np.radians(50.0)))
+#: ``sheet``: B's eigenvalues below LO count as directions across the liquid in full, above HI not at
+#: all (a thick body's surface: about 0.5; a flat film: 0.27 two particles thick, 0 one thick)
+SHEET_LAMBDA_LO = 0.15
+SHEET_LAMBDA_HI = 0.35
+
+
+def _smoothstep(t):
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def sheet_projector(B):
+    """S(B) = sum_k s(lambda_k) e_k e_k^T for each of a stack of symmetric 3x3 matrices ``B``, s the
+    sheet weight (1 below SHEET_LAMBDA_LO, 0 above SHEET_LAMBDA_HI, a smoothstep between)."""
+    lam, vec = np.linalg.eigh(B)
+    s = _smoothstep((SHEET_LAMBDA_HI - lam) / (SHEET_LAMBDA_HI - SHEET_LAMBDA_LO))
+    return np.einsum("nak,nk,nbk->nab", vec, s, vec)
 
 
 def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp: float, geom=None):
-    """(g, n, flags, lam): the shifting gradient, outward normals (0 off the candidates), flags
-    (0 inside, 1 near the surface, 2 at it) and the smallest eigenvalue of B per atom."""
+    """(g, n, flags, lam, B): the shifting gradient, outward normals (0 off the candidates), flags
+    (0 inside, 1 near the surface, 2 at it), the smallest eigenvalue of B and B, per atom."""
     from .rates import pair_geometry
 
     i, j = pairs.i, pairs.j
@@ -55,17 +77,22 @@ def free_surface(x, vol, pairs: PairList, kernel, H: float, threshold: float, dp
         hit = cand[a] & (sign * np.einsum("ij,ij->i", d, n[a]) > SCAN_COS * r) & (r < H)
         np.add.at(covered, a[hit], 1.0)
     flags = np.where(cand, np.where(covered == 0, 2.0, 1.0), 0.0)
-    return g, n, flags, lam
+    return g, n, flags, lam, B
 
 
 def shift(x, rho, mass, pairs: PairList, kernel, H: float, h: float, coeff: float, u_ref: float, dt: float,
-          threshold: float, dp: float, geom=None):
-    """(dr (um), flags) of one evaluation."""
-    g, n, flags, lam = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp, geom)
+          threshold: float, dp: float, geom=None, sheet_normal: bool = False):
+    """(dr (um), flags) of one evaluation; ``sheet_normal``: the ``sheet`` projection (module docstring)."""
+    g, n, flags, lam, B = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp, geom)
     dr = -coeff * h * u_ref * dt * g
-    t = np.clip((threshold - lam) / RAMP, 0.0, 1.0)
-    w = t * t * (3.0 - 2.0 * t)
-    dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates
+    w = _smoothstep((threshold - lam) / RAMP)
+    if sheet_normal:
+        s = _smoothstep((SHEET_LAMBDA_HI - lam) / (SHEET_LAMBDA_HI - SHEET_LAMBDA_LO))
+        # written so that where s = 0 and S(B) = 0 (a thick body) it is the plain projection to the last bit
+        dr -= (w * (1.0 - s) * np.einsum("ij,ij->i", dr, n))[:, None] * n + w[:, None] * np.einsum(
+            "nab,nb->na", sheet_projector(B), dr)  # n = 0 off the candidates; w = 0 there too
+    else:
+        dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates
     length = np.linalg.norm(dr, axis=1)
     cap = MAX_FRACTION * dp
     scale = np.where(length > cap, cap / np.where(length > 0, length, 1.0), 1.0)

@@ -56,6 +56,7 @@ PairSPHTabEOS::PairSPHTabEOS(LAMMPS *lmp) : Pair(lmp)
   reinit_mode = REINIT_SUM;
   xsph_eps = 0.0;
   shift_coeff = shift_uref = shift_threshold = shift_dp = 0.0;
+  shift_sheet = 0;
   mls_fallbacks = mls_warned_at = 0;
   pgeom_valid = false;
   // compute pair sph/tabeos: [1] atoms the MLS re-initialisation left to Shepard, since the start
@@ -376,7 +377,7 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
    pair_style sph/tabeos TABLE [kernel cubic|lucy|wendland] [artificial ALPHA BETA]
      [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable] [conserve|conserve_torque] [surface] [ownside|sheetfaces]]
      [reinit N sum|shepard|mls] [xsph EPS]
-     [shift A U THRESHOLD DP] [courant LIMIT DX] [mach LIMIT] [store | resume]
+     [shift A U THRESHOLD DP [sheet]] [courant LIMIT DX] [mach LIMIT] [store | resume]
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -500,6 +501,11 @@ void PairSPHTabEOS::settings(int narg, char **arg)
         error->all(FLERR, "pair_style sph/tabeos: shift A U THRESHOLD DP needs A >= 0, U > 0 (um/us), "
                           "0 < THRESHOLD <= 1, DP > 0 (um)");
       iarg += 5;
+      shift_sheet = 0;
+      if (iarg < narg && strcmp(arg[iarg], "sheet") == 0) {
+        shift_sheet = 1;
+        iarg++;
+      }
     } else if (kw == "mach") {
       need(1, "mach");
       mach_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);

@@ -75,6 +75,8 @@ class PairSPHTabEOS : public Pair {
   double shift_uref;       // its reference speed U (um/us)
   double shift_threshold;  // free-surface candidates: smallest eigenvalue of B below this
   double shift_dp;         // the initial spacing (um): W(dp) of the tensile correction, the cap
+  int shift_sheet;         // keyword sheet: where the liquid is thinner than the kernel, B's deficient
+                           // directions are the ones the shift keeps out of (not only the colour gradient's)
   double courant_max;      // stop when dt (c + |v|) / courant_dx exceeds this (0 = off)
   double courant_dx;       // particle spacing for that check (um)
   double mach_max;         // stop when |v| / c_ref exceeds this (0 = off)

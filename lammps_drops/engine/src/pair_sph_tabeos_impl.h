@@ -36,6 +36,8 @@ constexpr int SHIFT_NSUM = 12;               // shifting gradient (3), colour gr
 constexpr double SHIFT_TENSILE_R = 0.2;      // 1 + R (W/W(dp))^4: the shift's tensile correction
 constexpr double SHIFT_MAX_FRACTION = 0.1;   // no particle moves more than this x dp in a step
 constexpr double SHIFT_RAMP = 0.1;           // the normal part goes from all to none over this much of lambda
+constexpr double SHIFT_SHEET_LO = 0.15;      // shift ... sheet: B's eigenvalues below this count as across the
+constexpr double SHIFT_SHEET_HI = 0.35;      // liquid in full, above this not at all (a thick body's surface: 0.5)
 constexpr double SCAN_COS = 0.64278760968653925;    // cos(50 deg): the free-surface scan's cone
 constexpr int MLS_NSUM = 14;                 // 10 moment-matrix components + 4 mass moments
 constexpr double MLS_MIN_PIVOT = 1e-3;       // an LDL^T pivot below this x its diagonal: Shepard instead
@@ -80,6 +82,50 @@ inline double smallest_eigenvalue(const double *B)
   const double r = std::max(-1.0, std::min(1.0, det / (2.0 * p * p * p)));
   const double phi = std::acos(r) / 3.0;
   return q + 2.0 * p * std::cos(phi + 2.0 * PI / 3.0);
+}
+
+// the smoothstep on [0, 1]: 0 below, 1 above, 3t^2 - 2t^3 between
+inline double smoothstep01(double t)
+{
+  t = std::max(0.0, std::min(1.0, t));
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// eigenvalues lam and eigenvectors (the columns of V) of a symmetric 3x3 matrix (packed xx xy xz yy
+// yz zz) by cyclic Jacobi rotations, to round-off (a 3x3 converges in a few sweeps)
+inline void symmetric_eigen3(const double *B, double lam[3], double V[3][3])
+{
+  double A[3][3] = {{B[0], B[1], B[2]}, {B[1], B[3], B[4]}, {B[2], B[4], B[5]}};
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) V[a][b] = (a == b) ? 1.0 : 0.0;
+  for (int sweep = 0; sweep < 50; sweep++) {
+    const double off = A[0][1] * A[0][1] + A[0][2] * A[0][2] + A[1][2] * A[1][2];
+    const double diag = A[0][0] * A[0][0] + A[1][1] * A[1][1] + A[2][2] * A[2][2];
+    if (off <= 1e-32 * diag || off == 0.0) break;
+    for (int p = 0; p < 2; p++)
+      for (int q = p + 1; q < 3; q++) {
+        if (A[p][q] == 0.0) continue;
+        const double theta = (A[q][q] - A[p][p]) / (2.0 * A[p][q]);
+        const double t = (theta >= 0.0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), sn = t * c;
+        for (int k = 0; k < 3; k++) {  // A <- A J (columns p, q)
+          const double akp = A[k][p], akq = A[k][q];
+          A[k][p] = c * akp - sn * akq;
+          A[k][q] = sn * akp + c * akq;
+        }
+        for (int k = 0; k < 3; k++) {  // A <- J^T A (rows p, q)
+          const double apk = A[p][k], aqk = A[q][k];
+          A[p][k] = c * apk - sn * aqk;
+          A[q][k] = sn * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; k++) {  // V <- V J
+          const double vkp = V[k][p], vkq = V[k][q];
+          V[k][p] = c * vkp - sn * vkq;
+          V[k][q] = sn * vkp + c * vkq;
+        }
+      }
+  }
+  for (int k = 0; k < 3; k++) lam[k] = A[k][k];
 }
 
 /* ----------------------------------------------------------------------

@@ -28,6 +28,10 @@ void PairSPHTabEOS::shift_positions()
       exactly 45 degrees from an axis-aligned normal, and round-off would decide)
    4. dr_i = -A h U dt g_i less w(lambda_i) times its part along n_i (w: 0 at THRESHOLD, 1 below
       THRESHOLD - SHIFT_RAMP, a smoothstep between), at most 0.1 dp
+      sheet: less w(lambda_i) [(1 - s_i) n_i n_i^T + S(B_i)] dr_i instead, S(B) = sum_k s(lambda_k) e_k e_k^T
+      over B's eigenpairs, s 1 below SHIFT_SHEET_LO and 0 above SHIFT_SHEET_HI (a smoothstep), s_i = s(lambda_i):
+      across a film thinner than the kernel the colour gradient has no part across it; B's deficient
+      directions do (a matrix function of B, continuous where eigenvalues meet)
 ------------------------------------------------------------------------- */
 
 template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
@@ -109,10 +113,27 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
       // near the free surface along it: the normal part removed with weight 0 at THRESHOLD, 1 from
       // THRESHOLD - SHIFT_RAMP down, a smoothstep between, so that the shift is continuous in lambda
       // and no round-off decides it (a step there parted the engines by 1e-5 spacings in 400 steps)
-      const double t = std::max(0.0, std::min(1.0, (shift_threshold - smallest_eigenvalue(shift_sum[i] + 6)) / SHIFT_RAMP));
+      const double lam = smallest_eigenvalue(shift_sum[i] + 6);
+      const double t = std::max(0.0, std::min(1.0, (shift_threshold - lam) / SHIFT_RAMP));
+      const double w = t * t * (3.0 - 2.0 * t);
       const double *n = shift_normal[i];
-      const double dn = t * t * (3.0 - 2.0 * t) * (dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2]);
-      for (int k = 0; k < 3; k++) dr[k] -= dn * n[k];
+      const double dn = dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2];
+      if (!shift_sheet) {
+        for (int k = 0; k < 3; k++) dr[k] -= w * dn * n[k];
+      } else {
+        // written so that where s_i = 0 and S(B) = 0 (a thick body) it is the plain projection to the last bit
+        double ev[3], V[3][3], sheet[3] = {0.0, 0.0, 0.0};
+        symmetric_eigen3(shift_sum[i] + 6, ev, V);
+        const double si = smoothstep01((SHIFT_SHEET_HI - lam) / (SHIFT_SHEET_HI - SHIFT_SHEET_LO));
+        for (int m = 0; m < 3; m++) {
+          const double sm = smoothstep01((SHIFT_SHEET_HI - ev[m]) / (SHIFT_SHEET_HI - SHIFT_SHEET_LO));
+          if (sm == 0.0) continue;
+          const double proj = V[0][m] * dr[0] + V[1][m] * dr[1] + V[2][m] * dr[2];
+          for (int k = 0; k < 3; k++) sheet[k] += sm * proj * V[k][m];
+        }
+        const double a_n = w * (1.0 - si) * dn;
+        for (int k = 0; k < 3; k++) dr[k] -= a_n * n[k] + w * sheet[k];
+      }
     }
     const double len = std::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]);
     const double cap = SHIFT_MAX_FRACTION * shift_dp;
