@@ -375,6 +375,23 @@ def test_smooth_normals_runs_are_their_own_runs_and_their_report_says_so():
     assert mod.TRIED[0] not in marked and "validation/collisions/REPORT.md (What was tried)" in marked
 
 
+def test_shift_sheet_runs_are_their_own_runs_and_their_report_says_so():
+    """--shift-sheet-normal: the runs carry numerics.shift_sheet_normal, their names end in -ss (after
+    -sn where both are set) and their hashes differ; the header names the option, with or without
+    smoothed normals."""
+    mod = load_study("collisions")
+    smooth = mod.scenario(29.5, 1.0, 32, None, "water", 0.005, 0.0, True)
+    both = mod.scenario(29.5, 1.0, 32, None, "water", 0.005, 0.0, True, True)
+    assert both.name == smooth.name + "-ss" and both.numerics.shift_sheet_normal
+    assert not smooth.numerics.shift_sheet_normal and both.content_hash() != smooth.content_hash()
+    res = {"args": "", "commit": "abc1234", "date": "2026-12-25", "wall_s": 0.0, "ppds": [16.0],
+           "thresholds": [], "offcentre": [], "checks": [], "oh": "water", "alpha": 0.005, "history": False}
+    assert "shift_sheet_normal" not in mod.report(res).split("## ")[0]
+    for smooth_normals in (False, True):
+        head = mod.report(dict(res, smooth_normals=smooth_normals, shift_sheet=True)).split("## ")[0]
+        assert "numerics.shift_sheet_normal (--shift-sheet-normal" in head
+
+
 def _rows_keeping_their_hash(mod, res: dict, equal_only: bool) -> int:
     """Assert that every table row of a study's results.json ``res`` (with ``equal_only``, its Delta 1
     rows) has the scenario hash this code gives its point with the study's settings; return how many."""

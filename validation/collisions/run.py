@@ -116,15 +116,16 @@ def water_oh(ratio: float) -> float:
 
 def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | None = None,
              oh: str | float | None = None, alpha: float | None = None, b: float = 0.0,
-             smooth_normals: bool = False):
+             smooth_normals: bool = False, shift_sheet: bool = False):
     """The binary preset's run at ``we`` and impact parameter ``b`` (0: head on); ``oh``: None
     (water's viscosity, the artificial one on top), "water" (the effective Oh water's own, the
     artificial viscosity counted in it) or a number (collision.oh); ``alpha``: the artificial
     viscosity (None: the preset's); ``end_capillary_times``: how long the run lasts, in capillary
     times of the larger drop, as the preset's (None: the preset's, BINARY_CAPILLARY_TIMES);
     ``smooth_normals``: the CSF curvature from smoothed normals (numerics.tension_smooth_normals,
-    off in the preset).  The run's name carries each of these where it is set ("-sn" for the
-    last), so that runs of other settings are kept beside each other."""
+    off in the preset); ``shift_sheet``: the particle shift kept out of the directions across a film
+    (numerics.shift_sheet_normal, off in the preset).  The run's name carries each of these where it
+    is set ("-sn" and "-ss" for the last two), so that runs of other settings are kept beside each other."""
     tag = ""
     over = {"numerics.mach_limit": MACH_LIMIT}
     if oh is not None:
@@ -136,6 +137,9 @@ def scenario(we: float, ratio: float, ppd: float, end_capillary_times: float | N
     if smooth_normals:
         over["numerics.tension_smooth_normals"] = True
         tag += "-sn"
+    if shift_sheet:
+        over["numerics.shift_sheet_normal"] = True
+        tag += "-ss"
     if end_capillary_times is not None:
         tag += f"-t{end_capillary_times:g}"
     kind = "headon" if b == 0 else "offc"
@@ -193,20 +197,20 @@ def heat_budget(folder: Path, summary: dict) -> dict:
 
 def one_run(we: float, ratio: float, ppd: float, work: Path, ranks: int, reuse_only: bool,
             end_capillary_times: float | None, oh=None, alpha=None, b: float = 0.0,
-            recorded: dict | None = None, smooth_normals: bool = False) -> dict | None:
+            recorded: dict | None = None, smooth_normals: bool = False, shift_sheet: bool = False) -> dict | None:
     """The table row of one run (made, or reused from ``work``); None where --reuse-only finds it
     not run.  ``recorded`` (:func:`read_record`): rows of an earlier report by scenario hash; a
     run with no finished folder in ``work`` whose scenario hash is one of them is that row,
-    marked ``recorded``, instead of being run again.  ``smooth_normals``: as :func:`scenario`'s
-    (main() binds it for the whole study, as it binds ``recorded``)."""
-    sc = scenario(we, ratio, ppd, end_capillary_times, oh, alpha, b, smooth_normals)
+    marked ``recorded``, instead of being run again.  ``smooth_normals``, ``shift_sheet``: as
+    :func:`scenario`'s (main() binds them for the whole study, as it binds ``recorded``)."""
+    sc = scenario(we, ratio, ppd, end_capillary_times, oh, alpha, b, smooth_normals, shift_sheet)
     folder = work / sc.name
     row = (recorded or {}).get(sc.content_hash())
     if row is not None and finished_run(sc, folder) is None:
         log.info("%s: taken from the record (run at commit %s; its folder is not in %s)", sc.name, row["commit"], work)
         return dict(row, recorded=True)
     # a longer run continues the preset's (the same point to BINARY_CAPILLARY_TIMES) where that one has finished
-    shorter = (work / scenario(we, ratio, ppd, None, oh, alpha, b, smooth_normals).name
+    shorter = (work / scenario(we, ratio, ppd, None, oh, alpha, b, smooth_normals, shift_sheet).name
                if end_capillary_times is not None and end_capillary_times > BINARY_CAPILLARY_TIMES else None)
     try:
         s = run_and_analyze(sc, folder, ranks, reuse_only, extend_from=shorter)
@@ -681,7 +685,8 @@ def _figure_setting(res: dict) -> str:
     oh = res.get("oh")
     words = ("water's viscosity" if oh is None else "effective Oh water's own" if oh == "water"
              else f"effective Oh {oh:g}")
-    return words + (", smoothed normals" if res.get("smooth_normals") else "")
+    return (words + (", smoothed normals" if res.get("smooth_normals") else "")
+            + (", the shift kept out of a film's normal" if res.get("shift_sheet") else ""))
 
 
 def _viscosity_words(res: dict) -> str:
@@ -1359,11 +1364,17 @@ def _by_duration(res: dict) -> list[str]:
 
 
 def _smooth_words(res: dict) -> str:
-    """The header's words on the curvature's normals (--smooth-normals), if smoothed."""
-    if not res.get("smooth_normals"):
-        return ""
-    return ("; the curvature from the same-side Shepard average of the colour gradient, numerics.tension_smooth_normals "
-            "(--smooth-normals; docs/equations.md, 'Smoothed normals'), not the preset's raw unit normals")
+    """The header's words on the curvature's normals (--smooth-normals), if smoothed, and on the shift
+    across a film (--shift-sheet-normal), if set."""
+    words = ""
+    if res.get("smooth_normals"):
+        words += ("; the curvature from the same-side Shepard average of the colour gradient, "
+                  "numerics.tension_smooth_normals (--smooth-normals; docs/equations.md, 'Smoothed normals'), not the "
+                  "preset's raw unit normals")
+    if res.get("shift_sheet"):
+        words += ("; the particle shift kept out of the directions across a film thinner than the kernel, "
+                  "numerics.shift_sheet_normal (--shift-sheet-normal; docs/equations.md, 'Particle shifting')")
+    return words
 
 
 def report(res: dict) -> str:
@@ -1531,6 +1542,9 @@ def main(argv=None) -> int:
     p.add_argument("--smooth-normals", action="store_true", help="the CSF curvature from smoothed normals "
                    "(numerics.tension_smooth_normals; the runs' names end in -sn); with --out elsewhere, e.g. "
                    "validation/collisions/smooth-normals, its report stands beside the preset's")
+    p.add_argument("--shift-sheet-normal", action="store_true", help="the particle shift kept out of the directions "
+                   "across a film thinner than the kernel (numerics.shift_sheet_normal; the runs' names end in -ss); "
+                   "with --out elsewhere")
     args = p.parse_args(argv)
     if args.oh not in (None, "water"):
         try:
@@ -1570,10 +1584,11 @@ def main(argv=None) -> int:
     for ppd in ppds + check_ppds:
         for ratio, we, b, e in checks:
             try:
-                scenario(we, ratio, ppd, e, args.oh, args.alpha, b, args.smooth_normals)
+                scenario(we, ratio, ppd, e, args.oh, args.alpha, b, args.smooth_normals, args.shift_sheet_normal)
             except ScenarioError as exc:
                 p.error(f"--oh / --alpha at Delta {ratio:g}, {ppd:g} across, We {we:.3g}: {exc}")
     res["oh"], res["alpha"], res["smooth_normals"] = args.oh, args.alpha, args.smooth_normals
+    res["shift_sheet"] = args.shift_sheet_normal
     # the record of what was tried belongs to the study's own report; another --out points to it
     res["history"] = args.out.resolve() == HERE.resolve()
     record = {}
@@ -1583,7 +1598,8 @@ def main(argv=None) -> int:
         except ScenarioError as exc:
             p.error(str(exc))
         log.info("%d recorded runs in %s", len(record), args.out / "results.json")
-    run = functools.partial(one_run, recorded=record, smooth_normals=args.smooth_normals)
+    run = functools.partial(one_run, recorded=record, smooth_normals=args.smooth_normals,
+                            shift_sheet=args.shift_sheet_normal)
     args.work.mkdir(parents=True, exist_ok=True)
     for ppd in ppds:
         for ratio in ratios:
