@@ -384,12 +384,13 @@ class Numerics:
     correction), only along the surface where the smallest eigenvalue of the kernel's moment matrix
     is below ``surface_threshold`` (1 inside the liquid, about 0.5 at a free surface);
     positions only, so mass and momentum are unchanged.
-    ``shift_sheet_normal``: False (default) takes the surface's normal for that projection from the
-    colour gradient everywhere; True, where the liquid is thinner than the kernel in one direction
-    (the moment matrix's smallest eigenvalue below 0.35, about 0.5 at a thick body's surface), from
-    the matrix's deficient directions instead (docs/equations.md): across a film one or two
-    particles thick the colour gradient has no part across the film, and its in-plane remnant made
-    the projection push the film's particles out of its plane (a 32-across collision's centre).
+    ``shift_sheet_normal``: False (default) removes only the part along the colour gradient's normal
+    for that projection; True, where the liquid is thinner than the kernel in one direction (the
+    moment matrix's smallest eigenvalue below 0.35, about 0.5 at a thick body's surface), also the
+    part along the matrix's deficient directions beyond that normal (docs/equations.md): across a
+    film one particle thick the colour gradient has no part across the film, and its in-plane
+    remnant left the shift across it, pushing the film's particles out of its plane (a 32-across
+    collision's centre).
     ``viscosity_form``: how sph/tabeos discretises the physical viscosity (docs/equations.md):
     "morris" (default; Morris et al. 1997, mu times a Laplacian of v: at a free surface it heats an
     irrotational flow at half the rate 2 mu e:e, so an oscillating drop decays at half Lamb's rate)

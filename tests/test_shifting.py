@@ -154,10 +154,31 @@ def test_the_sheet_normal_keeps_a_films_shift_in_its_plane(tmp_path):
         length = np.linalg.norm(dr[inner], axis=1)
         out[label] = np.median(np.abs(dr[inner, 2]) / np.maximum(length, 1e-300))
     # the share of each inner particle's shift that is across the film (z), median.  Measured, seeds
-    # 4-6: plain 0.23-0.34, sheet 0.012-0.013 (B's eigenvector tilts with the jitter of 0.1 spacings;
-    # lambda_min 0.003-0.013 there); bounds with room both ways
+    # 4-6: plain 0.23-0.34, sheet 0.015-0.022 (B's eigenvector tilts with the jitter of 0.1 spacings, and
+    # a deficient direction within 18 degrees of the normal is removed only in part; lambda_min
+    # 0.003-0.013 there); bounds with room both ways
     assert out["plain"] > 0.15, out
-    assert out["sheet"] < 0.03, out
+    assert out["sheet"] < 0.05, out
+
+
+@pytest.mark.parametrize("body", ["film", "ball"])
+def test_the_sheet_normal_never_changes_the_shift_along_the_normal(body):
+    """shift ... sheet removes B's deficient directions only beyond the colour gradient's normal, so
+    the shift's part along that normal is the plain projection's (to round-off): at a thin rim, whose
+    normal points out of it while B's deficient direction is across the disc, the shift does not push
+    particles out of the liquid (a first form that replaced the normal by B's directions did: a
+    32-across collision shed 3.6 % of its particles as spray by 184 us, against 0.2 %)."""
+    from lammps_drops.reference.kernels import make_kernel
+    from lammps_drops.reference.shifting import free_surface
+
+    p = _film(1) if body == "film" else _ball(jitter=0.1, seed=3)
+    pairs = PairList(H, 0.0)
+    pairs.build(p.x_um)
+    n = free_surface(p.x_um, np.full(len(p), p.mass_pg) / p.rho, pairs, make_kernel("cubic"), H, 0.95, 1.0)[1]
+    plain, _ = _reference(p)
+    sheet, _ = _reference(p, sheet=True)
+    along = np.einsum("ij,ij->i", sheet - plain, n)
+    assert np.max(np.abs(along)) < 1e-12 * np.max(np.abs(plain))
 
 
 def test_the_sheet_normal_leaves_a_thick_bodys_shift_as_it_was(tmp_path):

@@ -9,11 +9,15 @@
     neighbours lie exactly 45 degrees from an axis-aligned normal, and round-off would decide)
     dr_i = -A h U dt g_i less w(lambda_i) times its part along n_i, w = smoothstep from 0 at THRESHOLD
     to 1 at THRESHOLD - RAMP (continuous in lambda: no round-off decides a shift); |dr_i| <= 0.1 dp
-    ``sheet``: the part removed is w(lambda_i) [(1 - s_i) n_i n_i^T + S(B_i)] dr_i instead, S(B_i) =
-    sum_k s(lambda_k) e_k e_k^T over B_i's eigenpairs, s = smoothstep from 0 at SHEET_LAMBDA_HI to 1 at
-    SHEET_LAMBDA_LO, s_i = s(lambda_i): where the liquid is thinner than the kernel in one direction
-    (or two) the deficient directions of B, not the colour gradient, are the ones across the surface
-    (a matrix function of B: continuous where eigenvalues meet; never more than dr_i removed)
+    ``sheet``: then, of what is left, dr'_i, also w(lambda_i) f(M_i) dr'_i, M_i = Q_i S(B_i) Q_i, Q_i = 1 -
+    n_i n_i^T, S(B_i) = sum_k s(lambda_k) e_k e_k^T over B_i's eigenpairs, s = smoothstep from 0 at
+    SHEET_LAMBDA_HI to 1 at SHEET_LAMBDA_LO, f(mu) = min(1, mu / SHEET_MU_FULL) on M's eigenvalues: where the
+    liquid is thinner than the kernel in one direction (or two) B's deficient directions are across the
+    surface whatever the colour gradient says (across a one-layer film it has no part across it), and
+    they are removed beyond the normal, in full where they stand 18 degrees or more from it.  M lies
+    in the plane normal to n_i, so the part along n_i stays the plain projection's (at a thin rim n_i
+    points out of it, B's deficient direction across the disc: the shift keeps to the rim's length).
+    Both are matrix functions (continuous where eigenvalues meet) with eigenvalues in [0, 1]
 """
 from __future__ import annotations
 
@@ -29,6 +33,9 @@ SCAN_COS = float(np.cos(np.radians(50.0)))
 #: all (a thick body's surface: about 0.5; a flat film: 0.27 two particles thick, 0 one thick)
 SHEET_LAMBDA_LO = 0.15
 SHEET_LAMBDA_HI = 0.35
+#: ``sheet``: an eigenvalue of Q S(B) Q at or above this removes its direction in full, below it in proportion
+#: (0.1: a deficient direction more than 18 degrees from the normal already removed counts in full)
+SHEET_MU_FULL = 0.1
 
 
 def _smoothstep(t):
@@ -87,10 +94,14 @@ def shift(x, rho, mass, pairs: PairList, kernel, H: float, h: float, coeff: floa
     dr = -coeff * h * u_ref * dt * g
     w = _smoothstep((threshold - lam) / RAMP)
     if sheet_normal:
-        s = _smoothstep((SHEET_LAMBDA_HI - lam) / (SHEET_LAMBDA_HI - SHEET_LAMBDA_LO))
-        # written so that where s = 0 and S(B) = 0 (a thick body) it is the plain projection to the last bit
-        dr -= (w * (1.0 - s) * np.einsum("ij,ij->i", dr, n))[:, None] * n + w[:, None] * np.einsum(
-            "nab,nb->na", sheet_projector(B), dr)  # n = 0 off the candidates; w = 0 there too
+        # the plain projection first, then the deficient directions' part of what is left, less its part
+        # along n (so the shift never regains a part along the normal the plain projection removed);
+        # where S(B) = 0 (a thick body) the second step subtracts exact zeros: the plain projection to the bit
+        dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates; w = 0 there too
+        q = np.eye(3)[None] - n[:, :, None] * n[:, None, :]
+        mu, vec = np.linalg.eigh(q @ sheet_projector(B) @ q)
+        f = np.minimum(1.0, np.maximum(mu, 0.0) / SHEET_MU_FULL)
+        dr -= w[:, None] * np.einsum("nak,nk,nbk,nb->na", vec, f, vec, dr)
     else:
         dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates
     length = np.linalg.norm(dr, axis=1)

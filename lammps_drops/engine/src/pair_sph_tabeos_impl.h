@@ -38,6 +38,7 @@ constexpr double SHIFT_MAX_FRACTION = 0.1;   // no particle moves more than this
 constexpr double SHIFT_RAMP = 0.1;           // the normal part goes from all to none over this much of lambda
 constexpr double SHIFT_SHEET_LO = 0.15;      // shift ... sheet: B's eigenvalues below this count as across the
 constexpr double SHIFT_SHEET_HI = 0.35;      // liquid in full, above this not at all (a thick body's surface: 0.5)
+constexpr double SHIFT_SHEET_MU = 0.1;       // Q S(B) Q's eigenvalues at or above this remove their direction in full
 constexpr double SCAN_COS = 0.64278760968653925;    // cos(50 deg): the free-surface scan's cone
 constexpr int MLS_NSUM = 14;                 // 10 moment-matrix components + 4 mass moments
 constexpr double MLS_MIN_PIVOT = 1e-3;       // an LDL^T pivot below this x its diagonal: Shepard instead

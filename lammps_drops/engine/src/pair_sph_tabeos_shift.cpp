@@ -28,10 +28,11 @@ void PairSPHTabEOS::shift_positions()
       exactly 45 degrees from an axis-aligned normal, and round-off would decide)
    4. dr_i = -A h U dt g_i less w(lambda_i) times its part along n_i (w: 0 at THRESHOLD, 1 below
       THRESHOLD - SHIFT_RAMP, a smoothstep between), at most 0.1 dp
-      sheet: less w(lambda_i) [(1 - s_i) n_i n_i^T + S(B_i)] dr_i instead, S(B) = sum_k s(lambda_k) e_k e_k^T
-      over B's eigenpairs, s 1 below SHIFT_SHEET_LO and 0 above SHIFT_SHEET_HI (a smoothstep), s_i = s(lambda_i):
-      across a film thinner than the kernel the colour gradient has no part across it; B's deficient
-      directions do (a matrix function of B, continuous where eigenvalues meet)
+      sheet: then, of what is left (dr'), also w(lambda_i) f(M) dr', M = Q S(B) Q, Q = 1 - n n^T, S(B) =
+      sum_k s(lambda_k) e_k e_k^T over B's eigenpairs, s 1 below SHIFT_SHEET_LO and 0 above SHIFT_SHEET_HI
+      (a smoothstep), f(mu) = min(1, mu / SHIFT_SHEET_MU): across a film thinner than the kernel the colour
+      gradient has no part across it, B's deficient directions do; M lies normal to n, so the part along
+      n stays the plain projection's (a thin rim's outward normal)
 ------------------------------------------------------------------------- */
 
 template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
@@ -118,21 +119,39 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
       const double w = t * t * (3.0 - 2.0 * t);
       const double *n = shift_normal[i];
       const double dn = dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2];
-      if (!shift_sheet) {
-        for (int k = 0; k < 3; k++) dr[k] -= w * dn * n[k];
-      } else {
-        // written so that where s_i = 0 and S(B) = 0 (a thick body) it is the plain projection to the last bit
-        double ev[3], V[3][3], sheet[3] = {0.0, 0.0, 0.0};
+      for (int k = 0; k < 3; k++) dr[k] -= w * dn * n[k];
+      if (shift_sheet) {
+        // then B's deficient directions beyond the normal: f(M) of what is left, M = Q S(B) Q, Q = 1 - n n^T,
+        // f(mu) = min(1, mu / SHIFT_SHEET_MU); where S(B) = 0 (a thick body) M = 0 and nothing more is removed
+        double ev[3], V[3][3], S[3][3] = {{0.0}}, Q[3][3], M[3][3] = {{0.0}};
         symmetric_eigen3(shift_sum[i] + 6, ev, V);
-        const double si = smoothstep01((SHIFT_SHEET_HI - lam) / (SHIFT_SHEET_HI - SHIFT_SHEET_LO));
+        bool any = false;
         for (int m = 0; m < 3; m++) {
           const double sm = smoothstep01((SHIFT_SHEET_HI - ev[m]) / (SHIFT_SHEET_HI - SHIFT_SHEET_LO));
           if (sm == 0.0) continue;
-          const double proj = V[0][m] * dr[0] + V[1][m] * dr[1] + V[2][m] * dr[2];
-          for (int k = 0; k < 3; k++) sheet[k] += sm * proj * V[k][m];
+          any = true;
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) S[a][b] += sm * V[a][m] * V[b][m];
         }
-        const double a_n = w * (1.0 - si) * dn;
-        for (int k = 0; k < 3; k++) dr[k] -= a_n * n[k] + w * sheet[k];
+        if (any) {
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) Q[a][b] = (a == b ? 1.0 : 0.0) - n[a] * n[b];
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+              for (int c = 0; c < 3; c++)
+                for (int d = 0; d < 3; d++) M[a][b] += Q[a][c] * S[c][d] * Q[d][b];
+          const double Mp[6] = {M[0][0], M[0][1], M[0][2], M[1][1], M[1][2], M[2][2]};
+          double mu[3], U[3][3];
+          symmetric_eigen3(Mp, mu, U);
+          double rem[3] = {0.0, 0.0, 0.0};
+          for (int m = 0; m < 3; m++) {
+            const double f = std::min(1.0, std::max(mu[m], 0.0) / SHIFT_SHEET_MU);
+            if (f == 0.0) continue;
+            const double proj = U[0][m] * dr[0] + U[1][m] * dr[1] + U[2][m] * dr[2];
+            for (int k = 0; k < 3; k++) rem[k] += f * proj * U[k][m];
+          }
+          for (int k = 0; k < 3; k++) dr[k] -= w * rem[k];
+        }
       }
     }
     const double len = std::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]);
