@@ -1315,7 +1315,33 @@ TRIED = [
     "disc from being squeezed makes energy at a three-layer sheet's edge.  A 48-across run, its centre likely "
     "about 3.8 spacings at the widest too, would not escape this by resolution alone: the surface force needs a "
     "sheet's tension where a sheet is thinner than its support (the flat sheets give the share to make up) "
-    "before such runs are worth their 5 h each.", ""]
+    "before such runs are worth their 5 h each.", "",
+    "2026-12-25 (a twelfth session): the film is not whole.  BUDGET.md now gives, frame by frame, the centre's "
+    "thickness beside the share of the circle within a sixth of the disc's radius of the axis that the colour "
+    "field's level set covers (figures/budget-film.png).  In um the two resolutions agree to 1-3 % up to 184 us "
+    "(168 and 165 um) and to 7 % at 207 us; from 230 us the finer thins faster (69 against 91 um, 35 against 72 "
+    "at the widest spread), and from 276 to 367 us its level set covers as little as 0.22 of the centre (0.97, "
+    "0.39, 0.28, 0.22, 0.26), whole again at 390 us; at 16 across it covers all of it in every frame.  At 276 us "
+    "the 32-across centre is one layer (lambda_min 0.05, median): B's least eigenvector lies within 45 degrees "
+    "of the impact axis for 99 % of its particles, the colour gradient for 37 %, so the particle shift's "
+    "projection along the colour gradient kept the part of the shift across the film, and by 322 us its "
+    "particles spread over 3.6 spacings along the axis.  A shift that also keeps out of B's deficient "
+    "directions (numerics.shift_sheet_normal, docs/equations.md) was built in both engines.  Its first form, "
+    "which used B's directions instead of the colour gradient's, kept the film whole (1.66-1.84 spacings from "
+    "276 to 322 us, covered throughout), returned 0.81 of the surface energy in the retraction (0.75 without) "
+    "and recoiled with 0.42 KE0 (0.36), and the run, continued to three capillary times, separated "
+    "(reflexive, 26 fragments); but it shed 3.6 % of its particles as spray of fewer than 5 by 184 us and "
+    "6.3 % by 460 us (0.2 and 0.3 % without; 21 % at 1,814 us): at a thin rim the colour normal points out "
+    "and B's deficient direction across the disc, and the shift pushed particles out of the liquid, as it "
+    "filled the film's holes.  The form kept removes B's directions beyond the colour normal only (the part "
+    "along the normal is the plain projection's): the spray is gone (0.17 % at 184 us, 0.25 % at 299; at 16 "
+    "across 0.19-0.59 %, against 0.14-1.42 % without, and that budget alike: the retraction returns 1.02, the "
+    "recoil 0.49 KE0), and so is the whole film: the 32-across centre thins to 0.60 spacings at 299 us and its "
+    "level set covers 0.19 and 0.17 of it at 299 and 322 us (a scratch grid of the same measure; 0.40 and 0.28 "
+    "on it without).  So no shift that keeps particles inside the liquid holds a one-layer film together, and "
+    "the first form's separation at 32 across says nothing about the threshold.  What would: a film that keeps "
+    "its liquid as it thins below a layer, e.g. particles split where a sheet falls below two layers, or a "
+    "surface force that holds a sheet that thin.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
