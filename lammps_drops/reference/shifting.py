@@ -93,17 +93,14 @@ def shift(x, rho, mass, pairs: PairList, kernel, H: float, h: float, coeff: floa
     g, n, flags, lam, B = free_surface(x, mass / rho, pairs, kernel, H, threshold, dp, geom)
     dr = -coeff * h * u_ref * dt * g
     w = _smoothstep((threshold - lam) / RAMP)
+    dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates; w = 0 there too
     if sheet_normal:
-        # the plain projection first, then the deficient directions' part of what is left, less its part
-        # along n (so the shift never regains a part along the normal the plain projection removed);
-        # where S(B) = 0 (a thick body) the second step subtracts exact zeros: the plain projection to the bit
-        dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates; w = 0 there too
+        # then f(M) of what is left, M = Q S(B) Q: it lies normal to n, so the part along n stays; where
+        # S(B) = 0 (a thick body) M = 0 and this subtracts exact zeros (the plain projection to the bit)
         q = np.eye(3)[None] - n[:, :, None] * n[:, None, :]
         mu, vec = np.linalg.eigh(q @ sheet_projector(B) @ q)
         f = np.minimum(1.0, np.maximum(mu, 0.0) / SHEET_MU_FULL)
         dr -= w[:, None] * np.einsum("nak,nk,nbk,nb->na", vec, f, vec, dr)
-    else:
-        dr -= (w * np.einsum("ij,ij->i", dr, n))[:, None] * n  # n = 0 off the candidates
     length = np.linalg.norm(dr, axis=1)
     cap = MAX_FRACTION * dp
     scale = np.where(length > cap, cap / np.where(length > 0, length, 1.0), 1.0)
