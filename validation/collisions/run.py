@@ -1337,8 +1337,9 @@ TRIED = [
     "along the normal is the plain projection's): the spray is gone (0.17 % at 184 us, 0.25 % at 299; at 16 "
     "across 0.19-0.59 %, against 0.14-1.42 % without, and that budget alike: the retraction returns 1.02, the "
     "recoil 0.49 KE0), and so is the whole film: the 32-across centre thins to 0.60 spacings at 299 us and its "
-    "level set covers 0.19 and 0.17 of it at 299 and 322 us (a scratch grid of the same measure; 0.40 and 0.28 "
-    "on it without).  So no shift that keeps particles inside the liquid holds a one-layer film together, and "
+    "level set covers 0.19, 0.17, 0.12 and 0.02 of it from 299 to 367 us (validation/collisions/budget-sheet-"
+    "shift/BUDGET.md; 0.39, 0.28, 0.22 and 0.26 without), the retraction returns 0.76 of the surface energy and "
+    "the recoil peaks at 0.357 KE0 (0.75 and 0.360 without).  So no shift that keeps particles inside the liquid holds a one-layer film together, and "
     "the first form's separation at 32 across says nothing about the threshold.  What would: a film that keeps "
     "its liquid as it thins below a layer, e.g. particles split where a sheet falls below two layers, or a "
     "surface force that holds a sheet that thin.", ""]
