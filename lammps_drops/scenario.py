@@ -503,6 +503,8 @@ class Numerics:
         d["shifting"] = _num(f"{path}.shifting", self.shifting, ge=0, le=20.0)
         d["surface_threshold"] = _num(f"{path}.surface_threshold", self.surface_threshold, gt=0, le=1.0)
         d["shift_sheet_normal"] = _flag(f"{path}.shift_sheet_normal", self.shift_sheet_normal)
+        if d["shift_sheet_normal"] and not d["shifting"]:
+            _fail(f"{path}.shift_sheet_normal", self.shift_sheet_normal, "true needs numerics.shifting > 0 (it shapes the shift)")
         d["tension_model"] = _choice(f"{path}.tension_model", self.tension_model, TENSION_MODELS)
         d["tension_net_force"] = _choice(f"{path}.tension_net_force", self.tension_net_force, TENSION_NET_FORCES)
         d["tension_curvature"] = _choice(f"{path}.tension_curvature", self.tension_curvature, TENSION_CURVATURES)

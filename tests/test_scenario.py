@@ -41,6 +41,7 @@ def as_dict():
     ("material.viscosity_mpas", -1, r"material\.viscosity_mpas = -1: must be >= 0"),
     ("run.end_time_us", 0, r"run\.end_time_us = 0: must be > 0"),
     ("numerics.reinit_every", 2.5, r"numerics\.reinit_every = 2\.5: must be an integer"),
+    ("numerics.shift_sheet_normal", True, r"numerics\.shift_sheet_normal = True: true needs numerics\.shifting > 0"),
 ])
 def test_bad_fields_name_field_value_and_rule(path, value, message):
     with pytest.raises(ScenarioError, match=message):

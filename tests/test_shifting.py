@@ -167,7 +167,9 @@ def test_the_sheet_normal_never_changes_the_shift_along_the_normal(body):
     the shift's part along that normal is the plain projection's (to round-off): at a thin rim, whose
     normal points out of it while B's deficient direction is across the disc, the shift does not push
     particles out of the liquid (a first form that replaced the normal by B's directions did: a
-    32-across collision shed 3.6 % of its particles as spray by 184 us, against 0.2 %)."""
+    32-across collision shed 3.6 % of its particles as spray by 184 us, against 0.2 %).  On the ball 7 of
+    its 2109 particles have lambda_min below 0.35, where the sheet step changes the shift (by up to 1.7 %
+    of the largest): those are what its case tests."""
     from lammps_drops.reference.kernels import make_kernel
     from lammps_drops.reference.shifting import free_surface
 

@@ -120,7 +120,7 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
       const double *n = shift_normal[i];
       const double dn = dr[0] * n[0] + dr[1] * n[1] + dr[2] * n[2];
       for (int k = 0; k < 3; k++) dr[k] -= w * dn * n[k];
-      if (shift_sheet) {
+      if (shift_sheet && lam < SHIFT_SHEET_HI) {  // above it every s(lambda_k) is 0: nothing more to remove
         // then B's deficient directions beyond the normal: f(M) of what is left, M = Q S(B) Q, Q = 1 - n n^T,
         // f(mu) = min(1, mu / SHIFT_SHEET_MU); where S(B) = 0 (a thick body) M = 0 and nothing more is removed
         double ev[3], V[3][3], S[3][3] = {{0.0}}, Q[3][3], M[3][3] = {{0.0}};
