@@ -208,6 +208,36 @@ def test_a_recorded_run_is_taken_by_its_hash_and_nothing_else_is(tmp_path):
     assert mod._recorded_words([{"recorded": False}]) == ""
 
 
+def test_off_centre_brackets_are_checked_at_each_length_with_that_lengths_runs(tmp_path):
+    """resolution_checks: an off-centre boundary bisected at 3 and at 6 capillary times is checked
+    at the finer resolution at both lengths (the 3-time runs first, with the preset's end, None;
+    the 6-time ones with 6), each check records its length, and the report's section says it; a
+    head-on bracket's runs take the head-on end; a bracket at the check's own resolution is not
+    checked."""
+    mod = load_study("collisions")
+
+    def bracket(times, ppd=16.0):
+        return {"ratio": 1.0, "we": 20.0, "ppd": ppd, "bracket": [0.37, 0.42], "threshold_b": 0.395,
+                "ashgriz_poo_b": 0.52, "capillary_times": times,
+                "runs": [{"b": 0.37, "outcome": "coalescence"}, {"b": 0.42, "outcome": "stretching separation"}]}
+    head = {"ratio": 1.0, "ppd": 16.0, "bracket": [23.5, 29.5], "ashgriz_poo_we": 18.7,
+            "runs": [{"we": 23.5, "outcome": "coalescence"}, {"we": 29.5, "outcome": "reflexive separation"}]}
+    res = {"thresholds": [head], "offcentre": [bracket(6.0), bracket(3.0), bracket(3.0, ppd=32.0)]}
+    ends = []
+
+    def run(we, ratio, ppd, work, ranks, reuse_only, end, oh, alpha, b=0.0):
+        ends.append((b, end))
+        return None    # not run: every verdict 'not all run'
+
+    checks = mod.resolution_checks(res, [32.0], tmp_path, 1, True, None, {3.0: None, 6.0: 6.0}, run=run)
+    assert [c.get("capillary_times") for c in checks] == [None, 3.0, 6.0]
+    assert ends == [(0.0, None), (0.0, None), (0.37, None), (0.42, None), (0.37, 6.0), (0.42, 6.0)]
+    text = mod.report({"args": "", "commit": "abc1234", "date": "2026-12-25", "wall_s": 1.0, "thresholds": [],
+                       "offcentre": [], "checks": checks[1:]})
+    assert "16-across bracket, 32 across, to 3 capillary times" in text
+    assert "16-across bracket, 32 across, to 6 capillary times" in text
+
+
 def test_a_head_on_bracket_says_how_well_it_knows_the_threshold():
     """A head-on bracket's report line gives its geometric half-width, and where only the first
     bracket (centred on Ashgriz & Poo's threshold by construction) was run, that its middle is no
@@ -434,10 +464,10 @@ def test_every_recorded_equal_drop_row_keeps_its_scenario_hash():
     rows = _rows_keeping_their_hash(mod, res, equal_only=True)
     assert rows >= 20    # the report's Delta 1 tables: 5 head on and 25 off centre on 2026-12-22
     # the resolution checks' runs are recorded the same way (read_record): head on at the preset's end,
-    # off centre at the longest length the study ran (as main() passes them)
-    longest = max((mod._times(t) for t in res["offcentre"]), default=mod.BINARY_CAPILLARY_TIMES)
+    # off centre at the check's own length (as main() passes them)
     for c in res.get("checks", []):
-        end = (None if longest == mod.BINARY_CAPILLARY_TIMES else longest) if c["offcentre"] else None
+        times = mod._times(c)
+        end = (None if times == mod.BINARY_CAPILLARY_TIMES else times) if c["offcentre"] else None
         for e in c["ends"]:
             r = e["fine"]
             if r is None or r["ratio"] != 1.0:

@@ -102,7 +102,8 @@ def _times(t: dict) -> float:
 
 def _final_offcentre(res: dict) -> list[dict]:
     """The off-centre bisections of the longest runs (--offcentre-capillary-times): the regime map's
-    and the resolution checks'; results recorded before the option existed are the preset's length."""
+    (the resolution checks take every length); results recorded before the option existed are the
+    preset's length."""
     off = res.get("offcentre", [])
     longest = max((_times(t) for t in off), default=None)
     return [t for t in off if _times(t) == longest]
@@ -474,6 +475,28 @@ def check_resolution(t: dict, ppd: float, work: Path, ranks: int, reuse_only: bo
             "ashgriz_poo": t["ashgriz_poo_b"] if offcentre else t["ashgriz_poo_we"]}
 
 
+def resolution_checks(res: dict, ppds, work: Path, ranks: int, reuse_only: bool, end: float | None,
+                      end_of: dict, oh=None, alpha=None, run=None) -> list[dict]:
+    """:func:`check_resolution` of every bracket in ``res`` (its head-on thresholds, then its
+    off-centre boundaries at every length, the shortest first: the cheapest check) at each of
+    ``ppds`` other than the bracket's own.  Head-on runs end at ``end`` (None: the preset's);
+    an off-centre bracket's runs at its own length, ``end_of[capillary times]`` (the end argument
+    main passes its bisection's runs), which the check records as ``capillary_times``."""
+    checks = []
+    for ppd in ppds:
+        for t in res["thresholds"] + sorted(res["offcentre"], key=_times):
+            if t["ppd"] == ppd or not t["bracket"]:
+                continue
+            log.info("resolution check at %g across of the %g-across bracket %s", ppd, t["ppd"], t["bracket"])
+            offcentre = "threshold_b" in t
+            c = check_resolution(t, ppd, work, ranks, reuse_only, end_of[_times(t)] if offcentre else end,
+                                 oh, alpha, run)
+            if offcentre:
+                c["capillary_times"] = _times(t)
+            checks.append(c)
+    return checks
+
+
 def walk_step(lo: float, hi: float, offcentre: bool, coarse) -> Callable[[float, int], float | None]:
     """The resolution check's step from an end x, up (+1) or down (-1), by the coarse bracket
     [lo, hi]'s width: x +/- (hi - lo) in B, kept within [B_MIN, B_MAX], or x times / divided by
@@ -586,7 +609,9 @@ def figure_map(res: dict, path: Path) -> None:
                     label=f"our bracket ({t['ppd']:g} across)" if key not in seen else None)
             seen.add(key)
     # the resolution check's runs, hollow, a little to the right of the bracket's end they repeat
-    for c in (c for c in res.get("checks", []) if c["ratio"] == 1.0):
+    # (off centre only the checks of the map's own length)
+    for c in (c for c in res.get("checks", []) if c["ratio"] == 1.0
+              and not (c["offcentre"] and off and _times(c) != _times(off[0]))):
         for e in c["ends"]:
             r = e["fine"]
             if r is None:
@@ -1455,7 +1480,8 @@ def report(res: dict) -> str:
          f"where both ends of that bracket fall on one side, it moves {B_BRACKET:g} past that end, --moves times).  "
          "A resolution check (--check-ppd) runs a bracket's two ends again at a finer resolution and, where an end "
          "has changed sides there, steps on beyond it by the coarser bracket's width (at most "
-         f"{MAX_WALK} steps; in B arithmetically, in We geometrically) until a point lies on the other side.", ""]
+         f"{MAX_WALK} steps; in B arithmetically, in We geometrically) until a point lies on the other side; off "
+         "centre at each length the study ran, the regime map drawing the checks of its own length.", ""]
     for t in res["thresholds"]:
         L += [f"## Delta = {t['ratio']:g}, {t['ppd']:g} particles across the smaller drop", ""]
         if not t["runs"]:    # no empty table, which a reader would search for rows (only --reuse-only leaves one)
@@ -1500,7 +1526,9 @@ def report(res: dict) -> str:
     L += _by_duration(res)
     for c in res.get("checks", []):
         what = (f"off centre, We = {c['we']:.3g}, B" if c["offcentre"] else f"head on, Delta = {c['ratio']:g}, We")
-        L += [f"## Resolution check: {what} at the ends of the {c['coarse_ppd']:g}-across bracket, {c['ppd']:g} across", "",
+        length = f", to {_times(c):g} capillary times" if c["offcentre"] else ""
+        L += [f"## Resolution check: {what} at the ends of the {c['coarse_ppd']:g}-across bracket, {c['ppd']:g} across"
+              f"{length}", "",
               f"| {'B' if c['offcentre'] else 'We'} | outcome at {c['coarse_ppd']:g} across | at {c['ppd']:g}: " + ROW_HEAD,
               "|---|---|" + "---|" * ROW_HEAD.count("|")]
         for e in c["ends"]:
@@ -1552,8 +1580,8 @@ def main(argv=None) -> int:
                         f"preset's, {BINARY_CAPILLARY_TIMES:g}, where that has finished; default "
                         f"{BINARY_CAPILLARY_TIMES:g})")
     p.add_argument("--check-ppd", type=float, nargs="+", default=[], help="resolution check: the two ends of every "
-                   "bracket found run again at each of these resolutions (particles across), and where the "
-                   "threshold lies there; where an end changed sides, points beyond it in steps of the "
+                   "bracket found (off centre, at each length) run again at each of these resolutions (particles "
+                   "across), and where the threshold lies there; where an end changed sides, points beyond it in steps of the "
                    "coarser bracket's width until one is on the other side (default none)")
     p.add_argument("--reuse-only", action="store_true", help="run nothing; report the finished runs")
     p.add_argument("--reuse-recorded", action="store_true", help="where a run's folder is missing, take the row "
@@ -1638,15 +1666,8 @@ def main(argv=None) -> int:
                 log.info("off centre, We %g, %g across, %g capillary times: bisection in B", we, ppd, times)
                 res["offcentre"].append(dict(bisect_b(we, 1.0, ppd, steps, args.work, args.ranks, args.reuse_only, e,
                                                       args.oh, args.alpha, moves=moves, run=run), capillary_times=times))
-    res["checks"] = []
-    longest_end = off_ends[-1][1] if off_ends else None    # the runs' end argument of the longest length
-    for ppd in check_ppds:
-        for t in res["thresholds"] + _final_offcentre(res):
-            if t["ppd"] != ppd and t["bracket"]:
-                log.info("resolution check at %g across of the %g-across bracket %s", ppd, t["ppd"], t["bracket"])
-                e = end if "threshold_b" not in t else longest_end
-                res["checks"].append(check_resolution(t, ppd, args.work, args.ranks, args.reuse_only, e,
-                                                      args.oh, args.alpha, run))
+    res["checks"] = resolution_checks(res, check_ppds, args.work, args.ranks, args.reuse_only, end, dict(off_ends),
+                                      args.oh, args.alpha, run)
     res["wall_s"] = time.perf_counter() - t0
     fig_dir = args.out / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
