@@ -1367,7 +1367,29 @@ TRIED = [
     "the recoil peaks at 0.357 KE0 (0.75 and 0.360 without).  So no shift that keeps particles inside the liquid holds a one-layer film together, and "
     "the first form's separation at 32 across says nothing about the threshold.  What would: a film that keeps "
     "its liquid as it thins below a layer, e.g. particles split where a sheet falls below two layers, or a "
-    "surface force that holds a sheet that thin.", ""]
+    "surface force that holds a sheet that thin.", "",
+    "2026-12-25 (a thirteenth session), a surface force that holds a sheet that thin, tried in the reference "
+    "solver and not kept (the git branch experiment/film-stress keeps the scripts, with their figures in "
+    "validation/collisions/film_stress/NOTES.md).  The CSF carries no tension in a film one layer thick (SHEET.md: "
+    "its pull on a cut edge 0.00 of 2 sigma), so the particles whose moment matrix has lambda_min below 0.35 "
+    "were given the two faces' tension smeared over the film, T_i = c w_i (2 sigma / dx_i)(1 - e e^T) with e B's "
+    "least eigenvector and w a smoothstep from 1 at lambda_min 0 to 0 at 0.35, in the pairwise form "
+    "sum_j V_i V_j (T_i + T_j) . grad_i W_ij (momentum conserved pair by pair).  At 32 across (9.375 um) c = 2.43 "
+    "gives a flat one-layer sheet's cut edge the continuum's pull (1.03 of 2 sigma; 0.85 per layer at c = 2), "
+    "and a free one-layer sheet 250 um in radius pulls back at 3.3 m/s from 12 to 24 us (the circular rim's "
+    "model 3.5, Culick's speed 3.9; the CSF alone does not move it).  But the sheet's interior, more than 80 um "
+    "inside the edge, which should stay at rest, moves at 0.98 m/s rms by 10 us, pairs (the 5th percentile of "
+    "the nearest-neighbour distance 3.5 um from 9.1) and crumples out of its plane (rms 6.1 um at 20 us, from "
+    "0.1); Monaghan's artificial stress on those pairs (eps 0.2 and 0.5) held the pairing off to 20 us, not the "
+    "crumpling (4.8-5.4 um), and the tension ramped in over 15 us as well kept it flat to 10 us only (1.5 um at "
+    "20, 5.9 at 30, paired again).  The projection leaves a particle pushed out of the plane without a "
+    "restoring force (both ends' T remove the pair's part across the film); a central form, the same tension "
+    "times the identity (a negative pressure in the film), kept it flat to 20 us but contracted the whole sheet "
+    "(mean radial speed -0.74 m/s at 20 us) while its edge barely moved (0.57 m/s), then crumpled too (3.9 um "
+    "at 30 us): a tension on the film's bulk, which the reduced sound speed (rho c0^2 = 1.0 MPa against the "
+    "film's 37 kPa) answers by compressing it.  So a body stress on the film's particles is no substitute "
+    "for the surface it has lost; what is left is to keep the film resolved (particles split where it thins, "
+    "or a finer resolution there).", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
