@@ -1389,7 +1389,18 @@ TRIED = [
     "at 30 us): a tension on the film's bulk, which the reduced sound speed (rho c0^2 = 1.0 MPa against the "
     "film's 37 kPa) answers by compressing it.  So a body stress on the film's particles is no substitute "
     "for the surface it has lost; what is left is to keep the film resolved (particles split where it thins, "
-    "or a finer resolution there).", ""]
+    "or a finer resolution there).", "",
+    "Later on 2026-12-25 (the thirteenth session), the first off-centre resolution check, at We 20 and three "
+    "capillary times (the resolution checks now run at each length the study ran; 3 costs half of 6, and at 16 "
+    "across the boundary is the same at both lengths): at 32 across both ends of the 16-across bracket coalesce, "
+    "B 0.37 (largest pass +1.09 mean radii; +1.22 at 16 across) and B 0.42 (+1.13, where at 16 across the drops "
+    "passed +1.58 and separated by stretching), one drop of 34,148 and 34,149 of the 34,154 particles in the "
+    "last dumps, Mach at most 0.06 (25,814 steps on 2 ranks, 4,723 and 3,447 s), the merged drop still "
+    "elongated at the end (radius of gyration 176 and 182 um, 1.20 and 1.24 times a sphere's of its volume), "
+    "so a longer run may still split it.  So at three capillary times the stretching boundary moved up with resolution, "
+    "towards Ashgriz & Poo's 0.52 from the 16-across 0.395; the walk's next point, B 0.47 (about an hour on 2 "
+    "ranks), was started at the session's end.  Head on the finer resolution also coalesces more, but there it "
+    "moves the threshold away from the experiment's.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
