@@ -3,6 +3,7 @@
 force's work against the true surface area.
 
     python validation/collisions/budget.py                  # We 29.5, 16 and 32 across, to 460 us (about 35 min)
+    python validation/collisions/budget.py --ppd 16 24 32   # BUDGET.md's three resolutions (about 45 min)
     python validation/collisions/budget.py --tiny           # a minute: checks the script, not the physics
     python validation/collisions/budget.py --raw-normals --out validation/collisions/budget-raw-normals
     python validation/collisions/budget.py --set numerics.tension_curvature=level --out DIR   # any override
@@ -303,12 +304,11 @@ def film_figure(res: dict, path: Path) -> bool:
     ax.set_yscale("log")
     ax.set_xlabel("time (us)")
     ax.set_ylabel("mean thickness of the disc's centre (um)")
-    ax.set_title("dotted: one particle spacing", fontsize=9)
+    ax.set_title("dotted: one particle spacing; dashed: the widest spread", fontsize=9)
     bx.set_xlabel("time (us)")
     bx.set_ylabel("share of the centre the level set covers")
     bx.set_ylim(-0.03, 1.05)
-    bx.set_title(f"centre: within 1/{FILM_RADIUS_DIVISOR} of the disc's radius of the axis; dashed: the widest spread",
-                 fontsize=9)
+    bx.set_title(f"centre: within 1/{FILM_RADIUS_DIVISOR} of the disc's radius of the axis", fontsize=9)
     ax.legend(fontsize=8)
     fig.suptitle(f"Head-on collision, We {res['we']:g}: the film between the rims", fontsize=10)
     fig.tight_layout()
