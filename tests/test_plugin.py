@@ -241,3 +241,41 @@ def test_two_atom_types_give_what_one_gives(tmp_path, cloud, support, options):
         # built with LAMMPS_DROPS_CXXFLAGS=-march=native the compiler fuses multiply-adds differently
         # in the two instances (measured 8.8e-16): 1e-14 is some ten round-offs, a dropped term is O(1)
         assert _rel(two[key], one[key]) < 1e-14, key
+
+
+def test_a_second_particle_size_keeps_its_spacing_constants(tmp_path, cloud):
+    """astress and shift take DP, type 1's spacing; a type pair with another support uses DP scaled by its
+    support over type 1's, so that W(dp) is the same share of W(0) for each.  A cloud of type-2 particles
+    (support 2.6, type 1 left empty with support 5.2 and DP 2.0) then runs as the one-type deck with
+    support 2.6 and DP 1.0: 20 steps with both terms (and the cap of the shift).  Before the scaling the
+    type-2 pairs used W(2.0) of a 2.6 support, a thirty-first of W(1.0): the fourth powers in their
+    artificial stress and the shift's tensile correction about 1e6 times too large."""
+    write_table(make_eos("paper"), tmp_path / "paper.table")
+    terms = "kernel wendland artificial 0.1 0 astress 0.2 4 {dp} delta 0.1 reinit 5 shepard shift 2.0 2.0 0.95 {dp}"
+    data = tmp_path / "cloud.data"
+    write_data_file(data, cloud, margin_um=3.0)
+    text = data.read_text()
+    assert "\n1 atom types\n" in text
+    two_data = tmp_path / "two.data"
+    two_data.write_text(text.replace("\n1 atom types\n", "\n2 atom types\n")
+                        .replace("Masses\n\n", f"Masses\n\n2 {float(cloud.mass_pg)!r}\n", 1))
+    decks = {"one": (data, "", terms.format(dp=1.0), "pair_coeff 1 1 2.6\n"),
+             "two": (two_data, "set type 1 type 2\n", terms.format(dp=2.0),
+                     "pair_coeff 1 1 5.2\npair_coeff 2 2 2.6\npair_coeff 1 2 3.9\n")}
+    out = {}
+    for name, (path, retype, words, coeffs) in decks.items():
+        lmp = open_lammps()
+        try:
+            run_commands(lmp, system_commands(str(path)) + retype + f"pair_style sph/tabeos {tmp_path}/paper.table {words}\n"
+                         + coeffs + "fix integrate all sph/drops\ntimestep 1e-4\nrun 20\n")
+            assert lmp.extract_global("ntypes") == (2 if name == "two" else 1)
+            out[name] = {k: per_atom(lmp, k) for k in ("x", "v", "rho")}
+        finally:
+            lmp.close()
+    one, two = out["one"], out["two"]
+    one["x"], two["x"] = one["x"] - cloud.x_um, two["x"] - cloud.x_um  # the displacements
+    assert np.sqrt(np.mean(one["x"] ** 2)) > 1e-4  # the steps moved the particles (velocity and shift)
+    for key in ("x", "v", "rho"):
+        # the one-type loop and the general one do the same operations (the test above); 1e-12 leaves
+        # room for 20 steps of round-off, a term at the wrong DP is off by O(1)
+        assert _rel(two[key], one[key]) < 1e-12, key

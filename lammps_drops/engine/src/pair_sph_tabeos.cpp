@@ -378,6 +378,8 @@ void PairSPHTabEOS::swap_in_stored_state(int nall, std::vector<double> &saved)
      [morris MU | newtonian MU] [csound local|C] [astress EPS N DP] [delta D] [tension SIGMA [layer|reliable] [conserve|conserve_torque] [surface] [ownside|sheetfaces]]
      [reinit N sum|shepard|mls] [xsph EPS]
      [shift A U THRESHOLD DP [sheet]] [courant LIMIT DX] [mach LIMIT] [store | resume]
+   DP (astress, shift) and DX are type 1's spacing; pair_coeff I J H sets each type pair's support,
+   and astress and shift scale DP by H_IJ / H_11 (docs/equations.md)
 ------------------------------------------------------------------------- */
 
 void PairSPHTabEOS::settings(int narg, char **arg)
@@ -590,13 +592,17 @@ double PairSPHTabEOS::init_one(int i, int j)
   if (setflag[i][j] == 0)
     error->all(FLERR, "pair sph/tabeos: pair_coeff not set for types {} {}", i, j);
   cut[j][i] = cut[i][j];
-  // per type-pair constants of the pair loop
+  // per type-pair constants of the pair loop.  The spacings DP of astress and shift are type 1's; a type
+  // pair's spacing is DP times its support over type 1's (particles of another size keep the same support
+  // in spacings), so that W(dp) is the same share of W(0) for every pair; with one type the factor is 1
+  if (setflag[1][1] == 0) error->all(FLERR, "pair sph/tabeos: pair_coeff not set for types 1 1");
+  const double dp_scale = cut[i][j] / cut[1][1];
   hsmooth[i][j] = hsmooth[j][i] = smoothing_length(cut[i][j]);
-  const double wdp = (astress_eps > 0.0) ? kernel_w(astress_dp, cut[i][j]) : 0.0;
+  const double wdp = (astress_eps > 0.0) ? kernel_w(astress_dp * dp_scale, cut[i][j]) : 0.0;
   inv_wdp[i][j] = inv_wdp[j][i] = (wdp > 0.0) ? 1.0 / wdp : 0.0;
   inv_cut[i][j] = inv_cut[j][i] = 1.0 / cut[i][j];
   delta_pre[i][j] = delta_pre[j][i] = 2.0 * delta_coeff * hsmooth[i][j] * c_ref;
-  const double wsp = (shift_coeff > 0.0) ? kernel_w(shift_dp, cut[i][j]) : 0.0;
+  const double wsp = (shift_coeff > 0.0) ? kernel_w(shift_dp * dp_scale, cut[i][j]) : 0.0;
   shift_inv_wdp[i][j] = shift_inv_wdp[j][i] = (wsp > 0.0) ? 1.0 / wsp : 0.0;
   return cut[i][j];
 }

@@ -155,7 +155,7 @@ template <int KERNEL> void PairSPHTabEOS::shift_positions_k()
       }
     }
     const double len = std::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]);
-    const double cap = SHIFT_MAX_FRACTION * shift_dp;
+    const double cap = SHIFT_MAX_FRACTION * shift_dp * cut[type[i]][type[i]] / cut[1][1];  // its own type's spacing
     const double scale = (len > cap) ? cap / len : 1.0;
     for (int k = 0; k < 3; k++) shift_dr[i][k] = scale * dr[k];
   }
