@@ -595,7 +595,7 @@ double PairSPHTabEOS::init_one(int i, int j)
   // per type-pair constants of the pair loop.  The spacings DP of astress and shift are type 1's; a type
   // pair's spacing is DP times its support over type 1's (particles of another size keep the same support
   // in spacings), so that W(dp) is the same share of W(0) for every pair; with one type the factor is 1
-  if (setflag[1][1] == 0) error->all(FLERR, "pair sph/tabeos: pair_coeff not set for types 1 1");
+  // (LAMMPS calls init_one(1, 1) first, so cut[1][1] is set, or the check above has failed)
   const double dp_scale = cut[i][j] / cut[1][1];
   hsmooth[i][j] = hsmooth[j][i] = smoothing_length(cut[i][j]);
   const double wdp = (astress_eps > 0.0) ? kernel_w(astress_dp * dp_scale, cut[i][j]) : 0.0;
