@@ -246,10 +246,9 @@ def test_two_atom_types_give_what_one_gives(tmp_path, cloud, support, options):
 def test_a_second_particle_size_keeps_its_spacing_constants(tmp_path, cloud):
     """astress and shift take DP, type 1's spacing; a type pair with another support uses DP scaled by its
     support over type 1's, so that W(dp) is the same share of W(0) for each.  A cloud of type-2 particles
-    (support 2.6, type 1 left empty with support 5.2 and DP 2.0) then runs as the one-type deck with
-    support 2.6 and DP 1.0: 20 steps with both terms (and the cap of the shift).  Before the scaling the
-    type-2 pairs used W(2.0) of a 2.6 support, a thirty-first of W(1.0): the fourth powers in their
-    artificial stress and the shift's tensile correction about 1e6 times too large."""
+    (support 2.6, below DP; type 1 left empty with support 7.8 and DP 3.0) then runs as the one-type deck
+    with support 2.6 and DP 1.0: 20 steps with both terms (and the cap of the shift).  Unscaled, the type-2
+    pairs would use W(3.0) of a 2.6 support, 0 (beyond it), and pair_coeff 2 2 2.6 was refused (DP >= H)."""
     write_table(make_eos("paper"), tmp_path / "paper.table")
     terms = "kernel wendland artificial 0.1 0 astress 0.2 4 {dp} delta 0.1 reinit 5 shepard shift 2.0 2.0 0.95 {dp}"
     data = tmp_path / "cloud.data"
@@ -260,8 +259,10 @@ def test_a_second_particle_size_keeps_its_spacing_constants(tmp_path, cloud):
     two_data.write_text(text.replace("\n1 atom types\n", "\n2 atom types\n")
                         .replace("Masses\n\n", f"Masses\n\n2 {float(cloud.mass_pg)!r}\n", 1))
     decks = {"one": (data, "", terms.format(dp=1.0), "pair_coeff 1 1 2.6\n"),
-             "two": (two_data, "set type 1 type 2\n", terms.format(dp=2.0),
-                     "pair_coeff 1 1 5.2\npair_coeff 2 2 2.6\npair_coeff 1 2 3.9\n")}
+             # the same deck at another DP: what the comparison below would see of a DP gone wrong
+             "one_dp": (data, "", terms.format(dp=1.5), "pair_coeff 1 1 2.6\n"),
+             "two": (two_data, "set type 1 type 2\n", terms.format(dp=3.0),
+                     "pair_coeff 1 1 7.8\npair_coeff 2 2 2.6\npair_coeff 1 2 5.2\n")}
     out = {}
     for name, (path, retype, words, coeffs) in decks.items():
         lmp = open_lammps()
@@ -269,13 +270,17 @@ def test_a_second_particle_size_keeps_its_spacing_constants(tmp_path, cloud):
             run_commands(lmp, system_commands(str(path)) + retype + f"pair_style sph/tabeos {tmp_path}/paper.table {words}\n"
                          + coeffs + "fix integrate all sph/drops\ntimestep 1e-4\nrun 20\n")
             assert lmp.extract_global("ntypes") == (2 if name == "two" else 1)
-            out[name] = {k: per_atom(lmp, k) for k in ("x", "v", "rho")}
+            x, v, rho = (per_atom(lmp, k) for k in ("x", "v", "rho"))
+            out[name] = {"x": x - cloud.x_um, "v": v, "rho": rho}  # x: the displacements
         finally:
             lmp.close()
-    one, two = out["one"], out["two"]
-    one["x"], two["x"] = one["x"] - cloud.x_um, two["x"] - cloud.x_um  # the displacements
+    one = out["one"]
     assert np.sqrt(np.mean(one["x"] ** 2)) > 1e-4  # the steps moved the particles (velocity and shift)
     for key in ("x", "v", "rho"):
-        # the one-type loop and the general one do the same operations (the test above); 1e-12 leaves
-        # room for 20 steps of round-off, a term at the wrong DP is off by O(1)
-        assert _rel(two[key], one[key]) < 1e-12, key
+        # the one-type loop and the general one round differently (the test above: up to 8.8e-16 an
+        # evaluation), and 20 steps grow it to 4.6e-13 in x, 3.7e-13 in v, 1.4e-15 in rho (measured;
+        # relative to the RMS of the displacements, which are small): 1e-10 leaves a factor 200 for another
+        # compiler, while DP 1.5 instead of 1.0 moves them by 145, 590 and 0.27 (asserted above 1e-6, so
+        # that the comparison can tell a wrong DP)
+        assert _rel(out["two"][key], one[key]) < 1e-10, key
+        assert _rel(out["one_dp"][key], one[key]) > 1e-6, key

@@ -568,11 +568,13 @@ void PairSPHTabEOS::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
   const double cut_one = utils::numeric(FLERR, arg[2], false, lmp);
   if (cut_one <= 0.0) error->all(FLERR, "pair_coeff sph/tabeos: support radius must be > 0");
-  if (astress_eps > 0.0 && astress_dp >= cut_one)
-    error->all(FLERR, "pair_coeff sph/tabeos: astress spacing DP must be < the support radius");
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = MAX(jlo, i); j <= jhi; j++) {
+      // DP is type 1's spacing, scaled by H_IJ / H_11 for the other pairs (init_one): DP < H_11 is the
+      // condition for every pair
+      if (i == 1 && j == 1 && astress_eps > 0.0 && astress_dp >= cut_one)
+        error->all(FLERR, "pair_coeff sph/tabeos: astress spacing DP must be < the support radius of types 1 1");
       cut[i][j] = cut_one;
       setflag[i][j] = 1;
       count++;
