@@ -1400,7 +1400,7 @@ TRIED = [
     "so a longer run may still split it.  So at three capillary times the stretching boundary moved up with resolution, "
     "towards Ashgriz & Poo's 0.52 from the 16-across 0.395; the walk's next point, B 0.47 (about an hour on 2 "
     "ranks), was started at the session's end.  Head on the finer resolution also coalesces more, but there it "
-    "moves the threshold away from the experiment's.",
+    "moves the threshold away from the experiment's.", "",
     "2026-12-25 (a fourteenth session): the film's thinning is the flow's, and keeping the film whole does not bring "
     "the recoil back.  BUDGET.md now has the head-on budget at 24 across as well (budget.py --ppd 16 24 32).  The "
     "disc centre's mean thickness at 207, 230 and 253 us is 124, 90.8 and 71.9 um at 16 across, 114, 72.1 and 43.2 "
@@ -1423,7 +1423,7 @@ TRIED = [
     "across the thickness falls steadily from the axis out.  The centre's liquid is each drop's rear axial "
     "column: of the particles within 0.4 of the disc's radius of the axis from 253 to 322 us at 32 across, 80-91 % "
     "started within 80 um of the axis and more than 180 um from the contact point (16 % of all the particles); "
-    "the liquid near the contact point goes to the rim.",
+    "the liquid near the contact point goes to the rim.", "",
     "Later on 2026-12-25 (the fourteenth session), that column made finer (the git branch experiment/refinement "
     "keeps the scratch scripts, with their NOTES.md): the 24-across budget point with each drop's rear axial "
     "column (within 80 um of the axis, beyond 180 um of the contact point) of particles half the spacing (6.25 "
@@ -1439,13 +1439,15 @@ TRIED = [
     "at 24 and 32 (20 and 21 %; 16 across 10 %; the refined run holds more heat, 0.58 KE0 against 0.49): the torn "
     "film is not what takes the finer runs' recoil energy, so splitting the particles of a thinning film, the "
     "lead the last two sessions left, would not by itself bring the head-on threshold back.  Whether the finer "
-    "runs' recoil or the 16-across one is nearer the converged flow, no run here is fine enough to say.",
+    "runs' recoil or the 16-across one is nearer the converged flow, no run here is fine enough to say.", "",
     "Later on 2026-12-25 (the fourteenth session), the off-centre walk's point B 0.47 at We 20, 32 across and three "
     "capillary times (resumed from its restart file at 184 us; 23,233 steps in 7,191 s on 2 ranks, paused for "
-    "half an hour of it) coalesces too: largest pass +1.13 mean radii, as at B 0.42, one drop of all 34,154 "
-    "particles in the last dump (radius of gyration 171 um, 1.17 times a sphere's of its volume).  So at 32 "
+    "about 40 min of it) coalesces too: largest pass +1.13 mean radii, as at B 0.42, one drop of all 34,154 "
+    "particles in the last dump (radius of gyration 171 um, 1.17 times a sphere's of its volume; by the same "
+    "count, the largest cluster of particles within 1.5 spacings in the final dump, B 0.37 and 0.42 give 1.12 and "
+    "1.31, where the paragraph above, by another, gave 1.20 and 1.24).  So at 32 "
     "across the boundary lies above 0.47, within 0.05 of Ashgriz & Poo's 0.52 or beyond it (16 across: 0.37-0.42); "
-    "the walk's next point, B 0.52, was started and stopped at once for want of time.", ""]
+    "the walk's next point, B 0.52 (Ashgriz & Poo's boundary), was started at the session's end.", ""]
 
 
 def _recorded_words(runs: list[dict]) -> str:
